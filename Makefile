@@ -1,0 +1,32 @@
+# The README's promises: `make run` and `make test` work on a fresh machine.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test lint bench reproduce clean java-test
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+## run: the main job - the paper's simulation experiment on the built-in default world
+run: $(STAMP)
+	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out runs/env1
+
+## test: lint, type check and the whole test suite
+test: $(STAMP)
+	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/mypy
+	$(VENV)/bin/pytest -q
+
+bench: $(STAMP)
+	$(VENV)/bin/wisardq bench
+
+reproduce: $(STAMP)
+	$(VENV)/bin/wisardq reproduce --out runs/reproduce
+
+clean:
+	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache

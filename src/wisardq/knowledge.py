@@ -1,0 +1,316 @@
+"""The knowledge file: everything an agent has learned, as versioned JSON (DESIGN §7).
+
+Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
+
+    robot       "sonar13" | "ev3"
+    encoder     {kind, threshold}
+    autowisard  {config, mapping (N lists of n input positions), classes, counts, cap_events}
+                classes[c] = [[ram, address, value], ...] for every non-zero cell of class c
+    qlearning   {config, actions, rewards, table (one row per state), last_spin}
+    rng         {autowisard: "0x<16 hex>", qlearning: "0x<16 hex>"}
+
+Readable with nothing but a JSON parser (Python 3.5's ``json``, a few lines of Java). Loading
+validates every field and raises :class:`KnowledgeError` naming the file, the key and what was
+expected; it never executes anything. Saving is atomic: temp file, fsync, rename, so a crash never
+leaves a half-written file and a good file is never replaced by a bad one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wisardq.agent import SelfLearningAgent
+from wisardq.encoding import PATTERN_BITS
+from wisardq.presets import ROBOTS, AgentConfig, EncoderConfig
+from wisardq.rl.qlearning import QConfig
+from wisardq.rl.rewards import NO_SPIN, RewardTable
+from wisardq.rng import state_from_hex, state_to_hex
+from wisardq.robot import ACTIONS
+from wisardq.wnn.autowisard import AutoWiSARDConfig
+
+FORMAT = "wisardq-knowledge"
+VERSION = 1
+MAX_FILE_BYTES = 64 * 1024 * 1024  # a 1,000-class model is well under 1 MiB; refuse absurd files
+MAX_COUNTER = 2**32 - 1
+
+
+class KnowledgeError(ValueError):
+    """A knowledge file that cannot be loaded; the message names the file, key and expectation."""
+
+
+# -- writing ------------------------------------------------------------------------------------
+def to_dict(agent: SelfLearningAgent) -> dict[str, Any]:
+    aw, q, cfg = agent.autowisard, agent.q, agent.config
+    k = aw.n_classes
+    classes = []
+    for c in range(k):
+        ram, addr = np.nonzero(aw.rams[c])
+        classes.append([[int(j), int(a), int(aw.rams[c, j, a])] for j, a in zip(ram, addr, strict=True)])
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "robot": cfg.robot,
+        "encoder": {"kind": cfg.encoder.kind, "threshold": cfg.encoder.threshold},
+        "autowisard": {
+            "config": aw.config.to_dict(),
+            "mapping": aw.mapping.tolist(),
+            "classes": classes,
+            "counts": [int(v) for v in aw.counts[:k]],
+            "cap_events": aw.cap_events,
+        },
+        "qlearning": {
+            "config": q.config.to_dict(),
+            "actions": list(q.actions),
+            "rewards": cfg.rewards.to_dict(),
+            "table": [[float(v) for v in row] for row in q.table[: q.n_states]],
+            "last_spin": agent.last_spin,
+        },
+        "rng": {"autowisard": state_to_hex(aw.rng.get_state()), "qlearning": state_to_hex(q.rng.get_state())},
+    }
+
+
+def dumps(data: dict[str, Any]) -> str:
+    # allow_nan=False: NaN/Infinity are not JSON and the bricks' parsers would refuse them.
+    return json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n"
+
+
+def write_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that readers see the old file or the new one, never half."""
+    target = Path(path)
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    dir_fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def save(path: str | Path, agent: SelfLearningAgent) -> None:
+    write_atomic(path, dumps(to_dict(agent)))
+
+
+# -- reading ------------------------------------------------------------------------------------
+class _Checker:
+    """Typed accessors that raise KnowledgeError with the file and key path."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def fail(self, key: str, expected: str, got: object = None) -> KnowledgeError:
+        shown = repr(got)
+        if len(shown) > 60:
+            shown = shown[:57] + "..."
+        tail = f", got {shown}" if got is not None else ""
+        return KnowledgeError(f"{self.source}: {key}: expected {expected}{tail}")
+
+    def obj(self, d: object, key: str, keys: set[str], optional: frozenset[str] = frozenset()) -> dict[str, Any]:
+        if not isinstance(d, dict):
+            raise self.fail(key, "an object", type(d).__name__)
+        missing = keys - optional - d.keys()
+        if missing:
+            raise self.fail(key, f"the key(s) {', '.join(sorted(missing))}")
+        unknown = d.keys() - keys
+        if unknown:
+            raise self.fail(key, f"only the keys {', '.join(sorted(keys))}; unknown: {', '.join(sorted(unknown))}")
+        return d
+
+    def int_(self, v: object, key: str, lo: int, hi: int) -> int:
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise self.fail(key, f"an integer in [{lo}, {hi}]", v)
+        return v
+
+    def num(self, v: object, key: str, lo: float = -math.inf, hi: float = math.inf) -> float:
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) or not lo <= v <= hi:
+            raise self.fail(key, f"a finite number in [{lo}, {hi}]", v)
+        return float(v)
+
+    def list_(self, v: object, key: str, length: int | None = None, max_len: int = 1 << 24) -> list[Any]:
+        if not isinstance(v, list):
+            raise self.fail(key, "a list", type(v).__name__)
+        if length is not None and len(v) != length:
+            raise self.fail(key, f"a list of {length} items", f"{len(v)} items")
+        if len(v) > max_len:
+            raise self.fail(key, f"at most {max_len} items", f"{len(v)} items")
+        return v
+
+    def str_(self, v: object, key: str, choices: tuple[str, ...]) -> str:
+        if not isinstance(v, str) or v not in choices:
+            raise self.fail(key, f"one of {', '.join(choices)}", v)
+        return v
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def parse(text: str, source: str = "<knowledge>") -> dict[str, Any]:
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except RecursionError:
+        raise KnowledgeError(f"{source}: nested too deeply to be a knowledge file") from None
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: not valid JSON ({e})") from None
+    if not isinstance(data, dict):
+        raise KnowledgeError(f"{source}: expected a JSON object at the top level")
+    return data
+
+
+def read(path: str | Path) -> dict[str, Any]:
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise KnowledgeError(f"{p}: {size} bytes is larger than the {MAX_FILE_BYTES}-byte limit for knowledge")
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise KnowledgeError(f"{p}: no such knowledge file") from None
+    except IsADirectoryError:
+        raise KnowledgeError(f"{p}: is a directory, expected a knowledge file") from None
+    except PermissionError:
+        raise KnowledgeError(f"{p}: permission denied") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise KnowledgeError(f"{p}: not UTF-8 text") from None
+    return parse(text, str(p))
+
+
+def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearningAgent:
+    """Validate a knowledge dict and rebuild the agent that wrote it."""
+    ck = _Checker(source)
+    top = ck.obj(data, "(top level)", {"format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"})
+    if top["format"] != FORMAT:
+        raise ck.fail("format", repr(FORMAT), top["format"])
+    if top["version"] != VERSION:
+        raise ck.fail("version", f"{VERSION} (this wisardq reads version {VERSION})", top["version"])
+    robot = ck.str_(top["robot"], "robot", ROBOTS)
+    enc = ck.obj(top["encoder"], "encoder", {"kind", "threshold"})
+    encoder = EncoderConfig(ck.str_(enc["kind"], "encoder.kind", ROBOTS), ck.num(enc["threshold"], "encoder.threshold", 0))
+    if encoder.kind != robot:
+        raise ck.fail("encoder.kind", f"{robot!r} to match robot", encoder.kind)
+
+    awd = ck.obj(top["autowisard"], "autowisard", {"config", "mapping", "classes", "counts", "cap_events"})
+    awc = _autowisard_config(ck, awd["config"])
+    if awc.input_bits != PATTERN_BITS:
+        raise ck.fail("autowisard.config.input_bits", f"{PATTERN_BITS} for the {robot} encoder", awc.input_bits)
+    qd = ck.obj(top["qlearning"], "qlearning", {"config", "actions", "rewards", "table", "last_spin"})
+    qc = _q_config(ck, qd["config"])
+    actions = ck.list_(qd["actions"], "qlearning.actions", qc.n_actions)
+    if tuple(actions) != ACTIONS:
+        raise ck.fail("qlearning.actions", f"{list(ACTIONS)}", actions)
+    rw = ck.obj(qd["rewards"], "qlearning.rewards", {"hit", "forward", "spin_same", "spin_opposite"})
+    rewards = RewardTable(*(ck.num(rw[k], f"qlearning.rewards.{k}") for k in ("hit", "forward", "spin_same", "spin_opposite")))
+    try:
+        config = AgentConfig(robot=robot, encoder=encoder, autowisard=awc, qlearning=qc, rewards=rewards)
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: {e}") from None
+
+    agent = SelfLearningAgent(config)
+    aw = agent.autowisard
+    _load_mapping(ck, awd["mapping"], aw.mapping, awc.input_bits)
+    classes = ck.list_(awd["classes"], "autowisard.classes", max_len=awc.max_classes)
+    counts = ck.list_(awd["counts"], "autowisard.counts", len(classes))
+    cells = 1 << awc.tuple_size
+    for c, cl in enumerate(classes):
+        key = f"autowisard.classes[{c}]"
+        for i, cell in enumerate(ck.list_(cl, key, max_len=awc.rams * cells)):
+            ck.list_(cell, f"{key}[{i}]", 3)
+            j = ck.int_(cell[0], f"{key}[{i}][0] (ram)", 0, awc.rams - 1)
+            a = ck.int_(cell[1], f"{key}[{i}][1] (address)", 0, cells - 1)
+            aw.rams[c, j, a] = ck.int_(cell[2], f"{key}[{i}][2] (value)", 1, MAX_COUNTER)
+        aw.counts[c] = ck.int_(counts[c], f"autowisard.counts[{c}]", 1, 2**62)
+    aw.meta[0] = len(classes)
+    aw.meta[1] = ck.int_(awd["cap_events"], "autowisard.cap_events", 0, 2**62)
+
+    table = ck.list_(qd["table"], "qlearning.table", len(classes))
+    for s, row in enumerate(table):
+        for a, v in enumerate(ck.list_(row, f"qlearning.table[{s}]", qc.n_actions)):
+            agent.q.table[s, a] = ck.num(v, f"qlearning.table[{s}][{a}]")
+    agent.q.n_states = len(table)
+    last = top["qlearning"]["last_spin"]
+    if last not in (NO_SPIN, 1, 2) or isinstance(last, bool):
+        raise ck.fail("qlearning.last_spin", "-1 (none), 1 (left) or 2 (right)", last)
+    agent.last_spin = last
+
+    rng = ck.obj(top["rng"], "rng", {"autowisard", "qlearning"})
+    for name, gen in (("autowisard", aw.rng), ("qlearning", agent.q.rng)):
+        try:
+            gen.state[0] = np.uint64(state_from_hex(rng[name]))
+        except ValueError as e:
+            raise KnowledgeError(f"{source}: rng.{name}: {e}") from None
+    return agent
+
+
+def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
+    keys = {"input_bits", "tuple_size", "w_min", "w_max", "theta", "partial", "max_classes", "seed",
+            "rams", "w_min_count", "w_max_count"}  # fmt: skip
+    c = ck.obj(d, "autowisard.config", keys)
+    theta = c["theta"]
+    if not isinstance(c["partial"], bool):
+        raise ck.fail("autowisard.config.partial", "true or false", c["partial"])
+    try:
+        cfg = AutoWiSARDConfig(
+            input_bits=ck.int_(c["input_bits"], "autowisard.config.input_bits", 1, 1 << 20),
+            tuple_size=ck.int_(c["tuple_size"], "autowisard.config.tuple_size", 1, 16),
+            w_min=ck.num(c["w_min"], "autowisard.config.w_min", 0, 1),
+            w_max=ck.num(c["w_max"], "autowisard.config.w_max", 0, 1),
+            theta=None if theta is None else ck.num(theta, "autowisard.config.theta", 0),
+            partial=c["partial"],
+            max_classes=ck.int_(c["max_classes"], "autowisard.config.max_classes", 1, 1 << 16),
+            seed=ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
+        )
+    except ValueError as e:
+        raise ck.fail("autowisard.config", "a valid AutoWiSARD configuration", str(e)) from None
+    for derived in ("rams", "w_min_count", "w_max_count"):
+        if c[derived] != getattr(cfg, derived):
+            raise ck.fail(f"autowisard.config.{derived}", f"{getattr(cfg, derived)} (derived from the config)", c[derived])
+    return cfg
+
+
+def _q_config(ck: _Checker, d: object) -> QConfig:
+    c = ck.obj(d, "qlearning.config", {"alpha", "gamma", "epsilon", "n_actions", "max_states", "seed"})
+    return QConfig(
+        alpha=ck.num(c["alpha"], "qlearning.config.alpha", 0, 1),
+        gamma=ck.num(c["gamma"], "qlearning.config.gamma", 0, 1),
+        epsilon=ck.num(c["epsilon"], "qlearning.config.epsilon", 0, 1),
+        n_actions=ck.int_(c["n_actions"], "qlearning.config.n_actions", len(ACTIONS), len(ACTIONS)),
+        max_states=ck.int_(c["max_states"], "qlearning.config.max_states", 1, 1 << 16),
+        seed=ck.int_(c["seed"], "qlearning.config.seed", 0, 2**64 - 1),
+    )
+
+
+def _load_mapping(ck: _Checker, d: object, out: np.ndarray, input_bits: int) -> None:
+    rows = ck.list_(d, "autowisard.mapping", out.shape[0])
+    flat = []
+    for j, row in enumerate(rows):
+        for k, v in enumerate(ck.list_(row, f"autowisard.mapping[{j}]", out.shape[1])):
+            flat.append(ck.int_(v, f"autowisard.mapping[{j}][{k}]", 0, input_bits - 1))
+    if sorted(flat[:input_bits]) != list(range(input_bits)):
+        raise ck.fail("autowisard.mapping", f"its first {input_bits} positions to be a permutation of the input bits")
+    out[:] = np.array(flat, dtype=np.int64).reshape(out.shape)
+
+
+def load(path: str | Path, robot: str | None = None) -> SelfLearningAgent:
+    """Load and validate a knowledge file; ``robot`` (if given) must match the file's robot."""
+    data = read(path)
+    agent = from_dict(data, str(path))
+    if robot is not None and agent.config.robot != robot:
+        raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got {agent.config.robot!r}")
+    return agent

@@ -1,0 +1,105 @@
+"""Agent configurations and the paper's presets (``paper-sim``: Tables 1-3, ``paper-ev3``: Tables 4-6).
+
+An :class:`AgentConfig` is everything the Figure 7 loop needs besides a body and a seed: which
+encoder turns readings into bits, the AutoWiSARD window, the Q-learning parameters and the reward
+table. The window and threshold values are calibrated in ``docs/calibration.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from wisardq.encoding import EV3_OBSTACLE_CM
+from wisardq.rl.qlearning import QConfig
+from wisardq.rl.rewards import TABLE2_SIM, TABLE5_EV3, RewardTable
+from wisardq.wnn.autowisard import AutoWiSARDConfig
+
+ROBOTS = ("sonar13", "ev3")
+
+# Table 1's distance threshold t for the simulated sonars, in metres (docs/calibration.md).
+SONAR_THRESHOLD_M = 0.45
+
+
+@dataclass(frozen=True)
+class EncoderConfig:
+    """``kind`` is the robot's encoder (Table 1 or 4); ``threshold`` in metres (sonar13) or cm (ev3)."""
+
+    kind: str = "sonar13"
+    threshold: float = SONAR_THRESHOLD_M
+
+    def __post_init__(self) -> None:
+        if self.kind not in ROBOTS:
+            raise ValueError(f"encoder kind must be one of {', '.join(ROBOTS)}, got {self.kind!r}")
+        if isinstance(self.threshold, bool) or not isinstance(self.threshold, int | float) or not self.threshold > 0:
+            raise ValueError(f"encoder threshold must be a positive number, got {self.threshold!r}")
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """The self-learning agent's configuration (robot kind, encoder, AutoWiSARD, Q-learning, rewards)."""
+
+    robot: str = "sonar13"
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+    autowisard: AutoWiSARDConfig = field(default_factory=AutoWiSARDConfig)
+    qlearning: QConfig = field(default_factory=QConfig)
+    rewards: RewardTable = TABLE2_SIM
+
+    def __post_init__(self) -> None:
+        if self.robot not in ROBOTS:
+            raise ValueError(f"robot must be one of {', '.join(ROBOTS)}, got {self.robot!r}")
+        if self.encoder.kind != self.robot:
+            raise ValueError(f"encoder {self.encoder.kind!r} does not fit robot {self.robot!r}")
+        if self.qlearning.max_states != self.autowisard.max_classes:
+            raise ValueError(
+                f"qlearning.max_states ({self.qlearning.max_states}) must equal "
+                f"autowisard.max_classes ({self.autowisard.max_classes}): one Q row per state"
+            )
+
+    def with_seed(self, seed: int) -> AgentConfig:
+        """The same configuration with every learner seeded from ``seed``."""
+        return replace(
+            self, autowisard=replace(self.autowisard, seed=seed), qlearning=replace(self.qlearning, seed=seed)
+        )
+
+    @property
+    def seed(self) -> int:
+        return self.autowisard.seed
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "robot": self.robot,
+            "encoder": {"kind": self.encoder.kind, "threshold": self.encoder.threshold},
+            "autowisard": self.autowisard.to_dict(),
+            "qlearning": self.qlearning.to_dict(),
+            "rewards": self.rewards.to_dict(),
+        }
+
+
+PRESETS: dict[str, AgentConfig] = {
+    # §IV: 13 sonars, Table 1 encoding, Table 2 rewards, Table 3 parameters.
+    "paper-sim": AgentConfig(
+        robot="sonar13",
+        encoder=EncoderConfig("sonar13", SONAR_THRESHOLD_M),
+        autowisard=AutoWiSARDConfig(),
+        qlearning=QConfig(alpha=0.1, gamma=0.9, epsilon=0.1),
+        rewards=TABLE2_SIM,
+    ),
+    # §V: EV3 touch + ultrasonic, Table 4 encoding (30 cm), Table 5 rewards, Table 6 parameters.
+    "paper-ev3": AgentConfig(
+        robot="ev3",
+        encoder=EncoderConfig("ev3", EV3_OBSTACLE_CM),
+        autowisard=AutoWiSARDConfig(),
+        qlearning=QConfig(alpha=0.1, gamma=0.9, epsilon=0.2),
+        rewards=TABLE5_EV3,
+    ),
+}
+
+DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3"}
+
+
+def preset(name: str) -> AgentConfig:
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"unknown preset {name!r}; expected one of: {', '.join(PRESETS)}") from None

@@ -1,0 +1,234 @@
+"""AutoWiSARD: the unsupervised, online WiSARD that invents the robot's states (seed paper §III.B).
+
+Wickert and França (IWANN 2001) turn an unmodified WiSARD into a clusterer by mapping the best
+discriminator's response onto a learning window (Figure 5) and applying a policy (Figure 6). The
+decisions the literature leaves open (create-or-train rule, partial learning, units of the window,
+ties, class cap, padding) are fixed and documented in ``docs/autowisard.md``; all are configurable.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from wisardq.rng import SplitMix64, check_seed, derive_seed
+from wisardq.wnn import autowisard_kernels as K
+from wisardq.wnn.mapping import addresses, as_bit_matrix, as_bits, check_shape, make_mapping, n_rams
+
+# Sub-stream of the user's seed used by an AutoWiSARD (wisardq.rng.derive_seed).
+AUTOWISARD_STREAM = 1
+
+
+def window_count(fraction: float, rams: int) -> int:
+    """A window edge given as a fraction of N, as an integer RAM count: floor(f * N + 0.5)."""
+    return math.floor(fraction * rams + 0.5)
+
+
+@dataclass(frozen=True)
+class AutoWiSARDConfig:
+    """Everything that defines an AutoWiSARD; stored in the knowledge file.
+
+    :param input_bits: pattern length L (30 for the paper's 6x5 maps, Tables 1 and 4).
+    :param tuple_size: n bits per RAM address; N = ceil(L / n) RAMs.
+    :param w_min: lower window edge as a fraction of N (Figure 5): at or below it, always create.
+    :param w_max: upper window edge as a fraction of N: at or above it the pattern is known.
+    :param theta: learning-control constant; None means "always train inside the window".
+    :param partial: partial learning (lift the response to W_max) instead of full training.
+    :param max_classes: K_max, preallocated classes; past it "create" becomes "train the best".
+    :param seed: seed of the mapping and partial-training choices.
+    """
+
+    input_bits: int = 30
+    tuple_size: int = 3
+    w_min: float = 0.5
+    w_max: float = 0.9
+    theta: float | None = None
+    partial: bool = True
+    max_classes: int = 128
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        check_shape(self.input_bits, self.tuple_size)
+        check_seed(self.seed)
+        for name in ("w_min", "w_max"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v <= 1.0:
+                raise ValueError(f"{name} must be a fraction of the RAM count in [0, 1], got {v!r}")
+        lo, hi = self.w_min_count, self.w_max_count
+        if not lo < hi:
+            raise ValueError(
+                f"the learning window needs W_min < W_max as RAM counts; w_min={self.w_min} -> {lo}, "
+                f"w_max={self.w_max} -> {hi} of N={self.rams} RAMs"
+            )
+        if hi < 1:
+            raise ValueError(f"w_max={self.w_max} gives W_max=0 of N={self.rams} RAMs: nothing could be learned")
+        if self.theta is not None and (
+            isinstance(self.theta, bool) or not isinstance(self.theta, int | float) or not self.theta > 0
+        ):
+            raise ValueError(f"theta must be a positive number or None (always train), got {self.theta!r}")
+        if isinstance(self.max_classes, bool) or not isinstance(self.max_classes, int) or self.max_classes < 1:
+            raise ValueError(f"max_classes must be a positive integer, got {self.max_classes!r}")
+
+    @property
+    def rams(self) -> int:
+        return n_rams(self.input_bits, self.tuple_size)
+
+    @property
+    def w_min_count(self) -> int:
+        return window_count(self.w_min, self.rams)
+
+    @property
+    def w_max_count(self) -> int:
+        return window_count(self.w_max, self.rams)
+
+    @property
+    def theta_value(self) -> float:
+        return math.inf if self.theta is None else float(self.theta)
+
+    def to_dict(self) -> dict[str, object]:
+        d: dict[str, object] = asdict(self)
+        d["rams"] = self.rams
+        d["w_min_count"] = self.w_min_count
+        d["w_max_count"] = self.w_max_count
+        return d
+
+
+class AutoWiSARD:
+    """Unsupervised online WiSARD (seed paper, Figures 5 and 6).
+
+    >>> aw = AutoWiSARD(30, 3, seed=7)
+    >>> aw.learn([1, 0] * 15)
+    (0, 'created')
+    >>> aw.learn([1, 0] * 15)
+    (0, 'recognized')
+
+    :param input_bits: pattern length L (default the paper's 30).
+    :param tuple_size: bits per RAM address (default 3: N = 10 RAMs for 30 bits).
+    :param w_min, w_max: the learning window as fractions of N (calibrated in docs/calibration.md).
+    :param theta: learning-control constant (None = always train inside the window).
+    :param partial: partial learning on (default) or full training.
+    :param max_classes: class cap K_max (memory is preallocated for it).
+    :param seed: seed for the mapping and partial-training choices (sub-stream 1 of it).
+    """
+
+    def __init__(
+        self,
+        input_bits: int = 30,
+        tuple_size: int = 3,
+        *,
+        w_min: float = AutoWiSARDConfig.w_min,
+        w_max: float = AutoWiSARDConfig.w_max,
+        theta: float | None = None,
+        partial: bool = True,
+        max_classes: int = AutoWiSARDConfig.max_classes,
+        seed: int = 0,
+    ) -> None:
+        self.config = AutoWiSARDConfig(
+            input_bits=input_bits,
+            tuple_size=tuple_size,
+            w_min=w_min,
+            w_max=w_max,
+            theta=theta,
+            partial=partial,
+            max_classes=max_classes,
+            seed=seed,
+        )
+        self.rng = SplitMix64(derive_seed(seed, AUTOWISARD_STREAM))
+        self.mapping = make_mapping(input_bits, tuple_size, self.rng)
+        n = self.config.rams
+        self.rams = np.zeros((max_classes, n, 1 << tuple_size), dtype=np.uint32)
+        self.counts = np.zeros(max_classes, dtype=np.int64)
+        self.meta = np.zeros(2, dtype=np.int64)
+        self._addr = np.empty(n, dtype=np.int64)
+        self._scratch = np.empty(n, dtype=np.int64)
+
+    @classmethod
+    def from_config(cls, config: AutoWiSARDConfig) -> AutoWiSARD:
+        return cls(
+            config.input_bits,
+            config.tuple_size,
+            w_min=config.w_min,
+            w_max=config.w_max,
+            theta=config.theta,
+            partial=config.partial,
+            max_classes=config.max_classes,
+            seed=config.seed,
+        )
+
+    @property
+    def n_classes(self) -> int:
+        return int(self.meta[K.META_CLASSES])
+
+    @property
+    def cap_events(self) -> int:
+        """How often the class cap turned a "create" into a "train"."""
+        return int(self.meta[K.META_CAP_EVENTS])
+
+    def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
+        """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""
+        c = self.config
+        s, e = K.learn(
+            self.rams,
+            self.counts,
+            self.meta,
+            self.mapping,
+            c.w_min_count,
+            c.w_max_count,
+            c.theta_value,
+            c.partial,
+            as_bits(bits, c.input_bits),
+            self.rng.state,
+            self._addr,
+            self._scratch,
+        )
+        return int(s), K.EVENT_NAMES[e]
+
+    def learn_many(self, patterns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """learn() over rows in order; returns (states, event codes 0/1/2 = created/trained/recognized)."""
+        c = self.config
+        x = as_bit_matrix(patterns, c.input_bits)
+        states = np.empty(x.shape[0], dtype=np.int64)
+        events = np.empty(x.shape[0], dtype=np.int64)
+        K.learn_many(
+            self.rams, self.counts, self.meta, self.mapping, c.w_min_count, c.w_max_count,
+            c.theta_value, c.partial, x, self.rng.state, states, events,
+        )  # fmt: skip
+        return states, events
+
+    def classify(self, bits: np.ndarray | list[int]) -> int:
+        """The best class without learning (read only); -1 before any class exists."""
+        return int(K.classify(self.rams, self.meta, self.mapping, as_bits(bits, self.config.input_bits), self._addr))
+
+    def classify_many(self, patterns: np.ndarray) -> np.ndarray:
+        x = as_bit_matrix(patterns, self.config.input_bits)
+        out = np.empty(x.shape[0], dtype=np.int64)
+        K.classify_many(self.rams, self.meta, self.mapping, x, out)
+        return out
+
+    def response(self, bits: np.ndarray | list[int]) -> np.ndarray:
+        """The response (RAMs firing) of every class to a pattern, shape (n_classes,)."""
+        addresses(self.mapping, as_bits(bits, self.config.input_bits), self._addr)
+        out = np.zeros(self.n_classes, dtype=np.int64)
+        K.responses(self.rams, self.n_classes, self._addr, out)
+        return out
+
+    def class_count(self, state: int) -> int:
+        """How many patterns class ``state`` has absorbed."""
+        self._check_state(state)
+        return int(self.counts[state])
+
+    def mental_image(self, state: int) -> np.ndarray:
+        """What class ``state`` has seen, per input bit, in [0, 1] (for the Figure 9 style plots)."""
+        self._check_state(state)
+        return K.mental_image(self.rams, state, self.mapping, self.config.input_bits)
+
+    def memory_bytes(self) -> int:
+        """Bytes held by the used part of the model (RAMs, counts, mapping)."""
+        used = self.n_classes
+        return int(self.rams[:used].nbytes + self.counts[:used].nbytes + self.mapping.nbytes)
+
+    def _check_state(self, state: int) -> None:
+        if not 0 <= state < self.n_classes:
+            raise ValueError(f"state must be in [0, {self.n_classes}), got {state}")

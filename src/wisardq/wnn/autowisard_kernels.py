@@ -1,0 +1,232 @@
+"""AutoWiSARD as pure compiled kernels over preallocated arrays (DESIGN §3).
+
+The state of one AutoWiSARD is:
+
+* ``rams``    (K_max, N, 2**n) uint32 - one discriminator per class, counter cells;
+* ``counts``  (K_max,) int64         - patterns each class has absorbed (created = 1);
+* ``meta``    (2,) int64             - [number of classes K, cap events];
+* ``mapping`` (N, n) int64           - the shared tuple mapping;
+* ``rng``     (1,) uint64            - the generator state used by partial training.
+
+The step-by-step :class:`~wisardq.wnn.autowisard.AutoWiSARD` and the fused rollout call these same
+functions: there is one implementation of each rule. The rule is the seed paper's Figure 6 policy
+with the decisions that ``reference/autowisard.md`` leaves open, as fixed in ``docs/autowisard.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from wisardq.rng import next_below
+from wisardq.wnn.mapping import addresses
+
+CREATED = 0
+TRAINED = 1
+RECOGNIZED = 2
+EVENT_NAMES = ("created", "trained", "recognized")
+
+META_CLASSES = 0
+META_CAP_EVENTS = 1
+
+
+@njit(cache=True)
+def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarray) -> None:
+    """out[c] = number of RAMs of class c whose addressed cell is set (cell > 0)."""
+    for c in range(n_classes):
+        r = 0
+        for j in range(addr.shape[0]):
+            if rams[c, j, addr[j]] > 0:
+                r += 1
+        out[c] = r
+
+
+@njit(cache=True)
+def best_class(rams: np.ndarray, n_classes: int, addr: np.ndarray) -> tuple[int, int]:
+    """(class, response) of the best discriminator; ties go to the lowest index (autowisard.md #4)."""
+    best = -1
+    best_r = -1
+    for c in range(n_classes):
+        r = 0
+        for j in range(addr.shape[0]):
+            if rams[c, j, addr[j]] > 0:
+                r += 1
+        if r > best_r:
+            best_r = r
+            best = c
+    return best, best_r
+
+
+@njit(cache=True)
+def needed_response(w_min: int, n: int, count: int, theta: float) -> float:
+    """The learning-control function: min(N, W_min + N * count / theta) (autowisard.md #1).
+
+    A class that has absorbed many patterns needs a stronger response before it is widened,
+    so one class cannot swallow every pattern. theta = inf gives W_min ("always train").
+    """
+    need = w_min + (n * count) / theta
+    if need > n:
+        return float(n)
+    return need
+
+
+@njit(cache=True)
+def create_class(rams: np.ndarray, counts: np.ndarray, meta: np.ndarray, addr: np.ndarray) -> int:
+    """Write every addressed cell of a fresh discriminator; return its id."""
+    k = meta[META_CLASSES]
+    for j in range(addr.shape[0]):
+        rams[k, j, addr[j]] += 1
+    counts[k] = 1
+    meta[META_CLASSES] = k + 1
+    return k
+
+
+@njit(cache=True)
+def train_class(
+    rams: np.ndarray,
+    counts: np.ndarray,
+    c: int,
+    addr: np.ndarray,
+    target: int,
+    partial: bool,
+    rng: np.ndarray,
+    scratch: np.ndarray,
+) -> None:
+    """Train class c on a pattern.
+
+    Partial learning (autowisard.md #2): of the RAMs that did not fire, write just enough to lift
+    the response to ``target`` (= W_max), chosen by a partial Fisher-Yates over their ascending
+    indices: for i in 0..k-1, swap idx[i] with idx[i + below(m - i)]. Full learning writes every
+    addressed cell.
+    """
+    if not partial:
+        for j in range(addr.shape[0]):
+            rams[c, j, addr[j]] += 1
+    else:
+        m = 0
+        r = 0
+        for j in range(addr.shape[0]):
+            if rams[c, j, addr[j]] > 0:
+                r += 1
+            else:
+                scratch[m] = j
+                m += 1
+        k = target - r
+        if k > m:
+            k = m
+        for i in range(k):
+            pick = i + next_below(rng, m - i)
+            tmp = scratch[i]
+            scratch[i] = scratch[pick]
+            scratch[pick] = tmp
+            j = scratch[i]
+            rams[c, j, addr[j]] += 1
+    counts[c] += 1
+
+
+@njit(cache=True)
+def learn(
+    rams: np.ndarray,
+    counts: np.ndarray,
+    meta: np.ndarray,
+    mapping: np.ndarray,
+    w_min: int,
+    w_max: int,
+    theta: float,
+    partial: bool,
+    bits: np.ndarray,
+    rng: np.ndarray,
+    addr: np.ndarray,
+    scratch: np.ndarray,
+) -> tuple[int, int]:
+    """One online AutoWiSARD step (seed paper, Figure 6): returns (state, event code).
+
+    * r_best <= W_min                  -> create a new class;
+    * W_min < r_best < W_max           -> train the best class if r_best >= need(count), else create;
+    * W_max <= r_best                  -> recognized, nothing is written.
+
+    When the class cap is reached, "create" becomes "train the best" and is counted in meta[1].
+    """
+    addresses(mapping, bits, addr)
+    k = meta[META_CLASSES]
+    if k == 0:
+        return create_class(rams, counts, meta, addr), CREATED
+    b, r = best_class(rams, k, addr)
+    if r >= w_max:
+        return b, RECOGNIZED
+    n = addr.shape[0]
+    create = r <= w_min or r < needed_response(w_min, n, counts[b], theta)
+    if create:
+        if k < rams.shape[0]:
+            return create_class(rams, counts, meta, addr), CREATED
+        meta[META_CAP_EVENTS] += 1
+    train_class(rams, counts, b, addr, w_max, partial, rng, scratch)
+    return b, TRAINED
+
+
+@njit(cache=True)
+def classify(rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, bits: np.ndarray, addr: np.ndarray) -> int:
+    """The best class for a pattern without learning (-1 when there are no classes)."""
+    addresses(mapping, bits, addr)
+    k = meta[META_CLASSES]
+    if k == 0:
+        return -1
+    b, _ = best_class(rams, k, addr)
+    return b
+
+
+@njit(cache=True)
+def learn_many(
+    rams: np.ndarray,
+    counts: np.ndarray,
+    meta: np.ndarray,
+    mapping: np.ndarray,
+    w_min: int,
+    w_max: int,
+    theta: float,
+    partial: bool,
+    patterns: np.ndarray,
+    rng: np.ndarray,
+    states_out: np.ndarray,
+    events_out: np.ndarray,
+) -> None:
+    """learn() over the rows of ``patterns`` in order, inside one compiled call."""
+    addr = np.empty(mapping.shape[0], dtype=np.int64)
+    scratch = np.empty(mapping.shape[0], dtype=np.int64)
+    for p in range(patterns.shape[0]):
+        s, e = learn(rams, counts, meta, mapping, w_min, w_max, theta, partial, patterns[p], rng, addr, scratch)
+        states_out[p] = s
+        events_out[p] = e
+
+
+@njit(cache=True)
+def classify_many(rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, patterns: np.ndarray, out: np.ndarray) -> None:
+    addr = np.empty(mapping.shape[0], dtype=np.int64)
+    for p in range(patterns.shape[0]):
+        out[p] = classify(rams, meta, mapping, patterns[p], addr)
+
+
+@njit(cache=True)
+def mental_image(rams: np.ndarray, c: int, mapping: np.ndarray, input_bits: int) -> np.ndarray:
+    """Per input bit, the share of written weight in its RAMs on cells whose address has that bit set.
+
+    1.0: the class only ever saw this bit on; 0.0: only off; in between: it generalised over it.
+    """
+    on = np.zeros(input_bits, dtype=np.float64)
+    total = np.zeros(input_bits, dtype=np.float64)
+    n = mapping.shape[1]
+    for j in range(mapping.shape[0]):
+        for a in range(rams.shape[2]):
+            v = rams[c, j, a]
+            if v == 0:
+                continue
+            for k in range(n):
+                i = mapping[j, k]
+                total[i] += v
+                if (a >> k) & 1:
+                    on[i] += v
+    out = np.zeros(input_bits, dtype=np.float64)
+    for i in range(input_bits):
+        if total[i] > 0:
+            out[i] = on[i] / total[i]
+    return out
