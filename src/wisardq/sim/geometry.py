@@ -1,0 +1,280 @@
+"""Exact 2D geometry kernels: rays and discs against segments and solid circles.
+
+Obstacles are line segments ``(M, 4)`` = x0, y0, x1, y1 and solid circles ``(C, 3)`` = cx, cy, r,
+in metres. The public kernels take the five arrays of a :class:`wisardq.sim.grid.GridIndex`
+(``*index``) and only test the items of the cells they visit; the ``*_brute`` twins test every item
+and exist to check the index. Both use the same per-item functions, so their results are equal to
+the last bit. No fastmath anywhere: results must be bit-reproducible (DESIGN §4).
+
+Conventions: a ray from (x, y) at ``angle_rad`` (counter-clockwise from +x) returns the distance to
+the first obstacle point at distance >= 0, or ``max_range`` when there is none closer; a ray exactly
+parallel to a segment does not hit it; a ray starting inside a circle returns 0 (circles are solid).
+A disc *collides* when its interior overlaps an obstacle: distance < radius (touching is free).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+INF = math.inf
+
+
+@njit(cache=True)
+def ray_segment(
+    x: float, y: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float
+) -> float:
+    """Distance along the unit ray (x, y) + t (dx, dy) to segment (x0, y0)-(x1, y1); inf on a miss."""
+    ex = x1 - x0
+    ey = y1 - y0
+    denom = dx * ey - dy * ex
+    if denom == 0.0:
+        return INF
+    wx = x0 - x
+    wy = y0 - y
+    t = (wx * ey - wy * ex) / denom
+    s = (wx * dy - wy * dx) / denom
+    if t >= 0.0 and s >= 0.0 and s <= 1.0:
+        return t
+    return INF
+
+
+@njit(cache=True)
+def ray_circle(x: float, y: float, dx: float, dy: float, cx: float, cy: float, r: float) -> float:
+    """Distance along the unit ray to the solid circle (cx, cy, r): 0 from inside, inf on a miss."""
+    ox = x - cx
+    oy = y - cy
+    c = ox * ox + oy * oy - r * r
+    if c <= 0.0:
+        return 0.0
+    b = ox * dx + oy * dy
+    if b > 0.0:  # outside and pointing away: both roots are negative
+        return INF
+    disc = b * b - c
+    if disc < 0.0:
+        return INF
+    return -b - math.sqrt(disc)
+
+
+@njit(cache=True)
+def disc_hits_segment(x: float, y: float, r: float, x0: float, y0: float, x1: float, y1: float) -> bool:
+    """Is the distance from (x, y) to the segment below r?"""
+    ex = x1 - x0
+    ey = y1 - y0
+    wx = x - x0
+    wy = y - y0
+    l2 = ex * ex + ey * ey
+    t = 0.0
+    if l2 > 0.0:
+        t = (wx * ex + wy * ey) / l2
+        t = min(max(t, 0.0), 1.0)
+    qx = x0 + t * ex - x
+    qy = y0 + t * ey - y
+    return qx * qx + qy * qy < r * r
+
+
+@njit(cache=True)
+def disc_hits_circle(x: float, y: float, r: float, cx: float, cy: float, cr: float) -> bool:
+    qx = x - cx
+    qy = y - cy
+    rr = r + cr
+    return qx * qx + qy * qy < rr * rr
+
+
+@njit(cache=True)
+def _item_ray(
+    segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, dx: float, dy: float
+) -> float:
+    m = segments.shape[0]
+    if k < m:
+        return ray_segment(x, y, dx, dy, segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3])
+    k -= m
+    return ray_circle(x, y, dx, dy, circles[k, 0], circles[k, 1], circles[k, 2])
+
+
+@njit(cache=True)
+def _item_disc(segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, r: float) -> bool:
+    m = segments.shape[0]
+    if k < m:
+        return disc_hits_segment(x, y, r, segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3])
+    k -= m
+    return disc_hits_circle(x, y, r, circles[k, 0], circles[k, 1], circles[k, 2])
+
+
+@njit(cache=True)
+def cast_ray_brute(
+    segments: np.ndarray, circles: np.ndarray, x: float, y: float, angle_rad: float, max_range: float
+) -> float:
+    """:func:`cast_ray` testing every item (the reference for the grid)."""
+    dx = math.cos(angle_rad)
+    dy = math.sin(angle_rad)
+    best = INF
+    for k in range(segments.shape[0] + circles.shape[0]):
+        best = min(best, _item_ray(segments, circles, k, x, y, dx, dy))
+    return best if best < max_range else max_range
+
+
+@njit(cache=True)
+def disc_collides_brute(segments: np.ndarray, circles: np.ndarray, x: float, y: float, radius: float) -> bool:
+    """:func:`disc_collides` testing every item."""
+    for k in range(segments.shape[0] + circles.shape[0]):
+        if _item_disc(segments, circles, k, x, y, radius):
+            return True
+    return False
+
+
+@njit(cache=True)
+def cast_ray(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    x: float,
+    y: float,
+    angle_rad: float,
+    max_range: float,
+) -> float:
+    """Distance from (x, y) along ``angle_rad`` to the nearest obstacle, at most ``max_range``.
+
+    Walks the grid cells the ray crosses in order (Amanatides & Woo 1987 DDA) and stops at the first
+    cell whose exit lies beyond the nearest hit found so far: nothing nearer can be further on.
+    """
+    dx = math.cos(angle_rad)
+    dy = math.sin(angle_rad)
+    gx0 = meta[0]
+    gy0 = meta[1]
+    cell = meta[2]
+    nx = int(meta[3])
+    ny = int(meta[4])
+    gx1 = gx0 + nx * cell
+    gy1 = gy0 + ny * cell
+    # Clip the ray to the grid box (slabs); every item lies inside it.
+    t_in = 0.0
+    t_out = max_range
+    if dx != 0.0:
+        ta = (gx0 - x) / dx
+        tb = (gx1 - x) / dx
+        t_in = max(t_in, min(ta, tb))
+        t_out = min(t_out, max(ta, tb))
+    elif x < gx0 or x > gx1:
+        return max_range
+    if dy != 0.0:
+        ta = (gy0 - y) / dy
+        tb = (gy1 - y) / dy
+        t_in = max(t_in, min(ta, tb))
+        t_out = min(t_out, max(ta, tb))
+    elif y < gy0 or y > gy1:
+        return max_range
+    if t_in > t_out:
+        return max_range
+    px = x + t_in * dx
+    py = y + t_in * dy
+    i = int(min(max(np.floor((px - gx0) / cell), 0.0), nx - 1.0))
+    j = int(min(max(np.floor((py - gy0) / cell), 0.0), ny - 1.0))
+    si = 1 if dx > 0.0 else -1
+    sj = 1 if dy > 0.0 else -1
+    best = INF
+    while True:
+        c = j * nx + i
+        for p in range(cell_start[c], cell_start[c + 1]):
+            best = min(best, _item_ray(segments, circles, cell_items[p], x, y, dx, dy))
+        # Exit distances recomputed from the cell borders each step: no drift from summing deltas.
+        if dx > 0.0:
+            tx = (gx0 + (i + 1) * cell - x) / dx
+        elif dx < 0.0:
+            tx = (gx0 + i * cell - x) / dx
+        else:
+            tx = INF
+        if dy > 0.0:
+            ty = (gy0 + (j + 1) * cell - y) / dy
+        elif dy < 0.0:
+            ty = (gy0 + j * cell - y) / dy
+        else:
+            ty = INF
+        t_exit = min(tx, ty)
+        if best <= t_exit or t_exit >= max_range:
+            break
+        if tx < ty:
+            i += si
+            if i < 0 or i >= nx:
+                break
+        else:
+            j += sj
+            if j < 0 or j >= ny:
+                break
+    return best if best < max_range else max_range
+
+
+@njit(cache=True)
+def disc_collides(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    x: float,
+    y: float,
+    radius: float,
+) -> bool:
+    """Does the disc (x, y, radius) overlap any segment or circle? Checks only the cells it covers."""
+    gx0 = meta[0]
+    gy0 = meta[1]
+    cell = meta[2]
+    nx = int(meta[3])
+    ny = int(meta[4])
+    # A tiny pad so that rounding in the cell arithmetic never drops a border cell.
+    pad = cell * 1e-9
+    i0 = int(min(max(np.floor((x - radius - pad - gx0) / cell), 0.0), nx - 1.0))
+    i1 = int(min(max(np.floor((x + radius + pad - gx0) / cell), 0.0), nx - 1.0))
+    j0 = int(min(max(np.floor((y - radius - pad - gy0) / cell), 0.0), ny - 1.0))
+    j1 = int(min(max(np.floor((y + radius + pad - gy0) / cell), 0.0), ny - 1.0))
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * nx + i
+            for p in range(cell_start[c], cell_start[c + 1]):
+                if _item_disc(segments, circles, cell_items[p], x, y, radius):
+                    return True
+    return False
+
+
+@njit(cache=True)
+def point_in_polygons(poly_xy: np.ndarray, poly_start: np.ndarray, x: float, y: float) -> bool:
+    """Is (x, y) strictly inside one of the polygons? Even-odd rule per polygon.
+
+    Polygon q has vertices ``poly_xy[poly_start[q]:poly_start[q+1]]`` (implicitly closed).
+    """
+    for q in range(poly_start.shape[0] - 1):
+        a = poly_start[q]
+        b = poly_start[q + 1]
+        inside = False
+        for v in range(a, b):
+            w = v + 1 if v + 1 < b else a
+            xv = poly_xy[v, 0]
+            yv = poly_xy[v, 1]
+            xw = poly_xy[w, 0]
+            yw = poly_xy[w, 1]
+            if (yv > y) != (yw > y):
+                xc = xv + (y - yv) * (xw - xv) / (yw - yv)
+                if x < xc:
+                    inside = not inside
+        if inside:
+            return True
+    return False
+
+
+@njit(cache=True)
+def normalize_deg(deg: float) -> float:
+    """An angle in degrees mapped to [0, 360): C ``fmod(deg, 360)``, plus 360 if negative, 0 if 360.
+
+    The last step catches ``-1e-20 + 360 == 360.0`` in doubles. Written out (not ``%``) so the
+    brick controllers can reproduce it exactly.
+    """
+    h = np.fmod(deg, 360.0)
+    if h < 0.0:
+        h += 360.0
+    if h >= 360.0:
+        h = 0.0
+    return h

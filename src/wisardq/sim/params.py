@@ -1,0 +1,34 @@
+"""Default bodies and sensors of the simulated robots, in one place so they are easy to calibrate.
+
+All lengths in metres, angles in degrees. :class:`wisardq.sim.robot.SimRobot` uses these when an
+argument is not given; :func:`wisardq.sim.world.load_world` checks start poses with
+:data:`START_CHECK_RADIUS_M`.
+
+sonar13 (paper §IV, Figure 8): a round robot of 0.30 m diameter, the size of a small sonar robot
+in a 6 x 4 m room (Figure 10). It moves 5 cm per forward cycle (a third of its radius, so a hit
+stops it close to the obstacle) and spins 15°, the spacing of its 13 sonars, so one spin shifts the
+pattern by one sensor. Sonars read up to 1.5 m from the body surface: far enough to see the next
+wall of a room, short enough that open space reads "far".
+
+ev3 (paper §V, Figures 14-16): a LEGO EV3 two-wheel robot, about 0.17 m wide -> radius 0.085 m.
+3 cm per forward cycle (a short motor burst on a table-sized arena), 15° spins. The ultrasonic
+sensor hears up to 2.55 m (EV3 US-DIST-CM). The touch bumpers reach 3 cm ahead of the body (one
+forward step): a forward move blocked by an obstacle presses the bumper on that side, as pushing
+into a wall does on the brick (Table 4 L/R bits).
+"""
+
+from __future__ import annotations
+
+SONAR13_RADIUS_M = 0.15
+SONAR13_STEP_M = 0.05
+SONAR13_SPIN_DEG = 15.0
+SONAR13_MAX_RANGE_M = 1.5
+
+EV3_RADIUS_M = 0.085
+EV3_STEP_M = 0.03
+EV3_SPIN_DEG = 15.0
+EV3_US_MAX_RANGE_M = 2.55
+EV3_TOUCH_REACH_M = 0.03
+
+# The largest default body: a world's start pose must fit any default robot.
+START_CHECK_RADIUS_M = max(SONAR13_RADIUS_M, EV3_RADIUS_M)

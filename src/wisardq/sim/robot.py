@@ -1,0 +1,292 @@
+"""SimRobot: a round robot in a :class:`~wisardq.sim.world.World`, implementing the Robot protocol.
+
+The per-cycle rules are compiled kernels over a pose array ``[x, y, heading_deg]`` (float64), so
+that the fused rollout (``sim/rollout.py``) runs exactly the same code (DESIGN §3):
+
+- :func:`move_kernel` - forward moves ``step_m`` along the heading; if the disc then overlaps an
+  obstacle the move is undone and it is a hit (DESIGN §6, as in the paper's simulator). Spin left
+  adds ``spin_deg`` (counter-clockwise), spin right subtracts it; headings are normalised to
+  [0, 360) by :func:`~wisardq.sim.geometry.normalize_deg`.
+- :func:`sonar13_kernel` - paper §IV, Figure 8: 13 rays over ±90°, 15° apart; ``S_k`` points at
+  ``heading + 90 - 15 k`` (S0 left, S6 ahead, S12 right). A range is measured from the body
+  surface: the centre-to-obstacle distance minus the radius, clipped to [0, max_range_m].
+- :func:`ev3_sense_kernel` - paper §V: the ultrasonic sensor looks ahead with a narrow cone, three
+  rays at heading -10°, 0°, +10°, and reports the nearest, from the body surface, in cm;
+  :data:`~wisardq.robot.NO_ECHO_CM` (255) when nothing is within 2.55 m. The touch bumpers are the
+  body arcs heading +5°..+60° (left) and -5°..-60° (right), sampled every 5°; a bumper is pressed
+  when an obstacle comes within ``touch_reach_m`` of any sample point.
+
+Angles in radians are ``(heading_deg + offset_deg) * (pi / 180)``; a forward move adds
+``step_m * cos(a)``, ``step_m * sin(a)``. Defaults live in :mod:`wisardq.sim.params`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from wisardq.rng import SplitMix64
+from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome, SonarReading
+from wisardq.sim.geometry import cast_ray, disc_collides, normalize_deg
+from wisardq.sim.params import (
+    EV3_RADIUS_M,
+    EV3_SPIN_DEG,
+    EV3_STEP_M,
+    EV3_TOUCH_REACH_M,
+    EV3_US_MAX_RANGE_M,
+    SONAR13_MAX_RANGE_M,
+    SONAR13_RADIUS_M,
+    SONAR13_SPIN_DEG,
+    SONAR13_STEP_M,
+)
+from wisardq.sim.world import World, free_pose, load_world
+
+__all__ = [
+    "EV3_RADIUS_M",
+    "EV3_SPIN_DEG",
+    "EV3_STEP_M",
+    "EV3_TOUCH_REACH_M",
+    "EV3_US_MAX_RANGE_M",
+    "KINDS",
+    "SONAR13_MAX_RANGE_M",
+    "SONAR13_RADIUS_M",
+    "SONAR13_SPIN_DEG",
+    "SONAR13_STEP_M",
+    "SimRobot",
+    "ev3_sense_kernel",
+    "move_kernel",
+    "sonar13_kernel",
+]
+
+KINDS = ("sonar13", "ev3")
+DEG = math.pi / 180.0
+
+# Sensor layout (constants of this file, so numba's cache sees any change to them).
+SONAR13_COUNT = 13
+SONAR13_FIRST_DEG = 90.0  # S0, to the left
+SONAR13_SPACING_DEG = 15.0  # S_k at FIRST - k * SPACING
+EV3_US_OFFSETS_DEG = (-10.0, 0.0, 10.0)
+EV3_BUMPER_FROM_DEG = 5.0
+EV3_BUMPER_TO_DEG = 60.0
+EV3_BUMPER_SAMPLE_DEG = 5.0
+EV3_BUMPER_SAMPLES = 12  # 5°, 10°, ..., 60°
+
+
+def sonar13_offsets_deg() -> np.ndarray:
+    """The 13 ray directions relative to the heading: +90, +75, ..., -90."""
+    return SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * np.arange(SONAR13_COUNT, dtype=np.float64)
+
+
+@njit(cache=True)
+def move_kernel(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    pose: np.ndarray,
+    action: int,
+    step_m: float,
+    spin_deg: float,
+    radius_m: float,
+) -> bool:
+    """Apply ``action`` to ``pose`` in place; True when a forward move was blocked (and undone)."""
+    if action == FORWARD:
+        a = pose[2] * DEG
+        x = pose[0] + step_m * math.cos(a)
+        y = pose[1] + step_m * math.sin(a)
+        if disc_collides(segments, circles, meta, cell_start, cell_items, x, y, radius_m):
+            return True  # the pose is left as it was: the move is undone
+        pose[0] = x
+        pose[1] = y
+    elif action == SPIN_LEFT:
+        pose[2] = normalize_deg(pose[2] + spin_deg)
+    elif action == SPIN_RIGHT:
+        pose[2] = normalize_deg(pose[2] - spin_deg)
+    return False
+
+
+@njit(cache=True)
+def sonar13_kernel(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    pose: np.ndarray,
+    radius_m: float,
+    max_range_m: float,
+    out13: np.ndarray,
+) -> None:
+    """Write the 13 sonar ranges (metres from the body surface) into ``out13``."""
+    for k in range(SONAR13_COUNT):
+        a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
+        t = cast_ray(
+            segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, max_range_m + radius_m
+        )
+        out13[k] = min(max(t - radius_m, 0.0), max_range_m)
+
+
+@njit(cache=True)
+def ev3_sense_kernel(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    pose: np.ndarray,
+    radius_m: float,
+    us_max_m: float,
+    touch_reach_m: float,
+    out3: np.ndarray,
+) -> None:
+    """Write [distance_cm, touch_left, touch_right] (touches as 0.0/1.0) into ``out3``."""
+    x = pose[0]
+    y = pose[1]
+    best = us_max_m
+    for off in EV3_US_OFFSETS_DEG:
+        a = (pose[2] + off) * DEG
+        t = cast_ray(segments, circles, meta, cell_start, cell_items, x, y, a, us_max_m + radius_m)
+        best = min(best, max(t - radius_m, 0.0))
+    out3[0] = NO_ECHO_CM if best >= us_max_m else best * 100.0
+    for side in range(2):
+        sign = 1.0 if side == 0 else -1.0
+        pressed = 0.0
+        for k in range(EV3_BUMPER_SAMPLES):
+            a = (pose[2] + sign * (EV3_BUMPER_FROM_DEG + EV3_BUMPER_SAMPLE_DEG * k)) * DEG
+            px = x + radius_m * math.cos(a)
+            py = y + radius_m * math.sin(a)
+            if disc_collides(segments, circles, meta, cell_start, cell_items, px, py, touch_reach_m):
+                pressed = 1.0
+                break
+        out3[1 + side] = pressed
+
+
+class SimRobot:
+    """A simulated round robot: ``sense()``, ``act(action)``, ``pose`` (the Robot protocol).
+
+    :param world: a :class:`World`, or a built-in world name / YAML path for :func:`load_world`.
+    :param kind: ``"sonar13"`` (13 sonars, paper §IV) or ``"ev3"`` (ultrasonic + 2 touch, §V).
+    :param step_m: forward step; must be below the diameter so a move cannot jump a wall.
+    :param spin_deg: spin angle per spin action.
+    :param radius_m: body radius.
+    :param max_range_m: sonar range (sonar13) or ultrasonic range (ev3, 2.55 m on the EV3).
+    :param touch_reach_m: ev3 only: how close an obstacle must be to a bumper arc to press it.
+    :param pose: start (x, y, heading_deg); default the world's start, else a free pose drawn
+        with :func:`free_pose` from ``SplitMix64(seed)``.
+    :param seed: seed of the generator for random start poses (also used by :meth:`reset`).
+    Defaults per kind: :mod:`wisardq.sim.params`.
+    """
+
+    def __init__(
+        self,
+        world: World | str | Path,
+        kind: str = "sonar13",
+        *,
+        step_m: float | None = None,
+        spin_deg: float | None = None,
+        radius_m: float | None = None,
+        max_range_m: float | None = None,
+        touch_reach_m: float | None = None,
+        pose: tuple[float, float, float] | None = None,
+        seed: int = 0,
+    ) -> None:
+        if kind not in KINDS:
+            raise ValueError(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
+        sonar = kind == "sonar13"
+        self.world = world if isinstance(world, World) else load_world(world)
+        self.kind = kind
+        self.step_m = float(step_m if step_m is not None else (SONAR13_STEP_M if sonar else EV3_STEP_M))
+        self.spin_deg = float(
+            spin_deg if spin_deg is not None else (SONAR13_SPIN_DEG if sonar else EV3_SPIN_DEG)
+        )
+        self.radius_m = float(
+            radius_m if radius_m is not None else (SONAR13_RADIUS_M if sonar else EV3_RADIUS_M)
+        )
+        default_range = SONAR13_MAX_RANGE_M if sonar else EV3_US_MAX_RANGE_M
+        self.max_range_m = float(max_range_m if max_range_m is not None else default_range)
+        self.touch_reach_m = float(touch_reach_m if touch_reach_m is not None else EV3_TOUCH_REACH_M)
+        for name in ("step_m", "radius_m", "max_range_m", "touch_reach_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value}")
+        if not math.isfinite(self.spin_deg):
+            raise ValueError(f"spin_deg must be finite, got {self.spin_deg}")
+        if self.step_m >= 2 * self.radius_m:
+            # A disc moving less than its diameter cannot pass through a zero-thickness wall.
+            raise ValueError(
+                f"step_m ({self.step_m}) must be smaller than the diameter ({2 * self.radius_m})"
+            )
+        self.rng = SplitMix64(seed)
+        self._pose = np.zeros(3, dtype=np.float64)
+        self._out = np.zeros(SONAR13_COUNT if sonar else 3, dtype=np.float64)
+        self.reset(pose)
+
+    def reset(self, pose: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
+        """Place the robot at ``pose``, else the world's start, else a fresh random free pose."""
+        if pose is None:
+            pose = self.world.start
+            if pose is not None and not self.world.is_free(pose[0], pose[1], self.radius_m):
+                raise ValueError(
+                    f"the start pose of world {self.world.name} does not fit radius {self.radius_m}"
+                )
+        elif not self.world.is_free(float(pose[0]), float(pose[1]), self.radius_m):
+            raise ValueError(f"pose {tuple(pose)} is not free for a robot of radius {self.radius_m} m")
+        if pose is None:
+            pose = free_pose(self.world, self.radius_m, self.rng)
+        self._pose[0] = float(pose[0])
+        self._pose[1] = float(pose[1])
+        self._pose[2] = float(normalize_deg(float(pose[2])))
+        return self.pose
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """(x, y, heading_deg), heading in [0, 360)."""
+        return float(self._pose[0]), float(self._pose[1]), float(self._pose[2])
+
+    @property
+    def pose_array(self) -> np.ndarray:
+        """The live pose array [x, y, heading_deg] the kernels update (shared, not a copy)."""
+        return self._pose
+
+    def sense(self) -> SonarReading | EV3Reading:
+        if self.kind == "sonar13":
+            sonar13_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self._out)
+            return SonarReading(ranges=self._out.copy())
+        ev3_sense_kernel(
+            *self.world.index, self._pose, self.radius_m, self.max_range_m, self.touch_reach_m, self._out
+        )
+        return EV3Reading(
+            distance_cm=float(self._out[0]), touch_left=bool(self._out[1]), touch_right=bool(self._out[2])
+        )
+
+    def act(self, action: int) -> Outcome:
+        if (
+            isinstance(action, bool)
+            or not isinstance(action, int | np.integer)
+            or int(action) not in (0, 1, 2)
+        ):
+            raise ValueError(f"action must be 0 (forward), 1 (spin left) or 2 (spin right), got {action!r}")
+        a = int(action)
+        hit = bool(move_kernel(*self.world.index, self._pose, a, self.step_m, self.spin_deg, self.radius_m))
+        return Outcome(hit=hit, moved_m=self.step_m if a == FORWARD and not hit else 0.0)
+
+    def ray_offsets_deg(self) -> np.ndarray:
+        """Directions of the range rays relative to the heading (13 sonars or the 3 US rays)."""
+        return sonar13_offsets_deg() if self.kind == "sonar13" else np.array(EV3_US_OFFSETS_DEG)
+
+    def ray_segments(self) -> np.ndarray:
+        """(K, 4) x0, y0, x1, y1 of the range rays from the body surface to what they hit (drawing)."""
+        x, y, heading = self.pose
+        limit = self.max_range_m + self.radius_m
+        out = np.zeros((self.ray_offsets_deg().size, 4))
+        for k, off in enumerate(self.ray_offsets_deg()):
+            a = (heading + off) * DEG
+            t = cast_ray(*self.world.index, x, y, a, limit)
+            c, s = math.cos(a), math.sin(a)
+            r0 = min(self.radius_m, t)
+            out[k] = (x + r0 * c, y + r0 * s, x + t * c, y + t * s)
+        return out
