@@ -44,15 +44,17 @@ def rng_vectors() -> dict[str, Any]:
         floats = [g.random() for _ in range(8)]
         below = {str(k): [g.below(k) for _ in range(8)] for k in (1, 2, 3, 10, 1000, 2**40 + 7)}
         perm = g.permutation(30).tolist()
-        cases.append({
-            "seed": seed,
-            "next_u64": u64,
-            "then_random": floats,
-            "then_below": below,
-            "then_permutation_30": perm,
-            "final_state": state_to_hex(g.get_state()),
-            "derive_seed": {str(s): state_to_hex(derive_seed(seed, s)) for s in (1, 2, 3, 4)},
-        })  # fmt: skip
+        cases.append(
+            {
+                "seed": seed,
+                "next_u64": u64,
+                "then_random": floats,
+                "then_below": below,
+                "then_permutation_30": perm,
+                "final_state": state_to_hex(g.get_state()),
+                "derive_seed": {str(s): state_to_hex(derive_seed(seed, s)) for s in (1, 2, 3, 4)},
+            }
+        )
     return {"description": "SplitMix64 outputs, float/below/shuffle recipes and derive_seed", "cases": cases}
 
 
@@ -74,8 +76,14 @@ def encoding_vectors() -> dict[str, Any]:
     for d in (3.0, 29.9, 30.0, 30.1, 120.0, 255.0):
         for left in (False, True):
             for right in (False, True):
-                ev3.append({"distance_cm": d, "touch_left": left, "touch_right": right,
-                            "bits": bits_str(encode_ev3(d, left, right))})  # fmt: skip
+                ev3.append(
+                    {
+                        "distance_cm": d,
+                        "touch_left": left,
+                        "touch_right": right,
+                        "bits": bits_str(encode_ev3(d, left, right)),
+                    }
+                )
     return {"description": "Table 1 (sonar13) and Table 4 (ev3) encodings, row-major 6x5", "sonar13": sonar, "ev3": ev3}
 
 
@@ -93,15 +101,18 @@ def walk_patterns(r: np.random.Generator, cycles: int, flips: int) -> list[np.nd
     return out
 
 
-def agent_vector(name: str, description: str, config: AgentConfig, seed: int, cycles: int, data_seed: int,
-                 use_readings: bool = False) -> dict[str, Any]:  # fmt: skip
+def agent_vector(
+    name: str, description: str, config: AgentConfig, seed: int, cycles: int, data_seed: int, use_readings: bool = False
+) -> dict[str, Any]:
     r = np.random.default_rng(data_seed)
     cfg = config.with_seed(seed)
     agent = SelfLearningAgent(cfg)
     hits = [int(v) for v in r.random(cycles) < 0.3]
     if use_readings:
-        readings = [[float(np.round(r.choice([r.uniform(2, 60), 255.0]), 2)), bool(r.random() < 0.15),
-                     bool(r.random() < 0.15)] for _ in range(cycles + 1)]  # fmt: skip
+        readings = [
+            [float(np.round(r.choice([r.uniform(2, 60), 255.0]), 2)), bool(r.random() < 0.15), bool(r.random() < 0.15)]
+            for _ in range(cycles + 1)
+        ]
         patterns = [encode_ev3(d, left, right, cfg.encoder.threshold) for d, left, right in readings]
         inputs: dict[str, Any] = {"readings": readings}
     else:
@@ -144,11 +155,26 @@ def agent_vectors() -> list[dict[str, Any]]:
     )
     return [
         agent_vector("agent-paper-sim", "paper-sim preset on a random walk of 30-bit patterns", sim, 1, 300, 101),
-        agent_vector("agent-paper-ev3-readings", "paper-ev3 preset from raw EV3 readings (Table 4 encoding)",
-                     ev3, 2, 250, 102, use_readings=True),  # fmt: skip
-        agent_vector("agent-capped-full", "tuple 4 (padded mapping), full training, theta 5, class cap 6",
-                     capped, 2**64 - 1, 300, 103),  # fmt: skip
-        agent_vector("agent-control-partial", "tuple 2, partial training, theta 20, epsilon 0.5", control, 12345, 400, 104),
+        agent_vector(
+            "agent-paper-ev3-readings",
+            "paper-ev3 preset from raw EV3 readings (Table 4 encoding)",
+            ev3,
+            2,
+            250,
+            102,
+            use_readings=True,
+        ),
+        agent_vector(
+            "agent-capped-full",
+            "tuple 4 (padded mapping), full training, theta 5, class cap 6",
+            capped,
+            2**64 - 1,
+            300,
+            103,
+        ),
+        agent_vector(
+            "agent-control-partial", "tuple 2, partial training, theta 20, epsilon 0.5", control, 12345, 400, 104
+        ),
     ]
 
 

@@ -206,7 +206,9 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
         raise ck.fail("version", f"{VERSION} (this wisardq reads version {VERSION})", top["version"])
     robot = ck.str_(top["robot"], "robot", ROBOTS)
     enc = ck.obj(top["encoder"], "encoder", {"kind", "threshold"})
-    encoder = EncoderConfig(ck.str_(enc["kind"], "encoder.kind", ROBOTS), ck.num(enc["threshold"], "encoder.threshold", 0))
+    encoder = EncoderConfig(
+        ck.str_(enc["kind"], "encoder.kind", ROBOTS), ck.num(enc["threshold"], "encoder.threshold", 0)
+    )
     if encoder.kind != robot:
         raise ck.fail("encoder.kind", f"{robot!r} to match robot", encoder.kind)
 
@@ -220,7 +222,9 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
     if tuple(actions) != ACTIONS:
         raise ck.fail("qlearning.actions", f"{list(ACTIONS)}", actions)
     rw = ck.obj(qd["rewards"], "qlearning.rewards", {"hit", "forward", "spin_same", "spin_opposite"})
-    rewards = RewardTable(*(ck.num(rw[k], f"qlearning.rewards.{k}") for k in ("hit", "forward", "spin_same", "spin_opposite")))
+    rewards = RewardTable(
+        *(ck.num(rw[k], f"qlearning.rewards.{k}") for k in ("hit", "forward", "spin_same", "spin_opposite"))
+    )
     try:
         config = AgentConfig(robot=robot, encoder=encoder, autowisard=awc, qlearning=qc, rewards=rewards)
     except ValueError as e:
@@ -269,22 +273,25 @@ def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
     theta = c["theta"]
     if not isinstance(c["partial"], bool):
         raise ck.fail("autowisard.config.partial", "true or false", c["partial"])
+    fields: dict[str, Any] = {
+        "input_bits": ck.int_(c["input_bits"], "autowisard.config.input_bits", 1, 1 << 20),
+        "tuple_size": ck.int_(c["tuple_size"], "autowisard.config.tuple_size", 1, 16),
+        "w_min": ck.num(c["w_min"], "autowisard.config.w_min", 0, 1),
+        "w_max": ck.num(c["w_max"], "autowisard.config.w_max", 0, 1),
+        "theta": None if theta is None else ck.num(theta, "autowisard.config.theta", 0),
+        "partial": c["partial"],
+        "max_classes": ck.int_(c["max_classes"], "autowisard.config.max_classes", 1, 1 << 16),
+        "seed": ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
+    }
     try:
-        cfg = AutoWiSARDConfig(
-            input_bits=ck.int_(c["input_bits"], "autowisard.config.input_bits", 1, 1 << 20),
-            tuple_size=ck.int_(c["tuple_size"], "autowisard.config.tuple_size", 1, 16),
-            w_min=ck.num(c["w_min"], "autowisard.config.w_min", 0, 1),
-            w_max=ck.num(c["w_max"], "autowisard.config.w_max", 0, 1),
-            theta=None if theta is None else ck.num(theta, "autowisard.config.theta", 0),
-            partial=c["partial"],
-            max_classes=ck.int_(c["max_classes"], "autowisard.config.max_classes", 1, 1 << 16),
-            seed=ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
-        )
+        cfg = AutoWiSARDConfig(**fields)
     except ValueError as e:
-        raise ck.fail("autowisard.config", "a valid AutoWiSARD configuration", str(e)) from None
+        raise KnowledgeError(f"{ck.source}: autowisard.config: {e}") from None
     for derived in ("rams", "w_min_count", "w_max_count"):
         if c[derived] != getattr(cfg, derived):
-            raise ck.fail(f"autowisard.config.{derived}", f"{getattr(cfg, derived)} (derived from the config)", c[derived])
+            raise ck.fail(
+                f"autowisard.config.{derived}", f"{getattr(cfg, derived)} (derived from the config)", c[derived]
+            )
     return cfg
 
 

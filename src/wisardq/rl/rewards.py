@@ -38,7 +38,12 @@ class RewardTable:
         return np.array([self.hit, self.forward, self.spin_same, self.spin_opposite], dtype=np.float64)
 
     def to_dict(self) -> dict[str, float]:
-        return {"hit": self.hit, "forward": self.forward, "spin_same": self.spin_same, "spin_opposite": self.spin_opposite}
+        return {
+            "hit": self.hit,
+            "forward": self.forward,
+            "spin_same": self.spin_same,
+            "spin_opposite": self.spin_opposite,
+        }
 
 
 # Table 2: "Move forward and hit obstacle -0.7; ... did not hit 1; spin same -0.1; spin opposite -0.3".
@@ -52,7 +57,7 @@ def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
     """The reward of one cycle (Tables 2 and 5)."""
     if action == FORWARD:
         return table[HIT] if hit else table[FORWARD_OK]
-    if last_spin == NO_SPIN or last_spin == action:
+    if last_spin in (NO_SPIN, action):
         return table[SPIN_SAME]
     return table[SPIN_OPPOSITE]
 
@@ -60,6 +65,6 @@ def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
 @njit(cache=True)
 def next_last_spin(action: int, last_spin: int) -> int:
     """The spin direction remembered after ``action`` (forward moves keep the previous one)."""
-    if action == SPIN_LEFT or action == SPIN_RIGHT:
+    if action in (SPIN_LEFT, SPIN_RIGHT):
         return action
     return last_spin

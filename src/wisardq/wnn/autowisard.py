@@ -192,9 +192,19 @@ class AutoWiSARD:
         states = np.empty(x.shape[0], dtype=np.int64)
         events = np.empty(x.shape[0], dtype=np.int64)
         K.learn_many(
-            self.rams, self.counts, self.meta, self.mapping, c.w_min_count, c.w_max_count,
-            c.theta_value, c.partial, x, self.rng.state, states, events,
-        )  # fmt: skip
+            self.rams,
+            self.counts,
+            self.meta,
+            self.mapping,
+            c.w_min_count,
+            c.w_max_count,
+            c.theta_value,
+            c.partial,
+            x,
+            self.rng.state,
+            states,
+            events,
+        )
         return states, events
 
     def classify(self, bits: np.ndarray | list[int]) -> int:

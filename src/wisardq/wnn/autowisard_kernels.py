@@ -200,7 +200,9 @@ def learn_many(
 
 
 @njit(cache=True)
-def classify_many(rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, patterns: np.ndarray, out: np.ndarray) -> None:
+def classify_many(
+    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, patterns: np.ndarray, out: np.ndarray
+) -> None:
     addr = np.empty(mapping.shape[0], dtype=np.int64)
     for p in range(patterns.shape[0]):
         out[p] = classify(rams, meta, mapping, patterns[p], addr)

@@ -1,0 +1,7 @@
+"""``python -m wisardq`` is the ``wisardq`` command."""
+
+import sys
+
+from wisardq.cli import main
+
+sys.exit(main())

@@ -1,0 +1,167 @@
+"""Knowledge files: round trip continues exactly; bad files are refused with a clear message."""
+
+import contextlib
+import json
+import os
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from wisardq import knowledge
+from wisardq.agent import SelfLearningAgent
+from wisardq.knowledge import KnowledgeError
+from wisardq.presets import preset
+
+
+def drive(agent, n, seed):
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        a = agent.act()
+        x = rng.integers(0, 2, 30).astype(np.uint8) if rng.random() < 0.3 else np.roll(agent_bits(agent), 1)
+        out.append((a, *agent.feedback(a, bool(rng.random() < 0.3), x)))
+    return out
+
+
+def agent_bits(agent):
+    # A stable pseudo-pattern derived from the current state, so walks revisit states.
+    return np.array([(agent.state >> (i % 5)) & 1 for i in range(30)], dtype=np.uint8)
+
+
+@pytest.fixture
+def trained():
+    agent = SelfLearningAgent(preset("paper-sim").with_seed(5))
+    agent.start(np.zeros(30, dtype=np.uint8))
+    drive(agent, 300, 1)
+    return agent
+
+
+def test_round_trip_continues_exactly(tmp_path, trained):
+    path = tmp_path / "k.json"
+    knowledge.save(path, trained)
+    loaded = knowledge.load(path)
+    loaded.state = trained.state  # the loop's current state is not knowledge; carry it over
+    assert drive(loaded, 200, 2) == drive(trained, 200, 2)
+    assert knowledge.to_dict(loaded) == knowledge.to_dict(trained)
+
+
+def test_file_is_plain_json_with_the_documented_keys(tmp_path, trained):
+    path = tmp_path / "k.json"
+    knowledge.save(path, trained)
+    data = json.loads(path.read_text())
+    assert {"format", "version", "autowisard", "qlearning", "rng"} <= data.keys()
+    assert set(data["autowisard"]) == {"config", "mapping", "classes", "counts", "cap_events"}
+    assert set(data["qlearning"]) >= {"config", "actions", "table"}
+    assert len(data["qlearning"]["table"]) == len(data["autowisard"]["classes"]) == trained.n_states
+    assert oct(path.stat().st_mode & 0o777) != oct(0o600)
+
+
+def corrupt(data, path, value):
+    d = json.loads(json.dumps(data))
+    node = d
+    for key in path[:-1]:
+        node = node[key]
+    if value is KeyError:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return d
+
+
+CASES = [
+    (("version",), 99, "version"),
+    (("format",), "pickle", "format"),
+    (("robot",), "hexapod", "robot"),
+    (("encoder", "kind"), "ev3", "encoder.kind"),
+    (("autowisard", "config", "tuple_size"), 40, "tuple_size"),
+    (("autowisard", "config", "w_min_count"), 1, "w_min_count"),
+    (("autowisard", "mapping", 0, 0), 31, "mapping[0][0]"),
+    (("autowisard", "mapping", 0), [0, 0, 0], "permutation"),
+    (("autowisard", "counts"), [1], "counts"),
+    (("autowisard", "classes", 0, 0, 1), 8, "address"),
+    (("autowisard", "classes", 0, 0, 2), 2**40, "value"),
+    (("qlearning", "table", 0, 0), "x", "table[0][0]"),
+    (("qlearning", "table", 0), [1.0, 2.0], "table[0]"),
+    (("qlearning", "config", "alpha"), 3.0, "alpha"),
+    (("qlearning", "actions"), ["a", "b", "c"], "actions"),
+    (("rng", "qlearning"), "0x12", "rng.qlearning"),
+    (("qlearning", "extra"), 1, "unknown: extra"),
+    (("autowisard", "counts"), KeyError, "counts"),
+]
+
+
+@pytest.mark.parametrize(("path", "value", "names"), CASES)
+def test_bad_content_is_refused_with_the_key_named(tmp_path, trained, path, value, names):
+    data = knowledge.to_dict(trained)
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(corrupt(data, path, value)))
+    with pytest.raises(KnowledgeError) as e:
+        knowledge.load(bad)
+    assert names in str(e.value)
+    assert str(bad) in str(e.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "names"),
+    [
+        ('{"format": "wisardq-knowledge"', "not valid JSON"),
+        ("[1, 2]", "JSON object"),
+        ('{"a": NaN}', "not valid JSON"),
+        ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+        ("", "not valid JSON"),
+    ],
+)
+def test_broken_files_are_refused(tmp_path, text, names):
+    p = tmp_path / "k.json"
+    p.write_text(text)
+    with pytest.raises(KnowledgeError, match=names):
+        knowledge.load(p)
+
+
+def test_nan_in_table_is_refused(tmp_path, trained):
+    text = knowledge.dumps(knowledge.to_dict(trained)).replace(
+        '"table": [\n   [\n    ', '"table": [\n   [\n    NaN, ', 1
+    )
+    p = tmp_path / "k.json"
+    p.write_text(text)
+    with pytest.raises(KnowledgeError):
+        knowledge.load(p)
+
+
+def test_missing_file_and_wrong_robot(tmp_path, trained):
+    with pytest.raises(KnowledgeError, match="no such knowledge file"):
+        knowledge.load(tmp_path / "none.json")
+    p = tmp_path / "k.json"
+    knowledge.save(p, trained)
+    with pytest.raises(KnowledgeError, match="robot: expected 'ev3'"):
+        knowledge.load(p, robot="ev3")
+
+
+def test_atomic_write_leaves_old_file_on_failure(tmp_path, trained, monkeypatch):
+    p = tmp_path / "k.json"
+    knowledge.save(p, trained)
+    before = p.read_bytes()
+
+    def boom(*args):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "fsync", boom)
+    with pytest.raises(OSError, match="disk full"):
+        knowledge.save(p, trained)
+    assert p.read_bytes() == before
+    assert [f.name for f in tmp_path.iterdir()] == ["k.json"]  # no temp file left behind
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    st.recursive(
+        st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=5),
+        lambda c: st.lists(c, max_size=4) | st.dictionaries(st.text(max_size=8), c, max_size=4),
+        max_leaves=20,
+    )
+)
+def test_fuzzed_documents_never_crash_the_loader(doc):
+    with contextlib.suppress(KnowledgeError):
+        knowledge.from_dict(doc if isinstance(doc, dict) else {"x": doc}, "fuzz")
