@@ -1,0 +1,1156 @@
+#!/usr/bin/env python3
+"""wisardq on the EV3 brick (ev3dev-stretch, Python 3.5, python-ev3dev2 2.1).
+
+A stand-alone copy of the wisardq self-learning loop: AutoWiSARD invents the robot's states from
+30-bit sensor patterns, Q-learning learns what to do in each (seed paper, Figure 7). It decides
+bit for bit as wisardq does (conformance/README.md is the specification; the tests in
+tests/brick_ev3dev replay every vector in conformance/), and it reads and writes the same
+knowledge file as wisardq.knowledge, so knowledge moves from the simulator to the brick and back.
+
+    python3 wisardq_brick.py --preset paper-ev3 --cycles 250 --seed 7 --knowledge-out k.json
+    python3 wisardq_brick.py --knowledge-in k.json --cycles 250 --knowledge-out k2.json
+    python3 wisardq_brick.py --sim 127.0.0.1:8765 --preset paper-ev3 --cycles 250 --seed 7 \
+        --knowledge-out k.json          # drive a robot served by `wisardq serve` instead
+
+Python 3.5 syntax, stdlib only; python-ev3dev2 is imported by the hardware adapter alone, so the
+learners run (and are tested) anywhere. Integers are Python ints masked to 64 bits; every float
+operation is written in the specification's order.
+
+Exit codes: 0 done, 2 bad input (arguments, knowledge file, simulator address), 1 a hardware or
+protocol failure, 130 interrupted (the knowledge learned so far is still written).
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import signal
+import socket
+import sys
+import tempfile
+import time
+
+VERSION = "0.1.0"
+
+# -- 1. SplitMix64 and its recipes (conformance/README.md §1) ------------------------------------
+MASK64 = 0xFFFFFFFFFFFFFFFF
+GOLDEN = 0x9E3779B97F4A7C15
+MIX1 = 0xBF58476D1CE4E5B9
+MIX2 = 0x94D049BB133111EB
+STREAM = 0xD1B54A32D192ED03
+TWO_POW_63 = 1 << 63
+TWO_POW_M53 = 1.0 / 9007199254740992.0  # 2^-53, exact
+
+AUTOWISARD_STREAM = 1
+QLEARNING_STREAM = 2
+
+
+def mix64(z):
+    z = ((z ^ (z >> 30)) * MIX1) & MASK64
+    z = ((z ^ (z >> 27)) * MIX2) & MASK64
+    return z ^ (z >> 31)
+
+
+def derive_seed(seed, stream):
+    return mix64((seed + stream * STREAM) & MASK64)
+
+
+def state_to_hex(state):
+    return "0x%016x" % (state & MASK64)
+
+
+_HEX_STATE = re.compile(r"^0x[0-9a-fA-F]{16}$")
+
+
+def state_from_hex(text):
+    if not isinstance(text, str) or not _HEX_STATE.match(text):
+        raise ValueError("expected a generator state like '0x0123456789abcdef', got %s" % _shown(text))
+    return int(text[2:], 16)
+
+
+class SplitMix64(object):
+    """The portable generator; ``state`` is the u64 ``x`` of the specification."""
+
+    __slots__ = ("state",)
+
+    def __init__(self, state):
+        self.state = state & MASK64
+
+    def next_u64(self):
+        x = (self.state + GOLDEN) & MASK64
+        self.state = x
+        z = ((x ^ (x >> 30)) * MIX1) & MASK64
+        z = ((z ^ (z >> 27)) * MIX2) & MASK64
+        return z ^ (z >> 31)
+
+    def random(self):
+        # the top 53 bits times 2^-53: the int converts to a double exactly, the product is exact
+        return (self.next_u64() >> 11) * TWO_POW_M53
+
+    def below(self, k):
+        if k < 1:
+            raise ValueError("below(k) needs k >= 1, got %r" % (k,))
+        limit = TWO_POW_63 - (TWO_POW_63 % k)
+        while True:
+            r = self.next_u64() >> 1
+            if r < limit:
+                return r % k
+
+    def shuffle(self, a):
+        for i in range(len(a) - 1, 0, -1):
+            j = self.below(i + 1)
+            a[i], a[j] = a[j], a[i]
+
+    def permutation(self, n):
+        a = list(range(n))
+        self.shuffle(a)
+        return a
+
+
+# -- 2. Patterns: Table 1 (sonar13) and Table 4 (ev3) ------------------------------------------
+PATTERN_BITS = 30
+
+# Table 1 as (sensor, is_le) per cell, row-major; None = fixed 0.
+TABLE1 = (
+    (5, True), (0, False), (6, True), (7, True), (12, False),
+    (4, True), (1, False), None, (8, True), (11, False),
+    (3, True), (2, False), None, (9, True), (10, False),
+    (2, True), (3, False), None, (10, True), (9, False),
+    (1, True), (4, False), None, (11, True), (8, False),
+    (0, True), (5, False), (6, False), (12, True), (7, False),
+)
+
+# Table 4, verbatim: L/R touch, X = ultrasonic under 30 cm, Y = not X, 0 = fixed 0.
+TABLE4 = "LLL00" "L00XX" "LX0XR" "XX00R" "0YRRR" "YYYYY"
+EV3_OBSTACLE_CM = 30.0
+NO_ECHO_CM = 255.0  # EV3 US-DIST-CM without an echo
+
+
+def encode_sonar13(ranges, threshold):
+    """Table 1: 13 ranges S0 (+90°, left) .. S12 (-90°, right); NaN/negative/None = no echo."""
+    if len(ranges) != 13:
+        raise ValueError("sonar13 needs 13 ranges S0..S12, got %d" % len(ranges))
+    near = []
+    for d in ranges:
+        near.append(d is not None and d <= threshold and d >= 0.0)  # NaN compares False
+    out = []
+    for cell in TABLE1:
+        if cell is None:
+            out.append(0)
+        else:
+            out.append(1 if near[cell[0]] == cell[1] else 0)
+    return out
+
+
+def ev3_obstacle(distance_cm, obstacle_cm):
+    """Strictly under the threshold; NaN and negative never are."""
+    return distance_cm >= 0.0 and distance_cm < obstacle_cm
+
+
+def encode_ev3(distance_cm, touch_left, touch_right, obstacle_cm=EV3_OBSTACLE_CM):
+    """Table 4: ultrasonic distance (cm), front-left and front-right touch -> 30 bits."""
+    x = ev3_obstacle(distance_cm, obstacle_cm)
+    values = {"L": bool(touch_left), "R": bool(touch_right), "X": x, "Y": not x, "0": False}
+    return [1 if values[ch] else 0 for ch in TABLE4]
+
+
+# -- 3. The tuple mapping ---------------------------------------------------------------------
+def n_rams(input_bits, tuple_size):
+    return -(-input_bits // tuple_size)
+
+
+def make_mapping(input_bits, tuple_size, rng):
+    n = n_rams(input_bits, tuple_size)
+    flat = rng.permutation(input_bits)
+    while len(flat) < n * tuple_size:  # complete addressing when n does not divide L
+        flat.append(rng.below(input_bits))
+    return [flat[j * tuple_size:(j + 1) * tuple_size] for j in range(n)]
+
+
+def window_count(fraction, rams):
+    return int(math.floor(fraction * rams + 0.5))
+
+
+# -- 4. AutoWiSARD (seed paper Figure 6) ------------------------------------------------------
+CREATED, TRAINED, RECOGNIZED = "created", "trained", "recognized"
+
+
+class AutoWiSARD(object):
+    """Unsupervised online WiSARD. Class c is one flat list of N * 2^n counters (RAM j at j * 2^n).
+
+    :param config: the validated ``autowisard.config`` dict (see :func:`check_agent_config`).
+    :param mapping, rng_state: given when continuing from a knowledge file; else drawn from the seed.
+    """
+
+    def __init__(self, config, mapping=None, rng_state=None):
+        self.config = config
+        self.n = config["tuple_size"]
+        self.rams_n = config["rams"]
+        self.cells = 1 << self.n
+        self.w_min = config["w_min_count"]
+        self.w_max = config["w_max_count"]
+        self.theta = config["theta"]  # None = infinity
+        self.partial = config["partial"]
+        self.max_classes = config["max_classes"]
+        if rng_state is None:
+            self.rng = SplitMix64(derive_seed(config["seed"], AUTOWISARD_STREAM))
+            self.mapping = make_mapping(config["input_bits"], self.n, self.rng)
+        else:
+            self.rng = SplitMix64(rng_state)
+            self.mapping = mapping
+        self.classes = []  # flat counter lists
+        self.counts = []
+        self.cap_events = 0
+
+    @property
+    def n_classes(self):
+        return len(self.classes)
+
+    def _index(self, bits):
+        """The flat counter index each RAM reads for a pattern: j * 2^n + addr_j(x)."""
+        out = []
+        base = 0
+        for row in self.mapping:
+            a = 0
+            k = 1
+            for i in row:
+                if bits[i]:
+                    a += k
+                k <<= 1
+            out.append(base + a)
+            base += self.cells
+        return out
+
+    def _best(self, idx):
+        best, best_r = -1, -1
+        for c, ram in enumerate(self.classes):
+            r = 0
+            for i in idx:
+                if ram[i]:
+                    r += 1
+            if r > best_r:  # ties -> lowest index
+                best, best_r = c, r
+        return best, best_r
+
+    def classify(self, bits):
+        if not self.classes:
+            return -1
+        return self._best(self._index(bits))[0]
+
+    def learn(self, bits):
+        """(state, "created" | "trained" | "recognized")."""
+        idx = self._index(bits)
+        if not self.classes:
+            return self._create(idx), CREATED
+        b, r = self._best(idx)
+        if r >= self.w_max:
+            return b, RECOGNIZED
+        n = self.rams_n
+        if self.theta is None:
+            need = self.w_min
+        else:
+            need = self.w_min + (n * self.counts[b]) / self.theta
+            if need > n:
+                need = n
+        if r <= self.w_min or r < need:
+            if len(self.classes) < self.max_classes:
+                return self._create(idx), CREATED
+            self.cap_events += 1  # cap reached: train the best instead
+        self._train(b, idx, r)
+        return b, TRAINED
+
+    def _create(self, idx):
+        ram = [0] * (self.rams_n * self.cells)
+        for i in idx:
+            ram[i] += 1
+        self.classes.append(ram)
+        self.counts.append(1)
+        return len(self.classes) - 1
+
+    def _train(self, b, idx, r):
+        ram = self.classes[b]
+        if not self.partial:
+            for i in idx:
+                ram[i] += 1
+        else:
+            idle = [j for j in range(len(idx)) if ram[idx[j]] == 0]
+            m = len(idle)
+            k = min(self.w_max - r, m)
+            for i in range(k):
+                p = i + self.rng.below(m - i)
+                idle[i], idle[p] = idle[p], idle[i]
+                ram[idx[idle[i]]] += 1
+        self.counts[b] += 1
+
+    def cells_of(self, c):
+        """[[ram, address, value], ...] of the non-zero cells, ascending (ram, address)."""
+        out = []
+        cells = self.cells
+        for i, v in enumerate(self.classes[c]):
+            if v:
+                out.append([i // cells, i % cells, v])
+        return out
+
+
+# -- 5. Q-learning and rewards (Tables 2, 3, 5, 6) ----------------------------------------------
+FORWARD, SPIN_LEFT, SPIN_RIGHT = 0, 1, 2
+ACTIONS = ["forward", "spin_left", "spin_right"]
+NO_SPIN = -1
+
+
+class QLearner(object):
+    def __init__(self, config, rng_state=None):
+        self.config = config
+        self.alpha = config["alpha"]
+        self.gamma = config["gamma"]
+        self.epsilon = config["epsilon"]
+        self.n_actions = config["n_actions"]
+        if rng_state is None:
+            rng_state = derive_seed(config["seed"], QLEARNING_STREAM)
+        self.rng = SplitMix64(rng_state)
+        self.table = []
+
+    def ensure_state(self, s):
+        while len(self.table) <= s:
+            self.table.append([0.0] * self.n_actions)
+
+    def act(self, s):
+        if self.rng.random() < self.epsilon:
+            return self.rng.below(self.n_actions)
+        row = self.table[s]
+        best = 0
+        for a in range(1, self.n_actions):
+            if row[a] > row[best]:
+                best = a
+        return best
+
+    def update(self, s, a, r, s_next):
+        nxt = self.table[s_next]
+        m = nxt[0]
+        for b in range(1, self.n_actions):
+            if nxt[b] > m:
+                m = nxt[b]
+        target = r + self.gamma * m
+        delta = target - self.table[s][a]
+        self.table[s][a] = self.table[s][a] + self.alpha * delta
+
+
+def reward(rewards, action, last_spin, hit):
+    """Table 2 / Table 5: forward hit or free; a spin the same way as the last one or the opposite."""
+    if action == FORWARD:
+        return rewards["hit"] if hit else rewards["forward"]
+    if last_spin == NO_SPIN or last_spin == action:
+        return rewards["spin_same"]
+    return rewards["spin_opposite"]
+
+
+# -- presets (wisardq.presets; a test checks these equal wisardq's) ------------------------------
+def _preset(robot, threshold, epsilon, rewards):
+    return {
+        "robot": robot,
+        "encoder": {"kind": robot, "threshold": threshold},
+        "autowisard": {"input_bits": 30, "tuple_size": 3, "w_min": 0.5, "w_max": 0.9, "theta": None,
+                       "partial": True, "max_classes": 128, "seed": 0},
+        "qlearning": {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": 128,
+                      "seed": 0},
+        "rewards": rewards,
+    }
+
+
+PRESETS = {
+    # §IV: Table 1 encoding (0.45 m), Table 2 rewards, Table 3 parameters.
+    "paper-sim": _preset("sonar13", 0.45, 0.1,
+                         {"hit": -0.7, "forward": 1.0, "spin_same": -0.1, "spin_opposite": -0.3}),
+    # §V: Table 4 encoding (30 cm), Table 5 rewards (Table 2's row order), Table 6 parameters.
+    "paper-ev3": _preset("ev3", EV3_OBSTACLE_CM, 0.2,
+                         {"hit": -3.0, "forward": 3.0, "spin_same": 0.5, "spin_opposite": 0.05}),
+}
+
+
+def preset_config(name, seed):
+    """The preset's AgentConfig dict with both learners seeded from ``seed`` (validated)."""
+    if name not in PRESETS:
+        raise KnowledgeError("unknown preset %r; expected one of: %s" % (name, ", ".join(sorted(PRESETS))))
+    base = PRESETS[name]
+    cfg = json.loads(json.dumps(base))  # a deep copy
+    cfg["autowisard"]["seed"] = seed
+    cfg["qlearning"]["seed"] = seed
+    aw = cfg["autowisard"]
+    rams = n_rams(aw["input_bits"], aw["tuple_size"])
+    aw["rams"] = rams
+    aw["w_min_count"] = window_count(aw["w_min"], rams)
+    aw["w_max_count"] = window_count(aw["w_max"], rams)
+    return check_agent_config(cfg, "preset " + name)
+
+
+# -- 6. The agent: the Figure 7 loop on bit patterns -------------------------------------------
+class Agent(object):
+    """AutoWiSARD + Q-learning, as wisardq.agent.SelfLearningAgent.
+
+    :param config: a validated AgentConfig dict (robot, encoder, autowisard, qlearning, rewards).
+    """
+
+    def __init__(self, config, _restore=None):
+        self.config = config
+        self.rewards = config["rewards"]
+        if _restore is None:
+            self.autowisard = AutoWiSARD(config["autowisard"])
+            self.q = QLearner(config["qlearning"])
+        else:
+            self.autowisard = AutoWiSARD(config["autowisard"], _restore["mapping"], _restore["aw_rng"])
+            self.q = QLearner(config["qlearning"], _restore["q_rng"])
+        self.last_spin = NO_SPIN
+        self.state = -1
+        self.events = {CREATED: 0, TRAINED: 0, RECOGNIZED: 0}
+
+    def encode(self, reading):
+        """A reading -> 30 bits: (distance_cm, touch_left, touch_right) for ev3, 13 ranges for sonar13."""
+        enc = self.config["encoder"]
+        if enc["kind"] == "ev3":
+            return encode_ev3(reading[0], reading[1], reading[2], enc["threshold"])
+        return encode_sonar13(reading, enc["threshold"])
+
+    def start(self, bits):
+        return self._learn(bits)
+
+    def act(self):
+        if self.state < 0:
+            raise RuntimeError("start() with a first reading before act()")
+        return self.q.act(self.state)
+
+    def feedback(self, action, hit, next_bits):
+        """Reward the action, learn the new pattern, update Q: (reward, next state, event)."""
+        r = reward(self.rewards, action, self.last_spin, bool(hit and action == FORWARD))
+        if action == SPIN_LEFT or action == SPIN_RIGHT:
+            self.last_spin = action
+        s = self.state
+        s_next, event = self._learn(next_bits)
+        self.q.update(s, action, r, s_next)
+        return r, s_next, event
+
+    def _learn(self, bits):
+        s, event = self.autowisard.learn(bits)
+        self.q.ensure_state(s)
+        self.events[event] += 1
+        self.state = s
+        return s, event
+
+    @property
+    def n_states(self):
+        return self.autowisard.n_classes
+
+
+# -- 8. The knowledge file (src/wisardq/knowledge.py) -------------------------------------------
+FORMAT = "wisardq-knowledge"
+FORMAT_VERSION = 1
+MAX_FILE_BYTES = 64 * 1024 * 1024
+MAX_COUNTER = 2 ** 32 - 1
+ROBOTS = ("sonar13", "ev3")
+
+
+class KnowledgeError(ValueError):
+    """Bad input: the message names the file, the key and what was expected."""
+
+
+def _shown(v):
+    s = repr(v)
+    return s if len(s) <= 60 else s[:57] + "..."
+
+
+class _Checker(object):
+    def __init__(self, source):
+        self.source = source
+
+    def fail(self, key, expected, got=None):
+        tail = ", got %s" % _shown(got) if got is not None else ""
+        return KnowledgeError("%s: %s: expected %s%s" % (self.source, key, expected, tail))
+
+    def obj(self, d, key, keys):
+        if not isinstance(d, dict):
+            raise self.fail(key, "an object", type(d).__name__)
+        missing = sorted(set(keys) - set(d))
+        if missing:
+            raise self.fail(key, "the key(s) " + ", ".join(missing))
+        unknown = sorted(set(d) - set(keys))
+        if unknown:
+            raise self.fail(key, "only the keys %s; unknown: %s" % (", ".join(sorted(keys)), ", ".join(unknown)))
+        return d
+
+    def int_(self, v, key, lo, hi):
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise self.fail(key, "an integer in [%d, %d]" % (lo, hi), v)
+        return v
+
+    def num(self, v, key, lo=-float("inf"), hi=float("inf")):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not _finite(v) or not lo <= v <= hi:
+            raise self.fail(key, "a finite number in [%s, %s]" % (lo, hi), v)
+        return float(v)
+
+    def list_(self, v, key, length=None, max_len=1 << 24):
+        if not isinstance(v, list):
+            raise self.fail(key, "a list", type(v).__name__)
+        if length is not None and len(v) != length:
+            raise self.fail(key, "a list of %d items" % length, "%d items" % len(v))
+        if len(v) > max_len:
+            raise self.fail(key, "at most %d items" % max_len, "%d items" % len(v))
+        return v
+
+    def str_(self, v, key, choices):
+        if not isinstance(v, str) or v not in choices:
+            raise self.fail(key, "one of " + ", ".join(choices), v)
+        return v
+
+    def bool_(self, v, key):
+        if not isinstance(v, bool):
+            raise self.fail(key, "true or false", v)
+        return v
+
+
+def _finite(v):
+    return not (isinstance(v, float) and (math.isnan(v) or math.isinf(v)))
+
+
+def check_agent_config(d, source):
+    """Validate an AgentConfig dict (the ``config`` of a vector, or the parts of a knowledge file)."""
+    ck = _Checker(source)
+    top = ck.obj(d, "config", ("robot", "encoder", "autowisard", "qlearning", "rewards"))
+    robot = ck.str_(top["robot"], "robot", ROBOTS)
+    enc = ck.obj(top["encoder"], "encoder", ("kind", "threshold"))
+    encoder = {"kind": ck.str_(enc["kind"], "encoder.kind", ROBOTS),
+               "threshold": ck.num(enc["threshold"], "encoder.threshold", 0)}
+    if encoder["kind"] != robot:
+        raise ck.fail("encoder.kind", "%r to match robot" % robot, encoder["kind"])
+    if not encoder["threshold"] > 0:
+        raise ck.fail("encoder.threshold", "a positive number", enc["threshold"])
+    aw = _check_autowisard_config(ck, top["autowisard"])
+    if aw["input_bits"] != PATTERN_BITS:
+        raise ck.fail("autowisard.config.input_bits", "%d for the %s encoder" % (PATTERN_BITS, robot),
+                      aw["input_bits"])
+    q = _check_q_config(ck, top["qlearning"])
+    if q["max_states"] != aw["max_classes"]:
+        raise ck.fail("qlearning.config.max_states",
+                      "%d, the autowisard.config.max_classes (one Q row per state)" % aw["max_classes"],
+                      q["max_states"])
+    rw = ck.obj(top["rewards"], "qlearning.rewards", ("hit", "forward", "spin_same", "spin_opposite"))
+    rewards = {}
+    for k in ("hit", "forward", "spin_same", "spin_opposite"):
+        rewards[k] = ck.num(rw[k], "qlearning.rewards." + k)
+    return {"robot": robot, "encoder": encoder, "autowisard": aw, "qlearning": q, "rewards": rewards}
+
+
+def _check_autowisard_config(ck, d):
+    c = ck.obj(d, "autowisard.config", ("input_bits", "tuple_size", "w_min", "w_max", "theta", "partial",
+                                        "max_classes", "seed", "rams", "w_min_count", "w_max_count"))
+    key = "autowisard.config."
+    out = {
+        "input_bits": ck.int_(c["input_bits"], key + "input_bits", 1, 1 << 20),
+        "tuple_size": ck.int_(c["tuple_size"], key + "tuple_size", 1, 16),
+        "w_min": ck.num(c["w_min"], key + "w_min", 0, 1),
+        "w_max": ck.num(c["w_max"], key + "w_max", 0, 1),
+        "theta": None if c["theta"] is None else ck.num(c["theta"], key + "theta", 0),
+        "partial": ck.bool_(c["partial"], key + "partial"),
+        "max_classes": ck.int_(c["max_classes"], key + "max_classes", 1, 1 << 16),
+        "seed": ck.int_(c["seed"], key + "seed", 0, MASK64),
+    }
+    if out["theta"] is not None and not out["theta"] > 0:
+        raise ck.fail(key + "theta", "a positive number or null (always train)", c["theta"])
+    rams = n_rams(out["input_bits"], out["tuple_size"])
+    derived = {"rams": rams, "w_min_count": window_count(out["w_min"], rams),
+               "w_max_count": window_count(out["w_max"], rams)}
+    for name in ("rams", "w_min_count", "w_max_count"):
+        if c[name] != derived[name] or isinstance(c[name], bool):
+            raise ck.fail(key + name, "%d (derived from the config)" % derived[name], c[name])
+        out[name] = derived[name]
+    if not out["w_min_count"] < out["w_max_count"]:
+        raise ck.fail(key + "w_min", "W_min < W_max as RAM counts (%d, %d of %d RAMs)"
+                      % (out["w_min_count"], out["w_max_count"], rams))
+    if out["w_max_count"] < 1:
+        raise ck.fail(key + "w_max", "W_max >= 1 RAM", c["w_max"])
+    return out
+
+
+def _check_q_config(ck, d):
+    c = ck.obj(d, "qlearning.config", ("alpha", "gamma", "epsilon", "n_actions", "max_states", "seed"))
+    key = "qlearning.config."
+    return {
+        "alpha": ck.num(c["alpha"], key + "alpha", 0, 1),
+        "gamma": ck.num(c["gamma"], key + "gamma", 0, 1),
+        "epsilon": ck.num(c["epsilon"], key + "epsilon", 0, 1),
+        "n_actions": ck.int_(c["n_actions"], key + "n_actions", 3, 3),
+        "max_states": ck.int_(c["max_states"], key + "max_states", 1, 1 << 16),
+        "seed": ck.int_(c["seed"], key + "seed", 0, MASK64),
+    }
+
+
+def to_dict(agent):
+    """The knowledge dict, the same layout (and, written by :func:`dumps`, the same bytes) as wisardq's."""
+    aw, q, cfg = agent.autowisard, agent.q, agent.config
+    return {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "robot": cfg["robot"],
+        "encoder": {"kind": cfg["encoder"]["kind"], "threshold": cfg["encoder"]["threshold"]},
+        "autowisard": {
+            "config": dict(aw.config),
+            "mapping": [list(row) for row in aw.mapping],
+            "classes": [aw.cells_of(c) for c in range(aw.n_classes)],
+            "counts": list(aw.counts),
+            "cap_events": aw.cap_events,
+        },
+        "qlearning": {
+            "config": dict(q.config),
+            "actions": list(ACTIONS),
+            "rewards": dict(cfg["rewards"]),
+            "table": [list(row) for row in q.table],
+            "last_spin": agent.last_spin,
+        },
+        "rng": {"autowisard": state_to_hex(aw.rng.state), "qlearning": state_to_hex(q.rng.state)},
+    }
+
+
+def dumps(data):
+    return json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n"
+
+
+def write_atomic(path, text):
+    """Readers see the old file or the new one, never half: temp file, fsync, os.replace."""
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=directory)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)  # mkstemp makes 0600; give what open() would
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    dir_fd = os.open(directory, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def save(path, agent):
+    write_atomic(path, dumps(to_dict(agent)))
+
+
+def _reject_constant(name):
+    raise ValueError("%s is not a number JSON allows" % name)
+
+
+def parse(text, source):
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except RecursionError:
+        raise KnowledgeError("%s: nested too deeply to be a knowledge file" % source)
+    except ValueError as e:
+        raise KnowledgeError("%s: not valid JSON (%s)" % (source, e))
+    if not isinstance(data, dict):
+        raise KnowledgeError("%s: expected a JSON object at the top level" % source)
+    return data
+
+
+def read(path):
+    try:
+        if os.path.isdir(path):
+            raise KnowledgeError("%s: is a directory, expected a knowledge file" % path)
+        size = os.path.getsize(path)
+        if size > MAX_FILE_BYTES:
+            raise KnowledgeError("%s: %d bytes is larger than the %d-byte limit for knowledge"
+                                 % (path, size, MAX_FILE_BYTES))
+        with open(path, "rb") as f:
+            raw = f.read()
+    except KnowledgeError:
+        raise
+    except (IOError, OSError) as e:
+        if getattr(e, "errno", None) == 2:
+            raise KnowledgeError("%s: no such knowledge file" % path)
+        raise KnowledgeError("%s: cannot read (%s)" % (path, e.strerror or e))
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise KnowledgeError("%s: not UTF-8 text" % path)
+    return parse(text, path)
+
+
+def from_dict(data, source="<knowledge>"):
+    """Validate a knowledge dict and rebuild the agent that wrote it."""
+    ck = _Checker(source)
+    top = ck.obj(data, "(top level)", ("format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"))
+    if top["format"] != FORMAT:
+        raise ck.fail("format", repr(FORMAT), top["format"])
+    if top["version"] != FORMAT_VERSION or isinstance(top["version"], bool):
+        raise ck.fail("version", "%d (this controller reads version %d)" % (FORMAT_VERSION, FORMAT_VERSION),
+                      top["version"])
+    awd = ck.obj(top["autowisard"], "autowisard", ("config", "mapping", "classes", "counts", "cap_events"))
+    qd = ck.obj(top["qlearning"], "qlearning", ("config", "actions", "rewards", "table", "last_spin"))
+    config = check_agent_config({"robot": top["robot"], "encoder": top["encoder"], "autowisard": awd["config"],
+                                 "qlearning": qd["config"], "rewards": qd["rewards"]}, source)
+    awc, qc = config["autowisard"], config["qlearning"]
+    actions = ck.list_(qd["actions"], "qlearning.actions", qc["n_actions"])
+    if actions != ACTIONS:
+        raise ck.fail("qlearning.actions", json.dumps(ACTIONS), actions)
+
+    rng = ck.obj(top["rng"], "rng", ("autowisard", "qlearning"))
+    states = {}
+    for name in ("autowisard", "qlearning"):
+        try:
+            states[name] = state_from_hex(rng[name])
+        except ValueError as e:
+            raise KnowledgeError("%s: rng.%s: %s" % (source, name, e))
+
+    mapping = _check_mapping(ck, awd["mapping"], awc)
+    agent = Agent(config, {"mapping": mapping, "aw_rng": states["autowisard"], "q_rng": states["qlearning"]})
+    aw = agent.autowisard
+    classes = ck.list_(awd["classes"], "autowisard.classes", max_len=awc["max_classes"])
+    counts = ck.list_(awd["counts"], "autowisard.counts", len(classes))
+    cells = 1 << awc["tuple_size"]
+    for c, cl in enumerate(classes):
+        key = "autowisard.classes[%d]" % c
+        ram = [0] * (awc["rams"] * cells)
+        for i, cell in enumerate(ck.list_(cl, key, max_len=awc["rams"] * cells)):
+            ck.list_(cell, "%s[%d]" % (key, i), 3)
+            j = ck.int_(cell[0], "%s[%d][0] (ram)" % (key, i), 0, awc["rams"] - 1)
+            a = ck.int_(cell[1], "%s[%d][1] (address)" % (key, i), 0, cells - 1)
+            v = ck.int_(cell[2], "%s[%d][2] (value)" % (key, i), 1, MAX_COUNTER)
+            if ram[j * cells + a]:
+                raise ck.fail("%s[%d]" % (key, i), "each (ram, address) cell once", [j, a])
+            ram[j * cells + a] = v
+        aw.classes.append(ram)
+        aw.counts.append(ck.int_(counts[c], "autowisard.counts[%d]" % c, 1, 2 ** 62))
+    aw.cap_events = ck.int_(awd["cap_events"], "autowisard.cap_events", 0, 2 ** 62)
+
+    table = ck.list_(qd["table"], "qlearning.table", len(classes))
+    for s, row in enumerate(table):
+        vals = ck.list_(row, "qlearning.table[%d]" % s, qc["n_actions"])
+        agent.q.table.append([ck.num(v, "qlearning.table[%d][%d]" % (s, a)) for a, v in enumerate(vals)])
+    last = qd["last_spin"]
+    if isinstance(last, bool) or last not in (NO_SPIN, SPIN_LEFT, SPIN_RIGHT):
+        raise ck.fail("qlearning.last_spin", "-1 (none), 1 (left) or 2 (right)", last)
+    agent.last_spin = last
+    return agent
+
+
+def _check_mapping(ck, d, awc):
+    rows = ck.list_(d, "autowisard.mapping", awc["rams"])
+    flat = []
+    out = []
+    for j, row in enumerate(rows):
+        vals = ck.list_(row, "autowisard.mapping[%d]" % j, awc["tuple_size"])
+        out.append([ck.int_(v, "autowisard.mapping[%d][%d]" % (j, k), 0, awc["input_bits"] - 1)
+                    for k, v in enumerate(vals)])
+        flat.extend(out[-1])
+    if sorted(flat[:awc["input_bits"]]) != list(range(awc["input_bits"])):
+        raise ck.fail("autowisard.mapping",
+                      "its first %d positions to be a permutation of the input bits" % awc["input_bits"])
+    return out
+
+
+def load(path, robot=None):
+    agent = from_dict(read(path), path)
+    if robot is not None and agent.config["robot"] != robot:
+        raise KnowledgeError("%s: robot: expected %r (the robot of this run), got %r"
+                             % (path, robot, agent.config["robot"]))
+    return agent
+
+
+# -- bodies: the EV3 over python-ev3dev2, or a robot served by `wisardq serve` -----------------------
+class RobotError(Exception):
+    """The body failed (hardware missing, simulator gone, protocol broken); exit code 1."""
+
+
+class EV3Robot(object):
+    """The paper's EV3 (§V) over python-ev3dev2: the only place that imports ev3dev2.
+
+    Touch sensors on INPUT_1 (front-left) and INPUT_2 (front-right), ultrasonic on INPUT_4
+    (US-DIST-CM; 255 cm = no echo), wheel motors ``MoveTank(OUTPUT_A, OUTPUT_D)``.
+
+    Forward runs both wheels at ``speed`` percent for ``forward_s`` seconds; a spin runs them
+    opposite for ``spin_s`` seconds (spin left: left wheel back, right wheel forward). The touch
+    sensors are polled during a forward move; a press stops the wheels at once and is a hit, as
+    is a press right after the move (Table 5: "move forward and hit an obstacle").
+    Call :meth:`stop` (or use ``with``) to stop the motors; :func:`run_loop` does so on every exit.
+
+    :param speed: wheel speed, percent of the motors' max_speed.
+    :param forward_s, spin_s: how long one forward move / one spin runs.
+    :param poll_s: touch polling interval during a move.
+    """
+
+    def __init__(self, speed=40, forward_s=0.4, spin_s=0.3, poll_s=0.01):
+        try:
+            from ev3dev2 import DeviceNotFound
+            from ev3dev2.motor import OUTPUT_A, OUTPUT_D, MoveTank
+            from ev3dev2.sensor import INPUT_1, INPUT_2, INPUT_4
+            from ev3dev2.sensor.lego import TouchSensor, UltrasonicSensor
+        except ImportError as e:
+            raise RobotError("python-ev3dev2 is not installed (%s); on a PC use --sim HOST:PORT" % e)
+        self.speed = speed
+        self.forward_s = forward_s
+        self.spin_s = spin_s
+        self.poll_s = poll_s
+        self.tank = None
+        self.interrupted = False  # set by a signal: the current move ends at once
+        try:
+            self.touch_left = TouchSensor(INPUT_1)
+            self.touch_right = TouchSensor(INPUT_2)
+            self.sonar = UltrasonicSensor(INPUT_4)
+            self.tank = MoveTank(OUTPUT_A, OUTPUT_D)
+        except DeviceNotFound as e:
+            self.stop()
+            raise RobotError("%s (wiring: touch S1 front-left, S2 front-right, ultrasonic S4, motors A and D)" % e)
+
+    def sense(self):
+        """(distance_cm, touch_left, touch_right)."""
+        try:
+            return (float(self.sonar.distance_centimeters), bool(self.touch_left.is_pressed),
+                    bool(self.touch_right.is_pressed))
+        except Exception as e:  # DeviceNotFound when a cable comes loose, OSError, bad sysfs text
+            raise RobotError("reading the sensors failed: %s" % e)
+
+    def _pressed(self):
+        return bool(self.touch_left.is_pressed) or bool(self.touch_right.is_pressed)
+
+    def act(self, action):
+        """Run one action; returns (hit, moved_m). moved_m is not measured on the brick (0.0)."""
+        try:
+            return self._act(action)
+        except (RobotError, ValueError):
+            raise
+        except Exception as e:
+            raise RobotError("moving failed: %s" % e)
+
+    def _act(self, action):
+        s = self.speed
+        if action == FORWARD:
+            left, right, seconds = s, s, self.forward_s
+        elif action == SPIN_LEFT:
+            left, right, seconds = -s, s, self.spin_s
+        elif action == SPIN_RIGHT:
+            left, right, seconds = s, -s, self.spin_s
+        else:
+            raise ValueError("action must be 0, 1 or 2, got %r" % (action,))
+        self.tank.on_for_seconds(left, right, seconds, brake=True, block=False)
+        deadline = time.time() + seconds
+        hit = False
+        while time.time() < deadline and not self.interrupted:
+            if action == FORWARD and self._pressed():
+                hit = True
+                self.stop()  # pushing on into the obstacle helps nobody
+                break
+            time.sleep(self.poll_s)
+        if self.interrupted:
+            self.stop()
+        if action == FORWARD and not hit:
+            hit = self._pressed()
+        return hit, 0.0
+
+    def stop(self):
+        """Stop both wheels now (stop_action brake, command stop). Safe to call any time, twice."""
+        if self.tank is None:
+            return
+        for motor in self.tank.motors.values():
+            motor.stop(stop_action="brake")
+
+    close = stop
+
+
+MAX_LINE = 64 * 1024
+
+
+def _is_num(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _parse_reading(rd):
+    """A reading of the bridge protocol -> (kind, reading), or None when it is not one."""
+    if not isinstance(rd, dict):
+        return None
+    if set(rd) == {"distance_cm", "touch_left", "touch_right"}:
+        d, left, right = rd["distance_cm"], rd["touch_left"], rd["touch_right"]
+        if (d is None or _is_num(d)) and isinstance(left, bool) and isinstance(right, bool):
+            # null: no echo (the server sends non-finite numbers as null)
+            return "ev3", (NO_ECHO_CM if d is None else float(d), left, right)
+        return None
+    if set(rd) == {"ranges"} and isinstance(rd["ranges"], list) and len(rd["ranges"]) == 13:
+        if all(v is None or _is_num(v) for v in rd["ranges"]):
+            return "sonar13", [None if v is None else float(v) for v in rd["ranges"]]
+    return None
+
+
+class SimRobot(object):
+    """A robot served over TCP by ``wisardq serve`` (docs/bridge.md): JSON lines, one reply per request."""
+
+    def __init__(self, host, port, kind, timeout=30.0):
+        self.interrupted = False
+        self.kind = kind  # the agent's robot: the served robot must be the same kind
+        try:
+            self.sock = socket.create_connection((host, port), timeout=timeout)
+        except (OSError, socket.error) as e:
+            raise UsageError("--sim %s:%s: cannot connect (%s); is `wisardq serve` running?" % (host, port, e))
+        self.f = self.sock.makefile("rwb")
+
+    def request(self, msg):
+        try:
+            self.f.write(json.dumps(msg).encode("utf-8") + b"\n")
+            self.f.flush()
+            line = self.f.readline(MAX_LINE + 1)
+        except (OSError, socket.error) as e:
+            raise RobotError("simulator connection failed: %s" % e)
+        if not line:
+            raise RobotError("the simulator closed the connection")
+        try:
+            reply = json.loads(line.decode("utf-8"))
+        except ValueError:
+            raise RobotError("the simulator sent a reply that is not JSON: %s" % _shown(line))
+        if not isinstance(reply, dict) or reply.get("ok") is not True:
+            err = reply.get("error") if isinstance(reply, dict) else reply
+            raise RobotError("the simulator refused %s: %s" % (msg.get("op"), err))
+        return reply
+
+    def sense(self):
+        """(distance_cm, touch_left, touch_right) for ev3; 13 ranges (None = no echo) for sonar13."""
+        rd = self.request({"op": "sense"}).get("reading")
+        got = _parse_reading(rd)
+        if got is None:
+            raise RobotError("the simulator sent a reading this controller does not know: %s" % _shown(rd))
+        if got[0] != self.kind:
+            raise RobotError("the simulator serves a %s robot but the agent is %s (serve --robot %s)"
+                             % (got[0], self.kind, self.kind))
+        return got[1]
+
+    def act(self, action):
+        reply = self.request({"op": "act", "action": action})
+        hit = reply.get("hit")
+        if not isinstance(hit, bool):
+            raise RobotError("the simulator's act reply has no boolean 'hit': %s" % _shown(reply))
+        moved = reply.get("moved_m", 0.0)
+        return hit, float(moved) if isinstance(moved, (int, float)) else 0.0
+
+    def reset(self, seed):
+        self.request({"op": "reset", "seed": seed})
+
+    def stop(self):
+        pass  # a simulated robot stops between requests
+
+    def close(self):
+        try:
+            self.request({"op": "close"})
+        except RobotError:
+            pass
+        try:
+            self.f.close()
+            self.sock.close()
+        except (OSError, socket.error):
+            pass
+
+
+# -- the loop on a body, and the command line ---------------------------------------------------
+class UsageError(ValueError):
+    """Bad command-line input; exit code 2."""
+
+
+def run_loop(agent, robot, cycles, on_cycle=None):
+    """Figure 7 on a body: sense -> learn -> act -> reward -> sense -> learn -> update.
+
+    Returns the number of cycles completed; stops early (after a whole cycle) when
+    ``robot.interrupted`` is set. The motors are stopped however this returns or raises.
+    """
+    done = 0
+    try:
+        if agent.state < 0:
+            agent.start(agent.encode(robot.sense()))
+        for i in range(cycles):
+            if robot.interrupted:
+                break
+            s = agent.state
+            a = agent.act()
+            hit, _moved = robot.act(a)
+            r, s_next, event = agent.feedback(a, hit, agent.encode(robot.sense()))
+            done = i + 1
+            if on_cycle is not None:
+                on_cycle(i, s, a, hit, r, s_next, event)
+    finally:
+        robot.stop()
+    return done
+
+
+def _seed(text):
+    try:
+        v = int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected an integer in [0, 2**64), got %r" % text)
+    if not 0 <= v <= MASK64:
+        raise argparse.ArgumentTypeError("expected an integer in [0, 2**64), got %s" % text)
+    return v
+
+
+def _cycles(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected a whole number of cycles, got %r" % text)
+    if v < 0:
+        raise argparse.ArgumentTypeError("expected cycles >= 0, got %d" % v)
+    return v
+
+
+def _positive(text, hi=3600.0):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected a number, got %r" % text)
+    if not (v > 0 and v <= hi):
+        raise argparse.ArgumentTypeError("expected a number in (0, %s], got %s" % (hi, text))
+    return v
+
+
+def _percent(text):
+    return _positive(text, 100.0)
+
+
+def _hostport(text):
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise argparse.ArgumentTypeError("expected HOST:PORT, e.g. 127.0.0.1:8765, got %r" % text)
+    return host.strip("[]"), int(port)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def build_parser():
+    p = _Parser(prog="wisardq_brick.py",
+                description="wisardq's self-learning loop (AutoWiSARD + Q-learning) on an EV3 brick.")
+    p.add_argument("--version", action="version", version="wisardq_brick " + VERSION)
+    p.add_argument("--sim", type=_hostport, metavar="HOST:PORT",
+                   help="drive a robot served by `wisardq serve` instead of the EV3 hardware")
+    p.add_argument("--sim-reset", action="store_true",
+                   help="with --sim: reset the served robot with --seed before the run")
+    p.add_argument("--preset", choices=sorted(PRESETS),
+                   help="configuration of a fresh run (default paper-ev3); not needed with --knowledge-in")
+    p.add_argument("--cycles", type=_cycles, default=250, help="cycles to run (default 250)")
+    p.add_argument("--seed", type=_seed, help="seed of a fresh run, an integer in [0, 2**64)")
+    p.add_argument("--knowledge-in", metavar="K.json", help="continue from this knowledge file")
+    p.add_argument("--knowledge-out", metavar="K.json", required=True, help="write the knowledge here")
+    p.add_argument("--speed", type=_percent, default=40.0, help="wheel speed, percent (hardware; default 40)")
+    p.add_argument("--forward-s", type=_positive, default=0.4, help="seconds per forward move (default 0.4)")
+    p.add_argument("--spin-s", type=_positive, default=0.3, help="seconds per spin (default 0.3)")
+    p.add_argument("--quiet", action="store_true", help="no per-cycle lines, only the summary")
+    return p
+
+
+def make_agent(args):
+    if args.knowledge_in is not None:
+        agent = load(args.knowledge_in)
+        if args.preset is not None and PRESETS[args.preset]["robot"] != agent.config["robot"]:
+            raise KnowledgeError("%s: robot: expected %r for --preset %s, got %r"
+                                 % (args.knowledge_in, PRESETS[args.preset]["robot"], args.preset,
+                                    agent.config["robot"]))
+        return agent
+    if args.seed is None:
+        raise UsageError("--seed is required for a fresh run (or give --knowledge-in)")
+    return Agent(preset_config(args.preset or "paper-ev3", args.seed))
+
+
+def _out_dir_ok(path):
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise UsageError("--knowledge-out %s: the folder %s does not exist" % (path, directory))
+    if os.path.isdir(path):
+        raise UsageError("--knowledge-out %s: is a directory" % path)
+
+
+def main(argv=None):
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before the loop started: nothing moved, nothing to write
+        sys.stderr.write("wisardq_brick: interrupted\n")
+        return 130
+
+
+def _main(argv):
+    out = sys.stdout
+    robot = None
+    try:
+        args = build_parser().parse_args(argv)
+        _out_dir_ok(args.knowledge_out)
+        agent = make_agent(args)
+        kind = agent.config["robot"]
+        if args.sim is not None:
+            robot = SimRobot(args.sim[0], args.sim[1], kind)
+            if args.sim_reset:
+                if args.seed is None:
+                    raise UsageError("--sim-reset needs --seed")
+                robot.reset(args.seed)
+        else:
+            if kind != "ev3":
+                raise UsageError("the EV3 hardware is an ev3 robot; a %s agent needs --sim" % kind)
+            robot = EV3Robot(speed=args.speed, forward_s=args.forward_s, spin_s=args.spin_s)
+    except (UsageError, KnowledgeError, RobotError) as e:
+        if robot is not None:
+            robot.stop()
+            robot.close()
+        sys.stderr.write("wisardq_brick: error: %s\n" % e)
+        return 1 if isinstance(e, RobotError) else 2
+
+    def on_signal(signum, frame):
+        if robot.interrupted:
+            raise KeyboardInterrupt  # a second signal: give up at once (motors still stopped)
+        robot.interrupted = True
+        robot.stop()
+
+    old = {}
+    # SIGHUP too: an ssh session to the brick that drops must not leave the wheels turning.
+    for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            sig = getattr(signal, name)
+            old[sig] = signal.signal(sig, on_signal)
+
+    def on_cycle(i, s, a, hit, r, s_next, event):
+        if not args.quiet:
+            out.write("cycle %d state %d action %s%s reward %r -> state %d (%s)\n"
+                      % (i + 1, s, ACTIONS[a], " HIT" if hit else "", r, s_next, event))
+            out.flush()
+
+    code = 0
+    done = 0
+    try:
+        done = run_loop(agent, robot, args.cycles, on_cycle)
+        if robot.interrupted:
+            code = 130  # stopped after a whole cycle: what was learned is consistent, keep it
+        save(args.knowledge_out, agent)
+    except KeyboardInterrupt:
+        # a second signal, possibly mid-update: the motors are stopped, nothing is written
+        sys.stderr.write("wisardq_brick: interrupted; %s not written\n" % args.knowledge_out)
+        return 130
+    except RobotError as e:
+        sys.stderr.write("wisardq_brick: error: %s\n" % e)
+        return 1
+    except (IOError, OSError) as e:
+        sys.stderr.write("wisardq_brick: error: cannot write %s: %s\n" % (args.knowledge_out, e))
+        return 1
+    finally:
+        robot.stop()
+        robot.close()
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+    ev = agent.events
+    out.write("%s%d cycles, %d states, %d created / %d trained / %d recognized; knowledge -> %s\n"
+              % ("interrupted after " if code == 130 else "", done, agent.n_states, ev[CREATED], ev[TRAINED],
+                 ev[RECOGNIZED], args.knowledge_out))
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
