@@ -3,7 +3,8 @@
 #   benchmarks/.venv-wisardpkg  wisardpkg 1.6.3 (C++/pybind11, compiled at install)
 #   benchmarks/.venv-irsim      ir-sim 2.12.x
 #   benchmarks/.venv-irsimx     irsim-x 1.1.4 (also installs a package named `irsim`)
-# A venv whose check import already works is skipped. Usage:
+# A venv that already works (right version imports; for ir-sim and irsim-x also
+# benchmarks/peers/irsim_task.py --check passes) is skipped. See docs/peers.md. Usage:
 #   bash benchmarks/peers.sh            # all three
 #   bash benchmarks/peers.sh irsim      # only some: wisardpkg irsim irsimx
 set -euo pipefail
@@ -49,22 +50,45 @@ setup_wisardpkg() {
 setup_irsim() {
   local dir="$HERE/.venv-irsim"
   local check="import importlib.metadata as m, irsim; v=m.version('ir-sim'); assert v.startswith('2.12.'), v"
-  if venv_ok "$dir" "$check"; then log "ir-sim: $dir already works, skipping"; return; fi
+  if venv_ok "$dir" "$check" && task_check "$dir"; then log "ir-sim: $dir already works, skipping"; return; fi
   make_venv "$dir"
   log "ir-sim: pip install '$IRSIM_SPEC'"
   "$dir/bin/python" -m pip install "$IRSIM_SPEC"
   "$dir/bin/python" -c "$check"
+  task_check "$dir" || { log "ir-sim: peers/irsim_task.py --check failed"; exit 1; }
   log "ir-sim: ok ($("$dir/bin/python" -c "import importlib.metadata as m; print(m.version('ir-sim'))"))"
+}
+
+# irsim_task.py --check: one headless env steps on its circle; for irsim-x also
+# batches of 16/17/64 robots must all end in the same, right pose.
+task_check() {
+  "$1/bin/python" "$HERE/peers/irsim_task.py" --check >/dev/null 2>&1
 }
 
 setup_irsimx() {
   local dir="$HERE/.venv-irsimx"
   local check="import importlib.metadata as m, irsim; v=m.version('irsim-x'); assert v == '1.1.4', v"
-  if venv_ok "$dir" "$check"; then log "irsim-x: $dir already works, skipping"; return; fi
+  if venv_ok "$dir" "$check" && task_check "$dir"; then log "irsim-x: $dir already works, skipping"; return; fi
   make_venv "$dir"
-  log "irsim-x: pip install '$IRSIMX_SPEC'"
-  "$dir/bin/python" -m pip install "$IRSIMX_SPEC"
+  # irsim-x ships only an sdist and compiles its C++ core with -march=native.
+  # On an AVX-512 host that defines __AVX512F__, so SIMD_WIDTH = 16, while its
+  # batch kernels are 256-bit (8 lanes): the batch kinematics and lidar then
+  # step 16 robots and compute 8, leaving half the robots unmoved and unscanned.
+  # Build with AVX-512 off (SIMD_WIDTH = 8, matching the kernels) unless
+  # IRSIMX_KEEP_AVX512=1. --no-cache-dir: never reuse a wheel built elsewhere.
+  local flags=""
+  if grep -qw avx512f /proc/cpuinfo 2>/dev/null && [[ "${IRSIMX_KEEP_AVX512:-0}" != 1 ]]; then
+    flags="-mno-avx512f"
+    log "irsim-x: AVX-512 host: building its C++ core with CFLAGS/CXXFLAGS=$flags"
+  fi
+  log "irsim-x: pip install --no-cache-dir --no-binary irsim-x --force-reinstall '$IRSIMX_SPEC'"
+  CFLAGS="${CFLAGS:-} $flags" CXXFLAGS="${CXXFLAGS:-} $flags" \
+    "$dir/bin/python" -m pip install --no-cache-dir --no-binary irsim-x --force-reinstall "$IRSIMX_SPEC"
   "$dir/bin/python" -c "$check"
+  if ! task_check "$dir"; then
+    "$dir/bin/python" "$HERE/peers/irsim_task.py" --check || true
+    log "irsim-x: peers/irsim_task.py --check failed (see above)"; exit 1
+  fi
   log "irsim-x: ok"
 }
 

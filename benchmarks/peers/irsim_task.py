@@ -117,11 +117,34 @@ def batch_world(irsim, batch_size: int):
     return env
 
 
+def check_batch(env, n_steps: int, scan=None) -> None:
+    """Every robot got the same start and command, so every robot must end in
+    the same pose, on the 1 m circle, with heading w*dt*n_steps, and (if given)
+    the same scan. Catches the AVX-512 build of irsim-x 1.1.4, whose batch
+    kernels step by 16 lanes but compute 8, leaving half the robots unmoved."""
+    pose = env.get_robot_state()[:, :, 0].astype(np.float64)
+    spread = np.ptp(pose, axis=0)
+    heading = ACTION[1] * 0.1 * n_steps
+    dtheta = np.angle(np.exp(1j * (pose[:, 2] - heading)))
+    r = np.hypot(pose[:, 0] - 5, pose[:, 1] - 6)
+    ok = (spread.max() < 1e-3 and np.abs(dtheta).max() < 1e-2
+          and np.abs(r - 1.0).max() < 0.05)
+    if scan is not None:
+        ok = ok and float(np.ptp(scan, axis=0).max()) < 1e-3
+    if not ok:
+        raise AssertionError(
+            f"irsim-x batch result is wrong: pose spread {spread}, "
+            f"heading error {np.abs(dtheta).max():.3f} rad "
+            "(an AVX-512 build? see docs/peers.md; rebuild with bash benchmarks/peers.sh irsimx)"
+        )
+
+
 def run_batch(irsim, batch_size: int, steps: int, lidar: bool = True) -> float:
     env = batch_world(irsim, batch_size)
-    # action layout: (batch, 3) = [v, w, 0] per robot (BatchCppSim steps with action_dim 3)
+    # action layout: (batch, 3) = [v, 0, w] per robot: BatchCppSim steps with
+    # action_dim 3 as [vx, vy, omega], and diff kinematics reads vx and omega.
     action = np.zeros((batch_size, 3), dtype=np.float32)
-    action[:, 0], action[:, 1] = ACTION
+    action[:, 0], action[:, 2] = ACTION
     for _ in range(5):
         env.step(action)
         if lidar:
@@ -134,9 +157,7 @@ def run_batch(irsim, batch_size: int, steps: int, lidar: bool = True) -> float:
     dt = time.perf_counter() - t0
     if lidar:
         assert scan.shape == (batch_size, 13), scan.shape
-    xy = env.get_robot_state()[:, :2, 0]
-    r = np.hypot(xy[:, 0] - 5, xy[:, 1] - 6)
-    assert np.all(np.abs(r - 1.0) < 0.05), (r.min(), r.max())
+    check_batch(env, 5 + steps, scan if lidar else None)
     env.close()
     return batch_size * steps / dt
 
@@ -147,7 +168,11 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--batch-sizes", default="256,1024")
     ap.add_argument("--batch-steps", type=int, default=200)
+    ap.add_argument("--batch-repeats", type=int, default=5,
+                    help="batch timings are short and OpenMP-noisy: median of 5 by default")
     ap.add_argument("--no-batch", action="store_true")
+    ap.add_argument("--check", action="store_true",
+                    help="quick correctness check only (used by benchmarks/peers.sh)")
     args = ap.parse_args()
 
     peer, version = which_peer()
@@ -155,6 +180,14 @@ def main() -> None:
     # stdout before falling back to Agg; keep stdout for the JSON line only.
     with contextlib.redirect_stdout(sys.stderr):
         import irsim
+
+    if args.check:
+        run_single(irsim, 50)
+        if getattr(irsim, "_HAS_BATCH", False):
+            for bs in (16, 17, 64):
+                run_batch(irsim, bs, 10)
+        print(json.dumps({"peer": peer, "version": version, "check": "ok"}))
+        return
 
     rates, ranges = [], None
     for _ in range(args.repeats):
@@ -175,12 +208,14 @@ def main() -> None:
     if has_batch and not args.no_batch:
         batch = {}
         for bs in [int(s) for s in args.batch_sizes.split(",") if s]:
-            with_lidar = [run_batch(irsim, bs, args.batch_steps) for _ in range(args.repeats)]
+            with_lidar = [run_batch(irsim, bs, args.batch_steps)
+                          for _ in range(args.batch_repeats)]
             no_lidar = [run_batch(irsim, bs, args.batch_steps, lidar=False)
-                        for _ in range(args.repeats)]
+                        for _ in range(args.batch_repeats)]
             batch[str(bs)] = {
                 "batch_robot_steps_per_s": round(statistics.median(with_lidar), 1),
                 "batch_robot_steps_per_s_no_lidar": round(statistics.median(no_lidar), 1),
+                "repeats": [round(r, 1) for r in with_lidar],
             }
         largest = max(batch, key=int)
         out["batch_robot_steps_per_s"] = batch[largest]["batch_robot_steps_per_s"]

@@ -19,8 +19,6 @@ robot:
   kinematics: {name: 'diff'}
   shape: {name: 'circle', radius: 0.2}
   state: [5, 5, 0]
-  vel_min: [-1.0, -1.0]
-  vel_max: [1.0, 1.0]
   sensors:
     - name: 'lidar2d'
       range_min: 0
