@@ -119,7 +119,7 @@ def cast_ray_brute(
 @njit(cache=True)
 def disc_collides_brute(segments: np.ndarray, circles: np.ndarray, x: float, y: float, radius: float) -> bool:
     """:func:`disc_collides` testing every item."""
-    for k in range(segments.shape[0] + circles.shape[0]):
+    for k in range(segments.shape[0] + circles.shape[0]):  # noqa: SIM110 - a plain loop compiles best
         if _item_disc(segments, circles, k, x, y, radius):
             return True
     return False
