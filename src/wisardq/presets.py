@@ -18,7 +18,7 @@ from wisardq.wnn.autowisard import AutoWiSARDConfig
 ROBOTS = ("sonar13", "ev3")
 
 # Table 1's distance threshold t for the simulated sonars, in metres (docs/calibration.md).
-SONAR_THRESHOLD_M = 0.45
+SONAR_THRESHOLD_M = 0.08
 
 
 @dataclass(frozen=True)

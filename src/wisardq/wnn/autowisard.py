@@ -42,7 +42,7 @@ class AutoWiSARDConfig:
 
     input_bits: int = 30
     tuple_size: int = 3
-    w_min: float = 0.5
+    w_min: float = 0.7
     w_max: float = 0.9
     theta: float | None = None
     partial: bool = True
