@@ -345,12 +345,12 @@ def reward(rewards, action, last_spin, hit):
     return rewards["spin_opposite"]
 
 
-# -- presets (wisardq.presets; a test checks these equal wisardq's) ------------------------------
+# -- presets (wisardq.presets, calibrated in docs/calibration.md; a test checks they equal wisardq's) --
 def _preset(robot, threshold, epsilon, rewards):
     return {
         "robot": robot,
         "encoder": {"kind": robot, "threshold": threshold},
-        "autowisard": {"input_bits": 30, "tuple_size": 3, "w_min": 0.5, "w_max": 0.9, "theta": None,
+        "autowisard": {"input_bits": 30, "tuple_size": 3, "w_min": 0.7, "w_max": 0.9, "theta": None,
                        "partial": True, "max_classes": 128, "seed": 0},
         "qlearning": {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": 128,
                       "seed": 0},
@@ -359,8 +359,8 @@ def _preset(robot, threshold, epsilon, rewards):
 
 
 PRESETS = {
-    # §IV: Table 1 encoding (0.45 m), Table 2 rewards, Table 3 parameters.
-    "paper-sim": _preset("sonar13", 0.45, 0.1,
+    # §IV: Table 1 encoding (0.08 m), Table 2 rewards, Table 3 parameters.
+    "paper-sim": _preset("sonar13", 0.08, 0.1,
                          {"hit": -0.7, "forward": 1.0, "spin_same": -0.1, "spin_opposite": -0.3}),
     # §V: Table 4 encoding (30 cm), Table 5 rewards (Table 2's row order), Table 6 parameters.
     "paper-ev3": _preset("ev3", EV3_OBSTACLE_CM, 0.2,

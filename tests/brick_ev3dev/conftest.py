@@ -1,0 +1,39 @@
+"""Fixtures for the ev3dev brick controller: the module loaded by file path, as the brick runs it."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+BRICK_DIR = ROOT / "brick" / "ev3dev"
+BRICK = BRICK_DIR / "wisardq_brick.py"
+CONFORMANCE = ROOT / "conformance"
+
+
+def load_brick() -> ModuleType:
+    """A fresh copy of the controller module, loaded from its file (it is not a package)."""
+    spec = importlib.util.spec_from_file_location("wisardq_brick", BRICK)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="session")
+def brick() -> ModuleType:
+    return load_brick()
+
+
+def run_brick_cli(*args: str, timeout: float = 300) -> tuple[int, str, str]:
+    """Run the controller as a program, the way the brick does: (exit code, stdout, stderr)."""
+    import subprocess
+
+    p = subprocess.run(
+        [sys.executable, str(BRICK), *args], capture_output=True, text=True, timeout=timeout, cwd=ROOT
+    )
+    return p.returncode, p.stdout, p.stderr
