@@ -13,8 +13,8 @@ wall of a room, short enough that open space reads "far".
 ev3 (paper §V, Figures 14-16): a LEGO EV3 two-wheel robot, about 0.17 m wide -> radius 0.085 m.
 3 cm per forward cycle (a short motor burst on a table-sized arena), 15° spins. The ultrasonic
 sensor hears up to 2.55 m (EV3 US-DIST-CM). The touch bumpers reach 3 cm ahead of the body (one
-forward step): a forward move blocked by an obstacle presses the bumper on that side, as pushing
-into a wall does on the brick (Table 4 L/R bits).
+forward step): an obstacle that blocks the next forward move in front of a bumper presses it, as
+pushing into a wall does on the brick (Table 4 L/R bits).
 """
 
 from __future__ import annotations

@@ -14,7 +14,8 @@ that the fused rollout (``sim/rollout.py``) runs exactly the same code (DESIGN �
   rays at heading -10째, 0째, +10째, and reports the nearest, from the body surface, in cm;
   :data:`~wisardq.robot.NO_ECHO_CM` (255) when nothing is within 2.55 m. The touch bumpers are the
   body arcs heading +5째..+60째 (left) and -5째..-60째 (right), sampled every 5째; a bumper is pressed
-  when an obstacle comes within ``touch_reach_m`` of any sample point.
+  when an obstacle lies less than ``touch_reach_m`` straight ahead (along the heading) of a sample
+  point - pushed by what is in front of it, not by a wall alongside.
 
 Angles in radians are ``(heading_deg + offset_deg) * (pi / 180)``; a forward move adds
 ``step_m * cos(a)``, ``step_m * sin(a)``. Defaults live in :mod:`wisardq.sim.params`.
@@ -152,6 +153,8 @@ def ev3_sense_kernel(
         t = cast_ray(segments, circles, meta, cell_start, cell_items, x, y, a, us_max_m + radius_m)
         best = min(best, max(t - radius_m, 0.0))
     out3[0] = NO_ECHO_CM if best >= us_max_m else best * 100.0
+    c = math.cos(pose[2] * DEG)
+    s = math.sin(pose[2] * DEG)
     for side in range(2):
         sign = 1.0 if side == 0 else -1.0
         pressed = 0.0
@@ -159,7 +162,9 @@ def ev3_sense_kernel(
             a = (pose[2] + sign * (EV3_BUMPER_FROM_DEG + EV3_BUMPER_SAMPLE_DEG * k)) * DEG
             px = x + radius_m * math.cos(a)
             py = y + radius_m * math.sin(a)
-            if disc_collides(segments, circles, meta, cell_start, cell_items, px, py, touch_reach_m):
+            # A bumper is pushed by what lies ahead of it, not beside it: look along the heading.
+            t = cast_ray(segments, circles, meta, cell_start, cell_items, px, py, pose[2] * DEG, touch_reach_m)
+            if t < touch_reach_m:
                 pressed = 1.0
                 break
         out3[1 + side] = pressed

@@ -1,0 +1,349 @@
+"""The fused rollout: many cycles of the whole self-learning loop in one compiled call (DESIGN §3, §9).
+
+:func:`rollout_kernel` composes the very kernels the step-by-step path uses - the sensor kernels
+of :mod:`wisardq.sim.robot`, the encoders of :mod:`wisardq.encoding`, AutoWiSARD's ``learn``, the
+Q-learner's ``act``/``update``, the reward table and ``move_kernel`` - in the order of
+:class:`wisardq.agent.SelfLearningAgent`, so both paths give identical states, actions, Q-values
+and poses for a seed (tested). :func:`batch_rollout_kernel` runs B independent robots, each with
+its own learners and generators, in parallel threads over the same world.
+
+The learner state lives in an :class:`AgentArrays` (a batch of one for a single robot), which can
+be built from and written back to :class:`SelfLearningAgent` objects.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from wisardq.agent import SelfLearningAgent
+from wisardq.encoding import (
+    PATTERN_BITS,
+    TABLE1_IS_LE,
+    TABLE1_SENSOR,
+    TABLE4_CODES,
+    encode_ev3_kernel,
+    encode_sonar13_kernel,
+)
+from wisardq.rl import qlearning as Q
+from wisardq.rl.rewards import next_last_spin, reward
+from wisardq.robot import FORWARD
+from wisardq.sim.robot import SimRobot, ev3_sense_kernel, move_kernel, sonar13_kernel
+from wisardq.wnn import autowisard_kernels as AW
+
+KIND_CODES = {"sonar13": 0, "ev3": 1}
+
+# Columns of the per-robot float parameter row (body, sensors, learners).
+P_STEP, P_SPIN, P_RADIUS, P_RANGE, P_REACH, P_THRESHOLD, P_THETA, P_ALPHA, P_GAMMA, P_EPS = range(10)
+# Columns of the per-robot integer state row.
+I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE = range(7)
+
+
+@njit(cache=True)
+def sense_encode(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    kind: int,
+    pose: np.ndarray,
+    par: np.ndarray,
+    sensor_buf: np.ndarray,
+    bits: np.ndarray,
+) -> None:
+    """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``."""
+    if kind == 0:
+        sonar13_kernel(segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], sensor_buf)
+        encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
+    else:
+        ev3_sense_kernel(
+            segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH],
+            sensor_buf,
+        )  # fmt: skip
+        encode_ev3_kernel(
+            sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES, bits
+        )
+
+
+@njit(cache=True)
+def learn_state(
+    rams: np.ndarray,
+    counts: np.ndarray,
+    awmeta: np.ndarray,
+    mapping: np.ndarray,
+    par: np.ndarray,
+    ipar: np.ndarray,
+    bits: np.ndarray,
+    aw_rng: np.ndarray,
+    addr: np.ndarray,
+    scratch: np.ndarray,
+) -> tuple[int, int]:
+    """AutoWiSARD.learn, then grow the Q-table to the state (SelfLearningAgent._learn)."""
+    s, e = AW.learn(
+        rams, counts, awmeta, mapping, ipar[I_WMIN], ipar[I_WMAX], par[P_THETA], ipar[I_PARTIAL] != 0,
+        bits, aw_rng, addr, scratch,
+    )  # fmt: skip
+    if s + 1 > ipar[I_QSTATES]:
+        ipar[I_QSTATES] = s + 1
+    ipar[I_STATE] = s
+    return s, e
+
+
+@njit(cache=True)
+def rollout_kernel(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    pose: np.ndarray,
+    par: np.ndarray,
+    ipar: np.ndarray,
+    rams: np.ndarray,
+    counts: np.ndarray,
+    awmeta: np.ndarray,
+    mapping: np.ndarray,
+    aw_rng: np.ndarray,
+    table: np.ndarray,
+    q_rng: np.ndarray,
+    rewards: np.ndarray,
+    cycles: int,
+    out_states: np.ndarray,
+    out_events: np.ndarray,
+    out_classes: np.ndarray,
+    out_actions: np.ndarray,
+    out_hits: np.ndarray,
+    out_rewards: np.ndarray,
+    out_poses: np.ndarray,
+    record: bool,
+) -> None:
+    """Run ``cycles`` Figure 7 cycles; if the robot has no state yet, learn its first reading first.
+
+    Outputs (when ``record``) have C + 1 rows for states/events/classes/poses (row 0 = before the
+    first cycle of this call) and C rows for actions/hits/rewards.
+    """
+    kind = ipar[I_KIND]
+    n = mapping.shape[0]
+    addr = np.empty(n, dtype=np.int64)
+    scratch = np.empty(n, dtype=np.int64)
+    sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
+    bits = np.empty(PATTERN_BITS, dtype=np.uint8)
+    if ipar[I_STATE] < 0:
+        sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensor_buf, bits)
+        e_first = learn_state(rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr, scratch)[1]
+    else:
+        e_first = -1
+    if record:
+        out_states[0] = ipar[I_STATE]
+        out_events[0] = e_first
+        out_classes[0] = awmeta[AW.META_CLASSES]
+        out_poses[0, 0] = pose[0]
+        out_poses[0, 1] = pose[1]
+        out_poses[0, 2] = pose[2]
+    for i in range(cycles):
+        s = ipar[I_STATE]
+        a = Q.act(table, s, par[P_EPS], q_rng)
+        hit = move_kernel(
+            segments, circles, meta, cell_start, cell_items, pose, a, par[P_STEP], par[P_SPIN], par[P_RADIUS]
+        )
+        r = reward(rewards, a, ipar[I_LAST_SPIN], hit and a == FORWARD)
+        ipar[I_LAST_SPIN] = next_last_spin(a, ipar[I_LAST_SPIN])
+        sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensor_buf, bits)
+        s1, e = learn_state(rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr, scratch)
+        Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
+        if record:
+            out_actions[i] = a
+            out_hits[i] = hit
+            out_rewards[i] = r
+            out_states[i + 1] = s1
+            out_events[i + 1] = e
+            out_classes[i + 1] = awmeta[AW.META_CLASSES]
+            out_poses[i + 1, 0] = pose[0]
+            out_poses[i + 1, 1] = pose[1]
+            out_poses[i + 1, 2] = pose[2]
+
+
+@njit(cache=True, parallel=True)
+def batch_rollout_kernel(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    poses: np.ndarray,
+    par: np.ndarray,
+    ipar: np.ndarray,
+    rams: np.ndarray,
+    counts: np.ndarray,
+    awmeta: np.ndarray,
+    mappings: np.ndarray,
+    aw_rng: np.ndarray,
+    tables: np.ndarray,
+    q_rng: np.ndarray,
+    rewards: np.ndarray,
+    cycles: int,
+    out_states: np.ndarray,
+    out_events: np.ndarray,
+    out_classes: np.ndarray,
+    out_actions: np.ndarray,
+    out_hits: np.ndarray,
+    out_rewards: np.ndarray,
+    out_poses: np.ndarray,
+    record: bool,
+) -> None:
+    """:func:`rollout_kernel` for B robots in parallel; row b of every array belongs to robot b."""
+    for b in prange(poses.shape[0]):
+        rollout_kernel(
+            segments, circles, meta, cell_start, cell_items, poses[b], par[b], ipar[b], rams[b], counts[b],
+            awmeta[b], mappings[b], aw_rng[b], tables[b], q_rng[b], rewards[b], cycles,
+            out_states[b], out_events[b], out_classes[b], out_actions[b], out_hits[b], out_rewards[b],
+            out_poses[b], record,
+        )  # fmt: skip
+
+
+@dataclass
+class AgentArrays:
+    """The learner and body state of B robots as stacked arrays (row b = robot b)."""
+
+    poses: np.ndarray  # (B, 3)
+    par: np.ndarray  # (B, 10) float64, columns P_*
+    ipar: np.ndarray  # (B, 7) int64, columns I_*
+    rams: np.ndarray  # (B, K, N, 2**n) uint32
+    counts: np.ndarray  # (B, K)
+    awmeta: np.ndarray  # (B, 2)
+    mappings: np.ndarray  # (B, N, n)
+    aw_rng: np.ndarray  # (B, 1) uint64
+    tables: np.ndarray  # (B, K, 3)
+    q_rng: np.ndarray  # (B, 1) uint64
+    rewards: np.ndarray  # (B, 4)
+
+    @property
+    def size(self) -> int:
+        return int(self.poses.shape[0])
+
+    @classmethod
+    def stack(cls, agents: list[SelfLearningAgent], robots: list[SimRobot]) -> AgentArrays:
+        """Copy the state of agents and their robots into one batch (shapes must agree)."""
+        if len(agents) != len(robots) or not agents:
+            raise ValueError("need one robot per agent, at least one")
+        shapes = {(a.autowisard.rams.shape, a.q.table.shape) for a in agents}
+        if len(shapes) != 1:
+            raise ValueError("agents in one batch must share tuple size, class cap and input length")
+        par = np.zeros((len(agents), 10))
+        ipar = np.zeros((len(agents), 7), dtype=np.int64)
+        for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
+            cfg = ag.config
+            par[b] = [rb.step_m, rb.spin_deg, rb.radius_m, rb.max_range_m, rb.touch_reach_m,
+                      cfg.encoder.threshold, cfg.autowisard.theta_value, cfg.qlearning.alpha,
+                      cfg.qlearning.gamma, cfg.qlearning.epsilon]  # fmt: skip
+            ipar[b] = [KIND_CODES[rb.kind], cfg.autowisard.w_min_count, cfg.autowisard.w_max_count,
+                       int(cfg.autowisard.partial), ag.q.n_states, ag.last_spin, ag.state]  # fmt: skip
+        return cls(
+            poses=np.stack([rb.pose_array for rb in robots]).copy(),
+            par=par,
+            ipar=ipar,
+            rams=np.stack([a.autowisard.rams for a in agents]),
+            counts=np.stack([a.autowisard.counts for a in agents]),
+            awmeta=np.stack([a.autowisard.meta for a in agents]),
+            mappings=np.stack([a.autowisard.mapping for a in agents]),
+            aw_rng=np.stack([a.autowisard.rng.state for a in agents]),
+            tables=np.stack([a.q.table for a in agents]),
+            q_rng=np.stack([a.q.rng.state for a in agents]),
+            rewards=np.stack([a.reward_table for a in agents]),
+        )
+
+    def unstack(self, agents: list[SelfLearningAgent], robots: list[SimRobot]) -> None:
+        """Write the batch state back into the agents and robots it came from."""
+        for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
+            rb.pose_array[:] = self.poses[b]
+            ag.autowisard.rams[:] = self.rams[b]
+            ag.autowisard.counts[:] = self.counts[b]
+            ag.autowisard.meta[:] = self.awmeta[b]
+            ag.autowisard.rng.state[:] = self.aw_rng[b]
+            ag.q.table[:] = self.tables[b]
+            ag.q.rng.state[:] = self.q_rng[b]
+            ag.q.n_states = int(self.ipar[b, I_QSTATES])
+            ag.last_spin = int(self.ipar[b, I_LAST_SPIN])
+            ag.state = int(self.ipar[b, I_STATE])
+
+
+@dataclass
+class BatchTrace:
+    """Per-robot records of one batched call: rows b, columns cycles."""
+
+    states: np.ndarray  # (B, C + 1)
+    events: np.ndarray  # (B, C + 1), -1 where no reading was learned at row 0
+    n_classes: np.ndarray  # (B, C + 1)
+    actions: np.ndarray  # (B, C)
+    hits: np.ndarray  # (B, C)
+    rewards: np.ndarray  # (B, C)
+    poses: np.ndarray  # (B, C + 1, 3)
+
+    @classmethod
+    def empty(cls, b: int, cycles: int, record: bool = True) -> BatchTrace:
+        c = cycles if record else 0
+        return cls(
+            states=np.zeros((b, c + 1), dtype=np.int64),
+            events=np.zeros((b, c + 1), dtype=np.int64),
+            n_classes=np.zeros((b, c + 1), dtype=np.int64),
+            actions=np.zeros((b, max(c, 1)), dtype=np.int64),
+            hits=np.zeros((b, max(c, 1)), dtype=np.bool_),
+            rewards=np.zeros((b, max(c, 1)), dtype=np.float64),
+            poses=np.zeros((b, c + 1, 3), dtype=np.float64),
+        )
+
+
+def run_batch(world_index: tuple[np.ndarray, ...], arrays: AgentArrays, cycles: int, record: bool = True) -> BatchTrace:
+    """Advance every robot of the batch by ``cycles`` cycles in one compiled call.
+
+    A batch of one runs :func:`rollout_kernel` directly (no thread start-up); larger batches run
+    robots in parallel threads. Without ``record`` only the final state is kept (for speed).
+    """
+    out = BatchTrace.empty(arrays.size, cycles, record)
+    kernel = rollout_kernel_b1 if arrays.size == 1 else batch_rollout_kernel
+    kernel(
+        *world_index, arrays.poses, arrays.par, arrays.ipar, arrays.rams, arrays.counts, arrays.awmeta,
+        arrays.mappings, arrays.aw_rng, arrays.tables, arrays.q_rng, arrays.rewards, cycles,
+        out.states, out.events, out.n_classes, out.actions, out.hits, out.rewards, out.poses, record,
+    )  # fmt: skip
+    return out
+
+
+@njit(cache=True)
+def rollout_kernel_b1(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    poses: np.ndarray,
+    par: np.ndarray,
+    ipar: np.ndarray,
+    rams: np.ndarray,
+    counts: np.ndarray,
+    awmeta: np.ndarray,
+    mappings: np.ndarray,
+    aw_rng: np.ndarray,
+    tables: np.ndarray,
+    q_rng: np.ndarray,
+    rewards: np.ndarray,
+    cycles: int,
+    out_states: np.ndarray,
+    out_events: np.ndarray,
+    out_classes: np.ndarray,
+    out_actions: np.ndarray,
+    out_hits: np.ndarray,
+    out_rewards: np.ndarray,
+    out_poses: np.ndarray,
+    record: bool,
+) -> None:
+    """The batch signature for a single robot, without the parallel runtime."""
+    rollout_kernel(
+        segments, circles, meta, cell_start, cell_items, poses[0], par[0], ipar[0], rams[0], counts[0],
+        awmeta[0], mappings[0], aw_rng[0], tables[0], q_rng[0], rewards[0], cycles,
+        out_states[0], out_events[0], out_classes[0], out_actions[0], out_hits[0], out_rewards[0],
+        out_poses[0], record,
+    )  # fmt: skip
