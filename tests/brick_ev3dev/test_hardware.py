@@ -195,7 +195,7 @@ def test_bad_action_refused(brick: ModuleType, robot):
 
 def test_missing_sensor_is_a_clear_error(brick: ModuleType, sysfs: FakeSysfs):
     (sysfs.sensor_dir["in4"] / "driver_name").write_text("lego-ev3-color\n")  # the wrong sensor on S4
-    with pytest.raises(brick.RobotError, match="UltrasonicSensor.*wiring"):
+    with pytest.raises(brick.RobotError, match=r"UltrasonicSensor.*wiring"):
         brick.EV3Robot()
 
 
