@@ -16,11 +16,15 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out runs/env1
 
-## test: lint, type check and the whole test suite
-test: $(STAMP)
+## test: lint, type check and the whole test suite (the Java controller's JUnit tests included)
+test: $(STAMP) java-test
 	$(VENV)/bin/ruff check src tests benchmarks
 	$(VENV)/bin/mypy
 	$(VENV)/bin/pytest -q
+
+## java-test: the leJOS controller's JUnit tests (brick/lejos; Maven fetches its dependencies)
+java-test:
+	mvn -q -f brick/lejos verify
 
 bench: $(STAMP)
 	$(VENV)/bin/wisardq bench

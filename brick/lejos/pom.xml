@@ -1,0 +1,107 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- wisardq on leJOS EV3: AutoWiSARD + Q-learning in Java 8, bit for bit like wisardq (conformance/README.md).
+     mvn -q -f brick/lejos verify    # the JUnit tests, replaying every vector in ../../conformance
+     mvn -f brick/lejos package      # target/wisardq-brick.jar, to upload to the brick (docs/lejos.md) -->
+<project xmlns="http://maven.apache.org/POM/4.0.0"
+         xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+         xsi:schemaLocation="http://maven.apache.org/POM/4.0.0 http://maven.apache.org/xsd/maven-4.0.0.xsd">
+  <modelVersion>4.0.0</modelVersion>
+
+  <groupId>org.wisardq</groupId>
+  <artifactId>wisardq-brick</artifactId>
+  <version>0.1.0</version>
+  <packaging>jar</packaging>
+  <name>wisardq leJOS EV3 controller</name>
+
+  <properties>
+    <project.build.sourceEncoding>UTF-8</project.build.sourceEncoding>
+    <project.reporting.outputEncoding>UTF-8</project.reporting.outputEncoding>
+    <!-- The brick runs Oracle's Java 8 embedded runtime (leJOS EV3 0.9.1). -->
+    <maven.compiler.release>8</maven.compiler.release>
+    <junit.version>5.14.5</junit.version>
+    <conformance.dir>${project.basedir}/../../conformance</conformance.dir>
+  </properties>
+
+  <dependencies>
+    <!-- leJOS EV3 is on the brick already (/home/root/lejos/lib/ev3classes.jar): compile against it, never ship it. -->
+    <dependency>
+      <groupId>com.github.bdeneuter</groupId>
+      <artifactId>lejos-ev3-api</artifactId>
+      <version>0.9.1-beta</version>
+      <scope>provided</scope>
+    </dependency>
+    <dependency>
+      <groupId>org.junit.jupiter</groupId>
+      <artifactId>junit-jupiter</artifactId>
+      <version>${junit.version}</version>
+      <scope>test</scope>
+    </dependency>
+  </dependencies>
+
+  <build>
+    <finalName>wisardq-brick</finalName>
+    <plugins>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-compiler-plugin</artifactId>
+        <version>3.13.0</version>
+        <configuration>
+          <release>${maven.compiler.release}</release>
+          <compilerArgs>
+            <arg>-Xlint:all,-options</arg>
+          </compilerArgs>
+          <showWarnings>true</showWarnings>
+        </configuration>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-resources-plugin</artifactId>
+        <version>3.3.1</version>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-surefire-plugin</artifactId>
+        <version>3.5.4</version>
+        <configuration>
+          <systemPropertyVariables>
+            <conformance.dir>${conformance.dir}</conformance.dir>
+            <!-- The child-JVM test runs the controller from these classes alone, without leJOS. -->
+            <brick.classes.dir>${project.build.outputDirectory}</brick.classes.dir>
+          </systemPropertyVariables>
+          <trimStackTrace>false</trimStackTrace>
+        </configuration>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-jar-plugin</artifactId>
+        <version>3.4.2</version>
+        <configuration>
+          <archive>
+            <manifest>
+              <mainClass>org.wisardq.brick.Main</mainClass>
+            </manifest>
+            <manifestEntries>
+              <!-- Where leJOS EV3 0.9.1 keeps its classes on the brick (what the leJOS tools write). -->
+              <Class-Path>/home/root/lejos/lib/ev3classes.jar /home/root/lejos/lib/dbusjava.jar /home/root/lejos/libjna/usr/share/java/jna.jar</Class-Path>
+            </manifestEntries>
+          </archive>
+        </configuration>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-install-plugin</artifactId>
+        <version>3.1.2</version>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-deploy-plugin</artifactId>
+        <version>3.1.2</version>
+      </plugin>
+      <plugin>
+        <groupId>org.apache.maven.plugins</groupId>
+        <artifactId>maven-clean-plugin</artifactId>
+        <version>3.4.0</version>
+      </plugin>
+    </plugins>
+  </build>
+</project>

@@ -1,0 +1,31 @@
+package org.wisardq.brick;
+
+/**
+ * The paper's presets, as in wisardq.presets (PresetsTest checks them against the conformance vectors):
+ * paper-sim = Tables 1-3, paper-ev3 = Tables 4-6, both with the AutoWiSARD defaults
+ * (tuple 3, window 0.5-0.9, theta null, partial training, 128 classes).
+ */
+public final class Presets {
+    public static final String PAPER_SIM = "paper-sim";
+    public static final String PAPER_EV3 = "paper-ev3";
+    public static final double SONAR_THRESHOLD_M = 0.45;
+
+    private Presets() {}
+
+    public static AutoWiSARDConfig defaultAutoWiSARD(long seed) {
+        return new AutoWiSARDConfig(30, 3, 0.5, 0.9, null, true, 128, seed);
+    }
+
+    /** The preset with both learners seeded from seed; IllegalArgumentException names the known presets. */
+    public static AgentConfig get(String name, long seed) {
+        if (PAPER_SIM.equals(name)) {
+            return new AgentConfig(AgentConfig.SONAR13, SONAR_THRESHOLD_M, defaultAutoWiSARD(seed),
+                    new QConfig(0.1, 0.9, 0.1, 3, 128, seed), RewardTable.TABLE2_SIM);
+        }
+        if (PAPER_EV3.equals(name)) {
+            return new AgentConfig(AgentConfig.EV3, Encoding.EV3_OBSTACLE_CM, defaultAutoWiSARD(seed),
+                    new QConfig(0.1, 0.9, 0.2, 3, 128, seed), RewardTable.TABLE5_EV3);
+        }
+        throw new IllegalArgumentException("unknown preset " + Json.quote(name) + "; expected one of: " + PAPER_SIM + ", " + PAPER_EV3);
+    }
+}

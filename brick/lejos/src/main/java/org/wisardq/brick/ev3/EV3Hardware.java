@@ -1,0 +1,15 @@
+package org.wisardq.brick.ev3;
+
+import org.wisardq.brick.DriveRobot;
+
+/**
+ * Opens the real EV3 (leJOS): the only entry point from the rest of the controller into code that
+ * needs leJOS, so that --sim mode runs on any JVM without the leJOS classes.
+ */
+public final class EV3Hardware {
+    private EV3Hardware() {}
+
+    public static DriveRobot open(DriveRobot.Geometry geometry) {
+        return new DriveRobot(LejosHardware.open(geometry.speedDegPerS), geometry);
+    }
+}
