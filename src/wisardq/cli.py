@@ -43,12 +43,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     from wisardq.errors import UsageError
     from wisardq.knowledge import KnowledgeError
+    from wisardq.sim.world import WorldError
 
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (UsageError, KnowledgeError) as e:
+    except (UsageError, KnowledgeError, WorldError) as e:
         print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -54,7 +54,7 @@ def next_below(state: np.ndarray, k: int) -> int:
     while True:
         r = next_u64(state) >> np.uint64(1)
         if r < limit:
-            return int(r % kk)
+            return np.int64(r % kk)
 
 
 @njit(cache=True)

@@ -10,15 +10,17 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from wisardq import knowledge
-from wisardq.agent import EVENT_CODES, SelfLearningAgent
+from wisardq.agent import SelfLearningAgent
 from wisardq.errors import UsageError
 from wisardq.presets import DEFAULT_PRESET, AgentConfig, preset
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
+from wisardq.sim.rollout import AgentArrays, BatchTrace, run_batch
 from wisardq.sim.world import World, WorldError, load_world
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
@@ -36,6 +38,29 @@ class Trace:
     hits: np.ndarray  # (C,) bool
     rewards: np.ndarray  # (C,)
     poses: np.ndarray  # (C + 1, 3) x, y, heading_deg
+
+    @classmethod
+    def empty(cls, cycles: int) -> Trace:
+        return cls(
+            states=np.empty(cycles + 1, dtype=np.int64),
+            events=np.empty(cycles + 1, dtype=np.int64),
+            n_classes=np.empty(cycles + 1, dtype=np.int64),
+            actions=np.empty(cycles, dtype=np.int64),
+            hits=np.zeros(cycles, dtype=np.bool_),
+            rewards=np.empty(cycles, dtype=np.float64),
+            poses=np.empty((cycles + 1, 3), dtype=np.float64),
+        )
+
+    def fill(self, out: BatchTrace, b: int, done: int, n: int) -> None:
+        """Copy robot b's rows of a batched chunk of n cycles that starts after ``done`` cycles."""
+        first = 0 if done == 0 else 1  # row 0 of a later chunk repeats the previous chunk's last row
+        self.states[done + first : done + n + 1] = out.states[b, first : n + 1]
+        self.events[done + first : done + n + 1] = out.events[b, first : n + 1]
+        self.n_classes[done + first : done + n + 1] = out.n_classes[b, first : n + 1]
+        self.poses[done + first : done + n + 1] = out.poses[b, first : n + 1]
+        self.actions[done : done + n] = out.actions[b, :n]
+        self.hits[done : done + n] = out.hits[b, :n]
+        self.rewards[done : done + n] = out.rewards[b, :n]
 
 
 @dataclass
@@ -85,32 +110,63 @@ def simulate(
     preset_name: str | None = None,
     knowledge_in: str | Path | None = None,
     config: AgentConfig | None = None,
-    robot_params: dict[str, float] | None = None,
+    robot_params: dict[str, Any] | None = None,
     on_cycle: Callable[[int], None] | None = None,
 ) -> Run:
-    """Run the Figure 7 loop for ``cycles`` cycles and record everything."""
+    """Run the Figure 7 loop for ``cycles`` cycles and record everything (one robot)."""
+    return simulate_batch(
+        world, robot_kind, cycles, [seed], preset_name=preset_name, knowledge_in=[knowledge_in],
+        config=config, robot_params=robot_params, on_cycle=on_cycle,
+    )[0]  # fmt: skip
+
+
+def simulate_batch(
+    world: World,
+    robot_kind: str,
+    cycles: int,
+    seeds: list[int],
+    *,
+    preset_name: str | None = None,
+    knowledge_in: list[str | Path | None] | None = None,
+    config: AgentConfig | None = None,
+    robot_params: dict[str, Any] | None = None,
+    on_cycle: Callable[[int], None] | None = None,
+    chunk: int = 5_000,
+) -> list[Run]:
+    """One run per seed, all robots advanced together by the fused, parallel rollout kernel.
+
+    ``knowledge_in[b]`` (if given) is the knowledge robot b starts from. ``on_cycle(i)`` is called
+    after each chunk with the number of cycles done so far (for progress bars).
+    """
     if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
         raise UsageError(f"cycles must be a positive integer, got {cycles!r}")
-    agent, name = make_agent(robot_kind, preset_name, seed, knowledge_in, config)
-    robot = SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **(robot_params or {}))
-    states_before = agent.n_states
-    t = Trace(
-        states=np.empty(cycles + 1, dtype=np.int64),
-        events=np.empty(cycles + 1, dtype=np.int64),
-        n_classes=np.empty(cycles + 1, dtype=np.int64),
-        actions=np.empty(cycles, dtype=np.int64),
-        hits=np.zeros(cycles, dtype=np.bool_),
-        rewards=np.empty(cycles, dtype=np.float64),
-        poses=np.empty((cycles + 1, 3), dtype=np.float64),
-    )
-    agent.state = -1  # a new run starts from a new reading, whatever was learned before
-    s, ev = agent.start(agent.encode(robot.sense()))
-    t.states[0], t.events[0], t.n_classes[0], t.poses[0] = s, EVENT_CODES[ev], agent.n_states, robot.pose
-    for i in range(cycles):
-        c = agent.cycle(robot)
-        t.actions[i], t.hits[i], t.rewards[i] = c.action, c.hit, c.reward
-        t.states[i + 1], t.events[i + 1], t.n_classes[i + 1] = c.next_state, EVENT_CODES[c.event], agent.n_states
-        t.poses[i + 1] = robot.pose
+    if not seeds:
+        raise UsageError("at least one seed is needed")
+    starts = knowledge_in or [None] * len(seeds)
+    made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
+    agents = [a for a, _ in made]
+    try:
+        robots = [SimRobot(world, robot_kind, seed=derive_seed(s, SIM_STREAM), **(robot_params or {})) for s in seeds]
+    except (ValueError, TypeError) as e:
+        raise UsageError(f"robot parameters: {e}") from None
+    before = [a.n_states for a in agents]
+    for a in agents:
+        a.state = -1  # a new run starts from a new reading, whatever was learned before
+    arrays = AgentArrays.stack(agents, robots)
+    traces = [Trace.empty(cycles) for _ in seeds]
+    done = 0
+    while done < cycles:
+        n = min(chunk, cycles - done)
+        out = run_batch(world.index, arrays, n)
+        for b, t in enumerate(traces):
+            t.fill(out, b, done, n)
+        done += n
         if on_cycle is not None:
-            on_cycle(i)
-    return Run(world, robot, agent, name, seed, states_before, t)
+            on_cycle(done)
+    arrays.unstack(agents, robots)
+    for a, t in zip(agents, traces, strict=True):
+        a.events += np.bincount(t.events[t.events >= 0], minlength=3)
+    return [
+        Run(world, rb, ag, name, s, b0, t)
+        for (ag, name), rb, s, b0, t in zip(made, robots, seeds, before, traces, strict=True)
+    ]

@@ -57,7 +57,7 @@ def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
     """The reward of one cycle (Tables 2 and 5)."""
     if action == FORWARD:
         return table[HIT] if hit else table[FORWARD_OK]
-    if last_spin in (NO_SPIN, action):
+    if last_spin == NO_SPIN or last_spin == action:  # noqa: SIM109 - numba cannot type a tuple "in" of mixed types
         return table[SPIN_SAME]
     return table[SPIN_OPPOSITE]
 
@@ -65,6 +65,6 @@ def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
 @njit(cache=True)
 def next_last_spin(action: int, last_spin: int) -> int:
     """The spin direction remembered after ``action`` (forward moves keep the previous one)."""
-    if action in (SPIN_LEFT, SPIN_RIGHT):
+    if action == SPIN_LEFT or action == SPIN_RIGHT:  # noqa: SIM109
         return action
     return last_spin

@@ -14,6 +14,7 @@ be built from and written back to :class:`SelfLearningAgent` objects.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit, prange
@@ -63,9 +64,7 @@ def sense_encode(
             segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH],
             sensor_buf,
         )  # fmt: skip
-        encode_ev3_kernel(
-            sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES, bits
-        )
+        encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES, bits)
 
 
 @njit(cache=True)
@@ -303,7 +302,7 @@ def run_batch(world_index: tuple[np.ndarray, ...], arrays: AgentArrays, cycles: 
     robots in parallel threads. Without ``record`` only the final state is kept (for speed).
     """
     out = BatchTrace.empty(arrays.size, cycles, record)
-    kernel = rollout_kernel_b1 if arrays.size == 1 else batch_rollout_kernel
+    kernel: Any = rollout_kernel_b1 if arrays.size == 1 else batch_rollout_kernel
     kernel(
         *world_index, arrays.poses, arrays.par, arrays.ipar, arrays.rams, arrays.counts, arrays.awmeta,
         arrays.mappings, arrays.aw_rng, arrays.tables, arrays.q_rng, arrays.rewards, cycles,

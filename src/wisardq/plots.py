@@ -1,0 +1,98 @@
+"""Figures of a run, in the style of the seed paper (Figures 9-13, 17, 18). Plotting only: no logic.
+
+matplotlib runs on the non-interactive Agg backend so figures render on a headless machine.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.patches import Circle, Polygon
+
+from wisardq.encoding import COLS, ROWS
+from wisardq.sim.world import World
+
+DPI = 110
+
+
+def draw_world(ax: Axes, world: World) -> None:
+    for x0, y0, x1, y1 in world.segments:
+        ax.plot([x0, x1], [y0, y1], color="black", lw=1.6, solid_capstyle="round")
+    for poly in world.solids():
+        ax.add_patch(Polygon(poly, closed=True, facecolor="0.75", edgecolor="black", lw=1.0))
+    for cx, cy, r in world.circles:
+        ax.add_patch(Circle((cx, cy), r, facecolor="0.75", edgecolor="black", lw=1.0))
+    ax.set_xlim(-0.05, world.width + 0.05)
+    ax.set_ylim(-0.05, world.height + 0.05)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def trace(path: Path, world: World, poses: np.ndarray, hits: np.ndarray, radius: float, title: str) -> None:
+    """The path over the world with hits marked (Figures 10 and 12)."""
+    fig, ax = plt.subplots(figsize=(7, 7 * world.height / world.width + 0.6), dpi=DPI)
+    draw_world(ax, world)
+    ax.plot(poses[:, 0], poses[:, 1], color="tab:blue", lw=0.9, alpha=0.8, label="path")
+    hit_at = poses[1:][hits]
+    ax.scatter(hit_at[:, 0], hit_at[:, 1], s=18, color="tab:red", marker="x", zorder=3, label=f"hits ({hits.sum()})")
+    ax.add_patch(Circle((poses[0, 0], poses[0, 1]), radius, fill=False, edgecolor="tab:green", lw=1.5, label="start"))
+    ax.add_patch(Circle((poses[-1, 0], poses[-1, 1]), radius, fill=False, edgecolor="tab:purple", lw=1.5, label="end"))
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def curves(
+    path: Path,
+    series: Sequence[tuple[str, Sequence[float] | np.ndarray]],
+    ylabel: str,
+    title: str,
+    x: Sequence[int] | np.ndarray | None = None,
+    band: tuple[np.ndarray, np.ndarray] | None = None,
+) -> None:
+    """Curves against run cycles (states: Figures 11, 13, 17; hits: Figure 18)."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=DPI)
+    for label, ys in series:
+        xs = np.arange(1, len(ys) + 1) if x is None else np.asarray(x)
+        ax.plot(xs, ys, lw=1.6, label=label)
+    if band is not None:
+        xs = np.arange(1, len(band[0]) + 1) if x is None else np.asarray(x)
+        ax.fill_between(xs, band[0], band[1], alpha=0.2, label="min-max over seeds")
+    ax.set_xlabel("run cycles")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
+    """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set."""
+    n = max(1, len(images))
+    cols = min(10, n)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(1.1 * cols + 0.4, 1.35 * rows + 0.6), dpi=DPI, squeeze=False)
+    for k, ax in enumerate(axes.ravel()):
+        ax.set_xticks([])
+        ax.set_yticks([])
+        if k < len(images):
+            ax.imshow(np.asarray(images[k]).reshape(ROWS, COLS), cmap="Greys", vmin=0, vmax=1)
+            ax.set_title(f"state {k}", fontsize=8)
+        else:
+            ax.axis("off")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
