@@ -207,7 +207,9 @@ def test_ev3_ultrasonic_cone_sees_off_axis() -> None:
     world = room(circles=[{"center": [1.0 + math.cos(a), 2.0 + math.sin(a)], "radius": 0.03}])
     assert cast_ray(*world.index, 1.0, 2.0, 0.0, 5.0) == 3.0  # central ray: the far wall
     reading = ev3(world, (1.0, 2.0, 0.0))
-    assert 90.0 < reading.distance_cm < 100.0 * (1.0 - 0.03 - RE) + 0.5
+    off = math.sin(math.radians(1.0))  # the +10° ray passes 1° from the can's centre
+    t = math.cos(math.radians(1.0)) - math.sqrt(0.03**2 - off**2)
+    assert reading.distance_cm == pytest.approx((t - RE) * 100.0, abs=1e-9)
 
 
 def test_ev3_head_on_push_presses_both_bumpers() -> None:

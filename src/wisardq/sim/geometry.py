@@ -23,9 +23,7 @@ INF = math.inf
 
 
 @njit(cache=True)
-def ray_segment(
-    x: float, y: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float
-) -> float:
+def ray_segment(x: float, y: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float) -> float:
     """Distance along the unit ray (x, y) + t (dx, dy) to segment (x0, y0)-(x1, y1); inf on a miss."""
     ex = x1 - x0
     ey = y1 - y0
@@ -84,9 +82,7 @@ def disc_hits_circle(x: float, y: float, r: float, cx: float, cy: float, cr: flo
 
 
 @njit(cache=True)
-def _item_ray(
-    segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, dx: float, dy: float
-) -> float:
+def _item_ray(segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, dx: float, dy: float) -> float:
     m = segments.shape[0]
     if k < m:
         return ray_segment(x, y, dx, dy, segments[k, 0], segments[k, 1], segments[k, 2], segments[k, 3])

@@ -125,9 +125,7 @@ def sonar13_kernel(
     """Write the 13 sonar ranges (metres from the body surface) into ``out13``."""
     for k in range(SONAR13_COUNT):
         a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
-        t = cast_ray(
-            segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, max_range_m + radius_m
-        )
+        t = cast_ray(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, max_range_m + radius_m)
         out13[k] = min(max(t - radius_m, 0.0), max_range_m)
 
 
@@ -153,8 +151,6 @@ def ev3_sense_kernel(
         t = cast_ray(segments, circles, meta, cell_start, cell_items, x, y, a, us_max_m + radius_m)
         best = min(best, max(t - radius_m, 0.0))
     out3[0] = NO_ECHO_CM if best >= us_max_m else best * 100.0
-    c = math.cos(pose[2] * DEG)
-    s = math.sin(pose[2] * DEG)
     for side in range(2):
         sign = 1.0 if side == 0 else -1.0
         pressed = 0.0
@@ -205,12 +201,8 @@ class SimRobot:
         self.world = world if isinstance(world, World) else load_world(world)
         self.kind = kind
         self.step_m = float(step_m if step_m is not None else (SONAR13_STEP_M if sonar else EV3_STEP_M))
-        self.spin_deg = float(
-            spin_deg if spin_deg is not None else (SONAR13_SPIN_DEG if sonar else EV3_SPIN_DEG)
-        )
-        self.radius_m = float(
-            radius_m if radius_m is not None else (SONAR13_RADIUS_M if sonar else EV3_RADIUS_M)
-        )
+        self.spin_deg = float(spin_deg if spin_deg is not None else (SONAR13_SPIN_DEG if sonar else EV3_SPIN_DEG))
+        self.radius_m = float(radius_m if radius_m is not None else (SONAR13_RADIUS_M if sonar else EV3_RADIUS_M))
         default_range = SONAR13_MAX_RANGE_M if sonar else EV3_US_MAX_RANGE_M
         self.max_range_m = float(max_range_m if max_range_m is not None else default_range)
         self.touch_reach_m = float(touch_reach_m if touch_reach_m is not None else EV3_TOUCH_REACH_M)
@@ -222,9 +214,7 @@ class SimRobot:
             raise ValueError(f"spin_deg must be finite, got {self.spin_deg}")
         if self.step_m >= 2 * self.radius_m:
             # A disc moving less than its diameter cannot pass through a zero-thickness wall.
-            raise ValueError(
-                f"step_m ({self.step_m}) must be smaller than the diameter ({2 * self.radius_m})"
-            )
+            raise ValueError(f"step_m ({self.step_m}) must be smaller than the diameter ({2 * self.radius_m})")
         self.rng = SplitMix64(seed)
         self._pose = np.zeros(3, dtype=np.float64)
         self._out = np.zeros(SONAR13_COUNT if sonar else 3, dtype=np.float64)
@@ -235,9 +225,7 @@ class SimRobot:
         if pose is None:
             pose = self.world.start
             if pose is not None and not self.world.is_free(pose[0], pose[1], self.radius_m):
-                raise ValueError(
-                    f"the start pose of world {self.world.name} does not fit radius {self.radius_m}"
-                )
+                raise ValueError(f"the start pose of world {self.world.name} does not fit radius {self.radius_m}")
         elif not self.world.is_free(float(pose[0]), float(pose[1]), self.radius_m):
             raise ValueError(f"pose {tuple(pose)} is not free for a robot of radius {self.radius_m} m")
         if pose is None:
@@ -261,19 +249,13 @@ class SimRobot:
         if self.kind == "sonar13":
             sonar13_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self._out)
             return SonarReading(ranges=self._out.copy())
-        ev3_sense_kernel(
-            *self.world.index, self._pose, self.radius_m, self.max_range_m, self.touch_reach_m, self._out
-        )
+        ev3_sense_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self.touch_reach_m, self._out)
         return EV3Reading(
             distance_cm=float(self._out[0]), touch_left=bool(self._out[1]), touch_right=bool(self._out[2])
         )
 
     def act(self, action: int) -> Outcome:
-        if (
-            isinstance(action, bool)
-            or not isinstance(action, int | np.integer)
-            or int(action) not in (0, 1, 2)
-        ):
+        if isinstance(action, bool) or not isinstance(action, int | np.integer) or int(action) not in (0, 1, 2):
             raise ValueError(f"action must be 0 (forward), 1 (spin left) or 2 (spin right), got {action!r}")
         a = int(action)
         hit = bool(move_kernel(*self.world.index, self._pose, a, self.step_m, self.spin_deg, self.radius_m))

@@ -148,8 +148,7 @@ class _Problems:
         if not self.items:
             return
         lines = [
-            f"{self.source}{f':{line}' if line is not None else ''}: {path}: {what}"
-            for path, line, what in self.items
+            f"{self.source}{f':{line}' if line is not None else ''}: {path}: {what}" for path, line, what in self.items
         ]
         raise WorldError("\n".join(lines), source=self.source, problems=list(self.items))
 
@@ -224,10 +223,7 @@ def _box_corners(box: _Box) -> list[tuple[float, float]]:
     hw, hh = box.size[0] / 2.0, box.size[1] / 2.0
     a = math.radians(box.angle)
     c, s = math.cos(a), math.sin(a)
-    return [
-        (cx + lx * c - ly * s, cy + lx * s + ly * c)
-        for lx, ly in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh))
-    ]
+    return [(cx + lx * c - ly * s, cy + lx * s + ly * c) for lx, ly in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh))]
 
 
 # ------------------------------------------------------------------------------------------ world
@@ -269,9 +265,7 @@ class World:
 
     def is_free(self, x: float, y: float, radius: float) -> bool:
         """Is a robot disc of ``radius`` at (x, y) inside the world and clear of every obstacle?"""
-        return bool(
-            _pose_free(*self.index, self.solid_xy, self.solid_start, self.size[0], self.size[1], x, y, radius)
-        )
+        return bool(_pose_free(*self.index, self.solid_xy, self.solid_start, self.size[0], self.size[1], x, y, radius))
 
 
 @njit(cache=True)
@@ -320,10 +314,7 @@ def world_from_dict(
         problems.add((), f"expected {_expected(())}, got {type(data).__name__}")
         problems.raise_if_any()
     # An empty list written as a bare key ("walls:") means no items.
-    data = {
-        k: ([] if v is None and k in ("walls", "boxes", "circles", "polygons") else v)
-        for k, v in data.items()
-    }
+    data = {k: ([] if v is None and k in ("walls", "boxes", "circles", "polygons") else v) for k, v in data.items()}
     try:
         spec = _Spec.model_validate(data)
     except ValidationError as exc:
@@ -377,9 +368,7 @@ def world_from_dict(
     for i, box in enumerate(spec.boxes):
         bad = [k for k, v in enumerate(box.size) if v <= 0]
         for k in bad:
-            problems.add(
-                ("boxes", i, "size", k), f"must be > 0, got {box.size[k]} (expected {_EXPECTED['size']})"
-            )
+            problems.add(("boxes", i, "size", k), f"must be > 0, got {box.size[k]} (expected {_EXPECTED['size']})")
         if bad:
             continue
         corners = _box_corners(box)
@@ -475,9 +464,7 @@ def load_world(name_or_path: str | Path, *, radius_m: float = START_CHECK_RADIUS
     if node is not None:
         _node_lines(node, (), lines, problems)
         problems.raise_if_any()
-    return world_from_dict(
-        data, source=source, default_name=path.stem, radius_m=radius_m, lines=lines, path=path
-    )
+    return world_from_dict(data, source=source, default_name=path.stem, radius_m=radius_m, lines=lines, path=path)
 
 
 def free_pose(world: World, radius: float, rng: SplitMix64) -> tuple[float, float, float]:
@@ -537,7 +524,5 @@ def coverage_cells(world: World, cell: float = 0.25, *, radius: float) -> np.nda
     nx = max(1, math.ceil(world.size[0] / cell - 1e-9))
     ny = max(1, math.ceil(world.size[1] / cell - 1e-9))
     out = np.zeros((ny, nx), dtype=np.bool_)
-    _free_mask(
-        *world.index, world.solid_xy, world.solid_start, world.size[0], world.size[1], cell, radius, out
-    )
+    _free_mask(*world.index, world.solid_xy, world.solid_start, world.size[0], world.size[1], cell, radius, out)
     return out
