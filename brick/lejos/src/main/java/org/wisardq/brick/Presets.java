@@ -3,17 +3,18 @@ package org.wisardq.brick;
 /**
  * The paper's presets, as in wisardq.presets (PresetsTest checks them against the conformance vectors):
  * paper-sim = Tables 1-3, paper-ev3 = Tables 4-6, both with the AutoWiSARD defaults
- * (tuple 3, window 0.5-0.9, theta null, partial training, 128 classes).
+ * (tuple 3, window 0.7-0.9 as calibrated in docs/calibration.md, theta null, partial training,
+ * 128 classes; sonar threshold 0.08 m).
  */
 public final class Presets {
     public static final String PAPER_SIM = "paper-sim";
     public static final String PAPER_EV3 = "paper-ev3";
-    public static final double SONAR_THRESHOLD_M = 0.45;
+    public static final double SONAR_THRESHOLD_M = 0.08;
 
     private Presets() {}
 
     public static AutoWiSARDConfig defaultAutoWiSARD(long seed) {
-        return new AutoWiSARDConfig(30, 3, 0.5, 0.9, null, true, 128, seed);
+        return new AutoWiSARDConfig(30, 3, 0.7, 0.9, null, true, 128, seed);
     }
 
     /** The preset with both learners seeded from seed; IllegalArgumentException names the known presets. */
