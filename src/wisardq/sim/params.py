@@ -11,7 +11,9 @@ pattern by one sensor. Sonars read up to 1.5 m from the body surface: far enough
 wall of a room, short enough that open space reads "far".
 
 ev3 (paper §V, Figures 14-16): a LEGO EV3 two-wheel robot, about 0.17 m wide -> radius 0.085 m.
-3 cm per forward cycle (a short motor burst on a table-sized arena), 15° spins. The ultrasonic
+3 cm per forward cycle (a short motor burst on a table-sized arena) and 45° spins: with only the
+Table 4 bits to go by, a wide turn is what gets the narrow ultrasonic cone off an obstacle
+(docs/calibration.md: 15° spins gave 9 % hits in 250 cycles, 45° gave 4.5 %). The ultrasonic
 sensor hears up to 2.55 m (EV3 US-DIST-CM). The touch bumpers reach 3 cm ahead of the body (one
 forward step): an obstacle that blocks the next forward move in front of a bumper presses it, as
 pushing into a wall does on the brick (Table 4 L/R bits).
@@ -26,7 +28,7 @@ SONAR13_MAX_RANGE_M = 1.5
 
 EV3_RADIUS_M = 0.085
 EV3_STEP_M = 0.03
-EV3_SPIN_DEG = 15.0
+EV3_SPIN_DEG = 45.0
 EV3_US_MAX_RANGE_M = 2.55
 EV3_TOUCH_REACH_M = 0.03
 

@@ -41,11 +41,11 @@ class AutoWiSARDConfig:
     """
 
     input_bits: int = 30
-    tuple_size: int = 3
+    tuple_size: int = 2
     w_min: float = 0.7
-    w_max: float = 0.9
+    w_max: float = 0.87
     theta: float | None = None
-    partial: bool = True
+    partial: bool = False
     max_classes: int = 128
     seed: int = 0
 
@@ -105,10 +105,10 @@ class AutoWiSARD:
     (0, 'recognized')
 
     :param input_bits: pattern length L (default the paper's 30).
-    :param tuple_size: bits per RAM address (default 3: N = 10 RAMs for 30 bits).
+    :param tuple_size: bits per RAM address (default 2: N = 15 RAMs for 30 bits).
     :param w_min, w_max: the learning window as fractions of N (calibrated in docs/calibration.md).
     :param theta: learning-control constant (None = always train inside the window).
-    :param partial: partial learning on (default) or full training.
+    :param partial: partial learning, or full training (default; docs/calibration.md says why).
     :param max_classes: class cap K_max (memory is preallocated for it).
     :param seed: seed for the mapping and partial-training choices (sub-stream 1 of it).
     """
@@ -116,12 +116,12 @@ class AutoWiSARD:
     def __init__(
         self,
         input_bits: int = 30,
-        tuple_size: int = 3,
+        tuple_size: int = AutoWiSARDConfig.tuple_size,
         *,
         w_min: float = AutoWiSARDConfig.w_min,
         w_max: float = AutoWiSARDConfig.w_max,
         theta: float | None = None,
-        partial: bool = True,
+        partial: bool = AutoWiSARDConfig.partial,
         max_classes: int = AutoWiSARDConfig.max_classes,
         seed: int = 0,
     ) -> None:
