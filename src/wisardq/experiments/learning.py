@@ -33,10 +33,12 @@ def run(seeds: list[int], out: Path) -> Result:
         runs = simulate_batch(resolve_world(world), kind, CYCLES, seeds)
         first, last, fwd = rates(runs)
         ok = last < first and fwd >= 0.5
-        rows.append(Row(f"{world} ({kind}), {CYCLES} cycles", "hit rate first / last 500; forward share last 500",
-                        "-", f"{first:.1%} / {last:.1%}; {fwd:.1%}", "last < first, forward >= 50 %", ok))  # fmt: skip
+        quantity = "hit rate first / last 500; forward share last 500"
+        ours = f"{first:.1%} / {last:.1%}; {fwd:.1%}"
+        rows.append(Row(f"{world} ({kind}), {CYCLES} cycles", quantity, "-", ours, "last < first, forward >= 50 %", ok))
         hits = np.stack([r.trace.hits for r in runs]).astype(float)
         series.append((world, hits.reshape(len(runs), -1, 100).mean(axis=(0, 2)) * 100))
-    plots.curves(out / "learning.png", series, "hit rate per 100 cycles (%)",
-                 f"Hit rate over {CYCLES} cycles, mean of {len(seeds)} seeds", x=np.arange(100, CYCLES + 1, 100))  # fmt: skip
+    title = f"Hit rate over {CYCLES} cycles, mean of {len(seeds)} seeds"
+    x = np.arange(100, CYCLES + 1, 100)
+    plots.curves(out / "learning.png", series, "hit rate per 100 cycles (%)", title, x=x)
     return Result("learning", f"Learning over {CYCLES} cycles (beyond the paper)", rows, ["learning.png"])
