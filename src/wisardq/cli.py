@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from wisardq import __version__
 
 # Subcommand modules, in the order ``wisardq --help`` lists them.
-COMMANDS = ("run", "view", "reproduce", "worlds", "bench", "serve", "export", "gym", "compare")
+COMMANDS = ("run", "view", "reproduce", "worlds", "bench", "sweep", "serve", "export", "gym", "compare")
 
 
 class _Parser(argparse.ArgumentParser):
