@@ -56,7 +56,8 @@ public final strictfp class DriveRobot implements Robot {
     /** Body geometry and motion settings. */
     public static final class Geometry {
         public double stepCm = 3.0;
-        public double spinDeg = 15.0;
+        /** 45 degrees, as wisardq's simulated EV3 spins (src/wisardq/sim/params.py EV3_SPIN_DEG). */
+        public double spinDeg = 45.0;
         public double wheelMm = 56.0;
         public double trackMm = 120.0;
         /** Wheel speed in degrees per second. */
@@ -97,7 +98,7 @@ public final strictfp class DriveRobot implements Robot {
     }
 
     public static final int POLL_MS = 5;
-    private static final double US_MAX_M = 2.55;
+    private static final float US_MAX_M = 2.55f;
 
     private final Hardware hw;
     private final Geometry g;

@@ -14,13 +14,14 @@ import org.wisardq.brick.ev3.EV3Hardware;
  * The leJOS EV3 controller: AutoWiSARD + Q-learning on the brick (or on a robot served by
  * {@code wisardq serve} with --sim), saving what it learned as a wisardq knowledge file.
  *
- * <p>Exit codes: 0 done, 1 the robot failed (knowledge learned so far is still saved), 2 bad input.
+ * <p>Exit codes: 0 done, 1 the robot failed, 2 bad input, 130 stopped by the user (ESCAPE, Ctrl-C,
+ * SIGTERM); in cases 1 and 130 the knowledge learned so far is still saved.
  */
 public final class Main {
     static final String PROG = "wisardq-brick";
-    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT] [--preset paper-ev3] [--cycles 250]\n"
-            + "       [--seed S] [--knowledge-in K.json] --knowledge-out K.json [--quiet]\n"
-            + "       [--step-cm 3] [--spin-deg 15] [--wheel-mm 56] [--track-mm 120] [--speed 360] [--reverse-motors]\n"
+    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset]] [--preset paper-ev3]\n"
+            + "       [--cycles 250] (--seed S | --knowledge-in K.json) --knowledge-out K.json [--quiet]\n"
+            + "       [--step-cm 3] [--spin-deg 45] [--wheel-mm 56] [--track-mm 120] [--speed 360] [--reverse-motors]\n"
             + "       [--timeout-ms 30000]";
 
     /** Bad input: one line for the user, exit 2. */
@@ -34,6 +35,7 @@ public final class Main {
 
     static final class Options {
         String sim;
+        boolean simReset;
         String preset;
         int cycles = 250;
         Long seed;
@@ -66,6 +68,10 @@ public final class Main {
             }
             if (a.equals("--quiet")) {
                 o.quiet = true;
+                continue;
+            }
+            if (a.equals("--sim-reset")) {
+                o.simReset = true;
                 continue;
             }
             if (a.equals("--reverse-motors")) {
@@ -134,6 +140,12 @@ public final class Main {
         if (o.knowledgeOut == null) {
             throw new UsageException("--knowledge-out K.json is required (where the learned knowledge is saved)");
         }
+        if (o.simReset && (o.sim == null || o.seed == null)) {
+            throw new UsageException("--sim-reset needs --sim and --seed");
+        }
+        if (o.knowledgeIn == null && o.seed == null) {
+            throw new UsageException("--seed is required for a fresh run (or give --knowledge-in)");
+        }
         try {
             o.geometry.validate();
         } catch (IllegalArgumentException e) {
@@ -183,7 +195,7 @@ public final class Main {
             String name = o.preset == null ? Presets.PAPER_EV3 : o.preset;
             AgentConfig cfg;
             try {
-                cfg = Presets.get(name, o.seed == null ? 0L : o.seed);
+                cfg = Presets.get(name, o.seed);
             } catch (IllegalArgumentException e) {
                 throw new UsageException(e.getMessage());
             }
@@ -210,7 +222,7 @@ public final class Main {
                         + " (its settings differ); leave --preset out to continue it with its own settings");
             }
         }
-        if (o.seed != null && o.seed != cfg.seed()) {
+        if (o.seed != null && o.seed != cfg.seed() && !o.simReset) {
             throw new UsageException("--seed " + Long.toUnsignedString(o.seed) + " differs from the seed "
                     + Long.toUnsignedString(cfg.seed()) + " of " + o.knowledgeIn
                     + " (its generators continue from their saved states); leave --seed out");
@@ -262,7 +274,16 @@ public final class Main {
         try {
             if (o.sim != null) {
                 Object[] hp = SimRobot.parseAddress(o.sim);
-                robot = new SimRobot((String) hp[0], (Integer) hp[1], o.timeoutMs);
+                SimRobot sim = new SimRobot((String) hp[0], (Integer) hp[1], o.timeoutMs);
+                if (o.simReset) {
+                    try {
+                        sim.reset(o.seed);
+                    } catch (IOException e) {
+                        sim.close();
+                        throw e;
+                    }
+                }
+                robot = sim;
             } else {
                 robot = EV3Hardware.open(o.geometry);
             }
@@ -313,7 +334,7 @@ public final class Main {
                         hits[0]++;
                     }
                     if (!quiet) {
-                        out.println("cycle " + (i + 1) + "/" + total + " state " + c.state + " " + Actions.NAMES[c.action]
+                        out.println("cycle " + (i + 1) + " state " + c.state + " action " + Actions.NAMES[c.action]
                                 + (c.hit ? " HIT" : "") + " reward " + c.reward + " -> state " + c.nextState + " ("
                                 + c.event.jsonName + ")");
                     }
@@ -346,6 +367,7 @@ public final class Main {
         } else {
             if (done < total) {
                 out.println("stopped by the user after " + done + " of " + total + " cycles");
+                code = 130;
             }
             out.println("done: " + done + " cycles, " + hits[0] + " hits, " + agent.autowisard().classes()
                     + " states; knowledge saved to " + o.knowledgeOut);

@@ -3,7 +3,7 @@ package org.wisardq.brick;
 /**
  * The paper's presets, as in wisardq.presets (PresetsTest checks them against the conformance vectors):
  * paper-sim = Tables 1-3, paper-ev3 = Tables 4-6, both with the AutoWiSARD defaults
- * (tuple 3, window 0.7-0.9 as calibrated in docs/calibration.md, theta null, partial training,
+ * (as calibrated in docs/calibration.md: tuple 2, window 0.7-0.87, theta null, full training,
  * 128 classes; sonar threshold 0.08 m).
  */
 public final class Presets {
@@ -14,7 +14,7 @@ public final class Presets {
     private Presets() {}
 
     public static AutoWiSARDConfig defaultAutoWiSARD(long seed) {
-        return new AutoWiSARDConfig(30, 3, 0.7, 0.9, null, true, 128, seed);
+        return new AutoWiSARDConfig(30, 2, 0.7, 0.87, null, false, 128, seed);
     }
 
     /** The preset with both learners seeded from seed; IllegalArgumentException names the known presets. */

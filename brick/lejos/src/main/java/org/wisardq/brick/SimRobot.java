@@ -18,6 +18,7 @@ import java.util.Map;
  * <pre>
  * {"op": "sense"}               -> {"ok": true, "reading": {"distance_cm": 12.5, "touch_left": false, "touch_right": true}}
  * {"op": "act", "action": 0}    -> {"ok": true, "hit": false, "moved_m": 0.03}
+ * {"op": "reset", "seed": S}   -> {"ok": true}     (--sim-reset: the served robot restarts as for seed S)
  * {"op": "close"}               -> {"ok": true}
  * any failure                   -> {"ok": false, "error": "..."}
  * </pre>
@@ -162,6 +163,10 @@ public final class SimRobot implements Robot {
         }
         @SuppressWarnings("unchecked")
         Map<String, Object> reading = (Map<String, Object>) r;
+        if (reading.containsKey("ranges") && !reading.containsKey("distance_cm")) {
+            throw new IOException("the robot served at " + where + " is a sonar13 robot; this controller drives an ev3 "
+                    + "(start the server with: wisardq serve --robot ev3)");
+        }
         Object d = reading.get("distance_cm");
         double distance = d == Json.NULL ? Double.NaN : number(d, "reading.distance_cm", clip(shown));
         return new EV3Reading(distance, bool(reading.get("touch_left"), "reading.touch_left", clip(shown)),
@@ -177,8 +182,16 @@ public final class SimRobot implements Robot {
         String shown = clip(Json.write(m));
         boolean hit = bool(m.get("hit"), "hit", shown);
         Object moved = m.get("moved_m");
-        double movedM = moved == null ? 0.0 : number(moved, "moved_m", shown);
+        double movedM = moved == null ? 0.0 : moved == Json.NULL ? Double.NaN : number(moved, "moved_m", shown);
         return new Outcome(hit, movedM);
+    }
+
+    /** {"op": "reset", "seed": S}: a fresh served robot, placed as wisardq run places it with this seed. */
+    public void reset(long seed) throws IOException {
+        Map<String, Object> req = new LinkedHashMap<String, Object>();
+        req.put("op", "reset");
+        req.put("seed", Knowledge.unsigned(seed));
+        call(req);
     }
 
     @Override

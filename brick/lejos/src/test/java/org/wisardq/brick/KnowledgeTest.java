@@ -196,8 +196,10 @@ class KnowledgeTest {
             List<Object> row = Vectors.list(at(k, "autowisard", "mapping", "0"));
             row.set(0, row.get(1));
         }, "autowisard.mapping", "permutation");
-        refused("ram index", k -> Vectors.list(at(k, "autowisard", "classes", "0", "0")).set(0, 10), "autowisard.classes[0][0][0] (ram)");
-        refused("address", k -> Vectors.list(at(k, "autowisard", "classes", "0", "0")).set(1, 8),
+        refused("ram index", k -> Vectors.list(at(k, "autowisard", "classes", "0", "0")).set(0, at(k, "autowisard", "config", "rams")),
+                "autowisard.classes[0][0][0] (ram)");
+        refused("address", k -> Vectors.list(at(k, "autowisard", "classes", "0", "0")).set(1,
+                1 << Vectors.i(at(k, "autowisard", "config", "tuple_size"))),
                 "autowisard.classes[0][0][1] (address)");
         refused("zero counter", k -> Vectors.list(at(k, "autowisard", "classes", "0", "0")).set(2, 0),
                 "autowisard.classes[0][0][2] (value)");
@@ -205,7 +207,8 @@ class KnowledgeTest {
             List<Object> cells = Vectors.list(at(k, "autowisard", "classes", "0"));
             cells.add(cells.get(0));
         }, "autowisard.classes[0]", "once");
-        refused("derived count", k -> Vectors.obj(at(k, "autowisard", "config")).put("w_min_count", 4),
+        refused("derived count", k -> Vectors.obj(at(k, "autowisard", "config")).put("w_min_count",
+                Vectors.i(at(k, "autowisard", "config", "w_min_count")) - 1),
                 "autowisard.config.w_min_count", "derived");
         refused("window", k -> Vectors.obj(at(k, "autowisard", "config")).put("w_min", 0.95), "autowisard.config");
         refused("max_states", k -> Vectors.obj(at(k, "qlearning", "config")).put("max_states", 64), "max_states", "max_classes");
