@@ -785,7 +785,7 @@ class EV3Robot(object):
     :param poll_s: touch polling interval during a move.
     """
 
-    def __init__(self, speed=40, forward_s=0.4, spin_s=0.3, poll_s=0.01):
+    def __init__(self, speed=40, forward_s=0.15, spin_s=0.25, poll_s=0.01):
         try:
             from ev3dev2 import DeviceNotFound
             from ev3dev2.motor import OUTPUT_A, OUTPUT_D, MoveTank
@@ -1044,8 +1044,9 @@ def build_parser():
     p.add_argument("--knowledge-in", metavar="K.json", help="continue from this knowledge file")
     p.add_argument("--knowledge-out", metavar="K.json", required=True, help="write the knowledge here")
     p.add_argument("--speed", type=_percent, default=40.0, help="wheel speed, percent (hardware; default 40)")
-    p.add_argument("--forward-s", type=_positive, default=0.4, help="seconds per forward move (default 0.4)")
-    p.add_argument("--spin-s", type=_positive, default=0.3, help="seconds per spin (default 0.3)")
+    # defaults ~ the simulated ev3 (3 cm steps, 45-degree spins) for 56 mm wheels 12 cm apart at 40 %
+    p.add_argument("--forward-s", type=_positive, default=0.15, help="seconds per forward move (default 0.15)")
+    p.add_argument("--spin-s", type=_positive, default=0.25, help="seconds per spin (default 0.25)")
     p.add_argument("--quiet", action="store_true", help="no per-cycle lines, only the summary")
     return p
 
