@@ -326,10 +326,12 @@ public final class Main {
         Robot guarded = new StoppableRobot(robot, stop);
         String failure = null;
         final int[] hits = new int[1];
+        final int[] completed = new int[1];
         try {
             done = agent.run(guarded, o.cycles, new Agent.Listener() {
                 @Override
                 public void onCycle(int i, Agent.Cycle c) {
+                    completed[0] = i + 1;
                     if (c.hit) {
                         hits[0]++;
                     }
@@ -343,6 +345,7 @@ public final class Main {
         } catch (IOException | RuntimeException e) {
             failure = e.getMessage() == null ? e.toString() : e.getMessage();
             code = 1;
+            done = completed[0];
         } finally {
             try {
                 robot.close();

@@ -1,0 +1,245 @@
+package org.wisardq.brick;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertFalse;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.io.ByteArrayOutputStream;
+import java.io.File;
+import java.io.IOException;
+import java.io.InputStream;
+import java.io.PrintStream;
+import java.nio.charset.StandardCharsets;
+import java.nio.file.Files;
+import java.nio.file.Path;
+import java.nio.file.Paths;
+import java.util.ArrayList;
+import java.util.Arrays;
+import java.util.List;
+import java.util.concurrent.TimeUnit;
+
+import org.junit.jupiter.api.Test;
+import org.junit.jupiter.api.io.TempDir;
+
+/** The command line: a whole --sim run against a scripted world, bad input (exit 2), failures (exit 1). */
+class MainTest {
+    @TempDir
+    Path tmp;
+
+    static final class Run {
+        int code;
+        String out;
+        String err;
+    }
+
+    static Run main(String... args) {
+        ByteArrayOutputStream o = new ByteArrayOutputStream(), e = new ByteArrayOutputStream();
+        Run r = new Run();
+        r.code = Main.run(args, new PrintStream(o, true), new PrintStream(e, true), false);
+        r.out = new String(o.toByteArray(), StandardCharsets.UTF_8);
+        r.err = new String(e.toByteArray(), StandardCharsets.UTF_8);
+        return r;
+    }
+
+    static String[] simArgs(Replay r, FakeServer server, Path out) {
+        return new String[] {"--sim", server.address(), "--preset", "paper-ev3", "--cycles", String.valueOf(r.cycles()),
+            "--seed", Long.toUnsignedString(r.config.seed()), "--knowledge-out", out.toString()};
+    }
+
+    /**
+     * The closed loop in miniature: the jar's --sim mode against a world that answers with the
+     * readings and hits of agent-paper-ev3-readings.json writes exactly the vector's knowledge.
+     */
+    @Test
+    void aSimRunOfThePaperEv3PresetWritesTheVectorsKnowledge() throws Exception {
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path out = tmp.resolve("k.json");
+        Run run;
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            run = main(simArgs(r, server, out));
+            server.close();
+            assertTrue(server.failure == null, String.valueOf(server.failure));
+            assertEquals(2 * r.cycles() + 2, server.requests.size(), "sense, then act + sense per cycle, then close");
+            assertEquals("{\"op\": \"close\"}", server.requests.get(server.requests.size() - 1));
+        }
+        assertEquals(0, run.code, run.err);
+        assertEquals("", run.err);
+        String[] lines = run.out.split("\n");
+        assertEquals(r.cycles() + 1, lines.length, "one line per cycle and a summary");
+        assertTrue(lines[0].startsWith("cycle 1 state 0 action "), lines[0]);
+        assertTrue(lines[lines.length - 1].startsWith("done: " + r.cycles() + " cycles"), lines[lines.length - 1]);
+        Agent saved = Knowledge.load(out);
+        Vectors.assertSame(r.expected().get("knowledge"), Replay.sections(saved), "knowledge written by --sim");
+    }
+
+    @Test
+    void continuingFromAKnowledgeFileRunsOnFromIt() throws Exception {
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path k1 = tmp.resolve("k1.json"), k2 = tmp.resolve("k2.json");
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            Run a = main("--sim", server.address(), "--cycles", "40", "--seed", "2", "--knowledge-out", k1.toString(), "--quiet");
+            assertEquals(0, a.code, a.err);
+            assertEquals(1, a.out.split("\n").length, "--quiet prints the summary only");
+        }
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            Run b = main("--sim", server.address(), "--cycles", "40", "--knowledge-in", k1.toString(), "--preset", "paper-ev3",
+                    "--knowledge-out", k2.toString(), "--quiet");
+            assertEquals(0, b.code, b.err);
+        }
+        Agent first = Knowledge.load(k1), second = Knowledge.load(k2);
+        assertTrue(second.autowisard().classes() >= first.autowisard().classes());
+        assertFalse(SplitMix64.toHex(first.q().rng().getState()).equals(SplitMix64.toHex(second.q().rng().getState())),
+                "the Q-learner drew on from its saved state");
+        long drawn = 0;
+        SplitMix64 g = new SplitMix64(first.q().rng().getState());
+        while (g.getState() != second.q().rng().getState() && drawn < 1000) {
+            g.nextU64();
+            drawn++;
+        }
+        assertTrue(drawn >= 40 && drawn <= 80, "40 cycles draw 40 to 80 numbers from the saved state, drew " + drawn);
+    }
+
+    @Test
+    void badInputExitsTwoWithOneLine() throws IOException {
+        Path out = tmp.resolve("k.json");
+        Path bad = tmp.resolve("bad.json");
+        Files.write(bad, "{\"format\": \"wisardq-knowledge\"}".getBytes(StandardCharsets.UTF_8));
+        Replay sim = new Replay("agent-paper-sim.json");
+        Path sonar = tmp.resolve("sonar.json");
+        Files.write(sonar, Json.writePretty(KnowledgeTest.pythonKnowledge(sim)).getBytes(StandardCharsets.UTF_8));
+        String o = out.toString();
+        String[][] cases = {
+            {"--bogus", "--knowledge-out", o}, {"unknown option --bogus"},
+            {"--seed", "1"}, {"--knowledge-out"},
+            {"--seed", "-1", "--knowledge-out", o}, {"--seed"},
+            {"--seed", "18446744073709551616", "--knowledge-out", o}, {"--seed"},
+            {"--knowledge-out", o}, {"--seed is required"},
+            {"--seed", "1", "--cycles", "ten", "--knowledge-out", o}, {"--cycles"},
+            {"--seed", "1", "--sim", "nohost", "--knowledge-out", o}, {"HOST:PORT"},
+            {"--seed", "1", "--preset", "paper-nxt", "--knowledge-out", o}, {"unknown preset", "paper-ev3"},
+            {"--seed", "1", "--preset", "paper-sim", "--knowledge-out", o}, {"sonar13", "ev3"},
+            {"--knowledge-in", bad.toString(), "--knowledge-out", o}, {"bad.json", "(top level)"},
+            {"--knowledge-in", tmp.resolve("none.json").toString(), "--knowledge-out", o}, {"no such knowledge file"},
+            {"--knowledge-in", sonar.toString(), "--knowledge-out", o}, {"sonar13"},
+            {"--seed", "1", "--knowledge-out", tmp.resolve("no/such/dir/k.json").toString()}, {"does not exist"},
+            {"--seed", "1", "--knowledge-out", tmp.toString()}, {"folder"},
+            {"--seed", "1", "--sim-reset", "--knowledge-out", o}, {"--sim-reset"},
+            {"--seed", "1", "--wheel-mm", "0", "--knowledge-out", o}, {"--wheel-mm"},
+            {"--seed", "1", "extra", "--knowledge-out", o}, {"unexpected argument"},
+        };
+        for (int k = 0; k < cases.length; k += 2) {
+            Run r = main(cases[k]);
+            String what = Arrays.toString(cases[k]) + " -> " + r.err;
+            assertEquals(2, r.code, what);
+            assertTrue(r.err.startsWith("wisardq-brick: error: ") && r.err.endsWith("\n")
+                    && r.err.indexOf('\n') == r.err.length() - 1, "one line: " + what);
+            for (String m : cases[k + 1]) {
+                assertTrue(r.err.contains(m), what + " should mention " + m);
+            }
+            assertFalse(Files.exists(out), "nothing written on bad input: " + what);
+        }
+    }
+
+    @Test
+    void aContinuedFileRefusesAnotherPresetOrSeed() throws Exception {
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path k = tmp.resolve("k.json");
+        Files.write(k, Json.writePretty(KnowledgeTest.pythonKnowledge(r)).getBytes(StandardCharsets.UTF_8));
+        Run seed = main("--knowledge-in", k.toString(), "--seed", "99", "--knowledge-out", tmp.resolve("o.json").toString());
+        assertEquals(2, seed.code);
+        assertTrue(seed.err.contains("--seed 99 differs from the seed 2"), seed.err);
+        Run help = main("--help");
+        assertEquals(0, help.code);
+        assertTrue(help.out.startsWith("usage: java -jar wisardq-brick.jar"), help.out);
+    }
+
+    @Test
+    void aRobotFailureExitsOneAndStillSavesTheKnowledge() throws Exception {
+        Path out = tmp.resolve("k.json");
+        Run run;
+        try (FakeServer server = new FakeServer((req, i) -> {
+            if ("sense".equals(req.get("op"))) {
+                return "{\"ok\": true, \"reading\": {\"distance_cm\": 50.0, \"touch_left\": false, \"touch_right\": false}}";
+            }
+            if ("act".equals(req.get("op"))) {
+                return i < 10 ? "{\"ok\": true, \"hit\": false, \"moved_m\": 0.03}" : "{\"ok\": false, \"error\": \"robot fell off the table\"}";
+            }
+            return "{\"ok\": true}";
+        })) {
+            run = main("--sim", server.address(), "--seed", "5", "--cycles", "100", "--knowledge-out", out.toString(), "--quiet");
+        }
+        assertEquals(1, run.code);
+        assertTrue(run.err.contains("robot fell off the table") && run.err.contains("stopped after 5 cycles"), run.err);
+        assertTrue(Files.exists(out));
+        assertEquals(1, Knowledge.load(out).autowisard().classes());
+    }
+
+    @Test
+    void noServerExitsOne() throws IOException {
+        int port;
+        try (java.net.ServerSocket s = new java.net.ServerSocket(0)) {
+            port = s.getLocalPort();
+        }
+        Run r = main("--sim", "127.0.0.1:" + port, "--seed", "1", "--knowledge-out", tmp.resolve("k.json").toString());
+        assertEquals(1, r.code);
+        assertTrue(r.err.contains("cannot connect"), r.err);
+    }
+
+    // -- in a JVM of its own, from the compiled classes alone (no leJOS, no JUnit) --------------------
+
+    private static Process java(Path dir, String... args) throws IOException {
+        String classes = System.getProperty("brick.classes.dir", "target/classes");
+        List<String> cmd = new ArrayList<String>();
+        cmd.add(Paths.get(System.getProperty("java.home"), "bin", "java").toString());
+        cmd.add("-cp");
+        cmd.add(classes);
+        cmd.add("org.wisardq.brick.Main");
+        cmd.addAll(Arrays.asList(args));
+        return new ProcessBuilder(cmd).directory(dir.toFile()).redirectErrorStream(false).start();
+    }
+
+    private static String read(InputStream in) throws IOException {
+        ByteArrayOutputStream b = new ByteArrayOutputStream();
+        byte[] buf = new byte[8192];
+        int n;
+        while ((n = in.read(buf)) > 0) {
+            b.write(buf, 0, n);
+        }
+        return new String(b.toByteArray(), StandardCharsets.UTF_8);
+    }
+
+    @Test
+    void theSimModeRunsWithoutLejosInItsOwnJvm() throws Exception {
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path out = tmp.resolve("k.json");
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            List<String> args = new ArrayList<String>(Arrays.asList(simArgs(r, server, out)));
+            args.add("--quiet");
+            Process p = java(tmp, args.toArray(new String[0]));
+            String stdout = read(p.getInputStream()), stderr = read(p.getErrorStream());
+            assertTrue(p.waitFor(60, TimeUnit.SECONDS));
+            assertEquals(0, p.exitValue(), stderr);
+            assertTrue(stdout.startsWith("done: "), stdout);
+        }
+        Vectors.assertSame(r.expected().get("knowledge"), Replay.sections(Knowledge.load(out)), "child JVM knowledge");
+    }
+
+    @Test
+    void hardwareModeWithoutLejosSaysSoAndExitsOne() throws Exception {
+        Process p = java(tmp, "--seed", "1", "--cycles", "1", "--knowledge-out", tmp.resolve("k.json").toString());
+        String stderr = read(p.getErrorStream());
+        assertTrue(p.waitFor(60, TimeUnit.SECONDS));
+        assertEquals(1, p.exitValue(), stderr);
+        assertTrue(stderr.contains("leJOS classes are missing") && stderr.contains("--sim"), stderr);
+        assertFalse(new File(tmp.toFile(), "k.json").exists());
+    }
+
+    @Test
+    void badInputInItsOwnJvmExitsTwo() throws Exception {
+        Process p = java(tmp, "--cycles", "-3", "--seed", "1", "--knowledge-out", "k.json");
+        String stderr = read(p.getErrorStream());
+        assertTrue(p.waitFor(60, TimeUnit.SECONDS));
+        assertEquals(2, p.exitValue());
+        assertEquals("wisardq-brick: error: --cycles expects an integer in [0, 100000000], got \"-3\"", stderr.trim());
+    }
+}
