@@ -1,0 +1,61 @@
+"""``wisardq view``: watch the robot learn in a live pygame window.
+
+Shows the world, the robot and its rays, the current 6x5 pattern, the state it was classified
+into, the action taken and the state's Q-values, and the hits so far. Keys: space pause/resume,
+n or right arrow one cycle while paused, + / - faster / slower, q or Esc quit. With
+``--screenshot FILE`` it renders the last frame to a PNG without opening a window.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from wisardq.cliargs import positive_int, seed
+from wisardq.errors import UsageError
+from wisardq.presets import PRESETS, ROBOTS
+from wisardq.runner import resolve_world
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("view", help="live pygame window of a learning run", description=__doc__,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("--world", default="env1", help="built-in world name or YAML path (default env1)")
+    p.add_argument("--robot", choices=ROBOTS, default="sonar13")
+    p.add_argument("--preset", choices=sorted(PRESETS))
+    p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
+    p.add_argument("--seed", type=seed, default=0)
+    p.add_argument("--knowledge", metavar="FILE", help="start from a knowledge file")
+    p.add_argument("--speed", type=positive_int, default=1, help="cycles per drawn frame (default 1)")
+    p.add_argument("--fps", type=positive_int, default=30, help="frames per second at most (default 30)")
+    p.add_argument("--size", type=positive_int, default=800, help="window size in pixels (default 800)")
+    p.add_argument("--screenshot", metavar="PNG", help="run headless and save the last frame to PNG")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from wisardq.live import LiveRun
+    from wisardq.sim.render import Viewer, render_rgb
+
+    world = resolve_world(args.world)
+    live = LiveRun(world, args.robot, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
+                   cycles=args.cycles)  # fmt: skip
+    if args.screenshot:
+        import pygame
+
+        while live.step() is not None:
+            pass
+        f = live.frame()
+        rgb = render_rgb(world, f.pose, radius=f.radius, rays=f.rays, trail=f.trail, hits=f.hits,
+                         overlay=f.overlay, pattern_bits=f.pattern_bits, size_px=args.size)  # fmt: skip
+        try:
+            pygame.image.save(pygame.surfarray.make_surface(rgb.swapaxes(0, 1)), args.screenshot)
+        except pygame.error as e:
+            raise UsageError(f"--screenshot {args.screenshot}: {e}") from None
+        print(f"cycles {live.done}, states {live.agent.n_states}, hits {live.hits}; frame: {args.screenshot}")
+        return 0
+    viewer = Viewer(world, live.step, size_px=args.size, fps=args.fps, cycles_per_frame=args.speed,
+                    title=f"wisardq view - {world.name}, {args.robot}, seed {args.seed}")  # fmt: skip
+    cycles = viewer.run()
+    print(f"cycles {cycles}, states {live.agent.n_states}, hits {live.hits}")
+    return 0

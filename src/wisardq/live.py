@@ -1,0 +1,78 @@
+"""A run that advances one cycle at a time and says what to draw: the model of ``wisardq view``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from wisardq.rng import derive_seed
+from wisardq.robot import ACTIONS
+from wisardq.runner import DEFAULT_CYCLES, SIM_STREAM, make_agent
+from wisardq.sim.render import Frame
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.world import World
+
+TRAIL = 2_000  # poses kept for the drawn trail
+
+
+class LiveRun:
+    """The step-by-step Figure 7 loop with everything a viewer shows about it."""
+
+    def __init__(
+        self,
+        world: World,
+        robot_kind: str,
+        seed: int,
+        *,
+        preset_name: str | None = None,
+        knowledge_in: str | Path | None = None,
+        cycles: int | None = None,
+    ) -> None:
+        self.world = world
+        self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in)
+        self.robot = SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM))
+        self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
+        self.agent.state = -1
+        self.bits = self.agent.encode(self.robot.sense())
+        self.agent.start(self.bits)
+        self.done = 0
+        self.hits = 0
+        self.trail = [self.robot.pose[:2]]
+        self.hit_points: list[tuple[float, float]] = []
+        self.last_action: int | None = None
+
+    def step(self) -> Frame | None:
+        """One cycle, then the frame to draw; None once ``cycles`` cycles are done."""
+        if self.done >= self.cycles:
+            return None
+        c = self.agent.cycle(self.robot)
+        self.bits = self.agent.encode(self.robot.sense())
+        self.done += 1
+        self.last_action = c.action
+        if c.hit:
+            self.hits += 1
+            self.hit_points.append(self.robot.pose[:2])
+        self.trail.append(self.robot.pose[:2])
+        del self.trail[:-TRAIL]
+        return self.frame()
+
+    def frame(self) -> Frame:
+        s = self.agent.state
+        q = self.agent.q.table[s]
+        overlay = {
+            "cycle": f"{self.done} / {self.cycles}",
+            "state": f"{s} of {self.agent.n_states}",
+            "action": ACTIONS[self.last_action] if self.last_action is not None else "-",
+            "Q": "  ".join(f"{name} {v:+.2f}" for name, v in zip(ACTIONS, q, strict=True)),
+            "hits": str(self.hits),
+        }
+        return Frame(
+            pose=self.robot.pose,
+            radius=self.robot.radius_m,
+            rays=self.robot.ray_segments(),
+            trail=np.array(self.trail),
+            hits=np.array(self.hit_points).reshape(-1, 2),
+            overlay=overlay,
+            pattern_bits=self.bits,
+        )
