@@ -28,7 +28,7 @@ def test_run_writes_the_whole_folder(tmp_path):
     assert main(["run", "--out", str(out), "--cycles", "300", "--seed", "4", "--quiet"]) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted(["metrics.json", "knowledge.json", *PNGS])
     m = json.loads((out / "metrics.json").read_text())
-    assert METRIC_KEYS <= m.keys()
+    assert m.keys() >= METRIC_KEYS
     assert m["cycles"] == 300 and len(m["states_curve"]) == len(m["hits_curve"]) == len(m["forward_curve"]) == 300
     assert m["states_curve"][-1] == m["states"] == m["events"]["created"]
     assert m["hits_curve"][-1] == m["hits"] and m["forward_curve"][-1] == m["forward_moves"]
