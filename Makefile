@@ -22,9 +22,10 @@ test: $(STAMP) java-test
 	$(VENV)/bin/mypy
 	$(VENV)/bin/pytest -q
 
-## java-test: the leJOS controller's JUnit tests (brick/lejos; Maven fetches its dependencies)
+## java-test: the leJOS controller's JUnit tests (brick/lejos; Maven fetches its dependencies);
+## with the venv in place they include the closed loop against `wisardq serve` / `wisardq run`
 java-test:
-	mvn -q -f brick/lejos verify
+	mvn -q -f brick/lejos verify $(if $(wildcard $(VENV)/bin/wisardq),-Dwisardq.bin=$(CURDIR)/$(VENV)/bin/wisardq)
 
 bench: $(STAMP)
 	$(VENV)/bin/wisardq bench

@@ -1,0 +1,93 @@
+package org.wisardq.brick;
+
+import static org.junit.jupiter.api.Assertions.assertEquals;
+import static org.junit.jupiter.api.Assertions.assertTrue;
+
+import java.io.BufferedReader;
+import java.io.File;
+import java.io.IOException;
+import java.io.InputStreamReader;
+import java.nio.charset.StandardCharsets;
+import java.nio.file.Files;
+import java.nio.file.Path;
+import java.util.Arrays;
+import java.util.List;
+import java.util.Map;
+import java.util.concurrent.TimeUnit;
+import java.util.regex.Matcher;
+import java.util.regex.Pattern;
+
+import org.junit.jupiter.api.Assumptions;
+import org.junit.jupiter.api.Test;
+import org.junit.jupiter.api.io.TempDir;
+
+/**
+ * The closed loop, bit for bit (issue 7): the controller's --sim mode against {@code wisardq serve}
+ * (ev3 robot, ev3-arena, 250 cycles) writes the same autowisard, qlearning and rng sections as
+ * {@code wisardq run --robot ev3 --world ev3-arena} with the same seed.
+ *
+ * <p>Needs wisardq itself: runs when the system property {@code wisardq.bin} names the wisardq
+ * executable ({@code make java-test} passes .venv/bin/wisardq when it exists), and is skipped
+ * otherwise, so {@code mvn verify} works on a machine with Java alone.
+ */
+class ClosedLoopTest {
+    @TempDir
+    Path tmp;
+
+    private static String wisardq() {
+        String bin = System.getProperty("wisardq.bin", "");
+        Assumptions.assumeTrue(!bin.isEmpty() && new File(bin).canExecute(),
+                "-Dwisardq.bin=/path/to/.venv/bin/wisardq not given: the closed loop against wisardq serve is skipped");
+        return bin;
+    }
+
+    private static Map<String, Object> sections(Path knowledge) throws Exception {
+        Map<String, Object> k = Vectors.obj(Json.parse(new String(Files.readAllBytes(knowledge), StandardCharsets.UTF_8)));
+        k.keySet().retainAll(Arrays.asList("autowisard", "qlearning", "rng"));
+        return k;
+    }
+
+    private void closedLoop(String bin, long seed, long serveSeed, boolean reset) throws Exception {
+        Path ref = tmp.resolve("run-" + seed);
+        Process run = new ProcessBuilder(bin, "run", "--robot", "ev3", "--world", "ev3-arena", "--preset", "paper-ev3",
+                "--cycles", "250", "--seed", Long.toUnsignedString(seed), "--out", ref.toString(), "--quiet")
+                .redirectErrorStream(true).redirectOutput(tmp.resolve("run-" + seed + ".log").toFile()).start();
+        assertTrue(run.waitFor(300, TimeUnit.SECONDS), "wisardq run finished");
+        assertEquals(0, run.exitValue(), new String(Files.readAllBytes(tmp.resolve("run-" + seed + ".log")), StandardCharsets.UTF_8));
+
+        Process serve = new ProcessBuilder(bin, "serve", "--robot", "ev3", "--world", "ev3-arena", "--seed",
+                Long.toUnsignedString(serveSeed), "--port", "0").redirectErrorStream(true).start();
+        try {
+            BufferedReader out = new BufferedReader(new InputStreamReader(serve.getInputStream(), StandardCharsets.UTF_8));
+            String line = out.readLine(); // "listening on 127.0.0.1:PORT", printed once the socket is bound
+            assertTrue(line != null, "wisardq serve printed its address");
+            Matcher m = Pattern.compile("listening on (\\S+:\\d+)").matcher(line);
+            assertTrue(m.find(), "wisardq serve said: " + line);
+            Path mine = tmp.resolve("java-" + seed + ".json");
+            List<String> args = new java.util.ArrayList<String>(Arrays.asList("--sim", m.group(1), "--preset", "paper-ev3",
+                    "--cycles", "250", "--seed", Long.toUnsignedString(seed), "--knowledge-out", mine.toString(), "--quiet"));
+            if (reset) {
+                args.add("--sim-reset");
+            }
+            MainTest.Run r = MainTest.main(args.toArray(new String[0]));
+            assertEquals(0, r.code, r.err);
+            Vectors.assertSame(sections(ref.resolve("knowledge.json")), sections(mine), "seed " + seed);
+        } finally {
+            serve.destroy();
+            serve.waitFor(10, TimeUnit.SECONDS);
+        }
+    }
+
+    @Test
+    void sameKnowledgeAsWisardqRunForSeveralSeeds() throws Exception {
+        String bin = wisardq();
+        for (long seed : new long[] {0, 7, 12345}) {
+            closedLoop(bin, seed, seed, false);
+        }
+    }
+
+    @Test
+    void simResetPlacesTheServedRobotAsWisardqRunDoes() throws Exception {
+        closedLoop(wisardq(), 42, 0, true); // served with seed 0, reset to 42 by the controller
+    }
+}
