@@ -350,8 +350,8 @@ def _preset(robot, threshold, epsilon, rewards):
     return {
         "robot": robot,
         "encoder": {"kind": robot, "threshold": threshold},
-        "autowisard": {"input_bits": 30, "tuple_size": 3, "w_min": 0.7, "w_max": 0.9, "theta": None,
-                       "partial": True, "max_classes": 128, "seed": 0},
+        "autowisard": {"input_bits": 30, "tuple_size": 2, "w_min": 0.7, "w_max": 0.87, "theta": None,
+                       "partial": False, "max_classes": 128, "seed": 0},
         "qlearning": {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": 128,
                       "seed": 0},
         "rewards": rewards,

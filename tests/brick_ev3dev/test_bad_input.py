@@ -61,6 +61,14 @@ def _dup_cell(d: dict[str, Any]) -> None:
     d["autowisard"]["classes"][0].append(list(d["autowisard"]["classes"][0][0]))
 
 
+def _ram_past_the_end(d: dict[str, Any]) -> None:
+    d["autowisard"]["classes"][0][0] = [d["autowisard"]["config"]["rams"], 0, 1]
+
+
+def _address_past_the_end(d: dict[str, Any]) -> None:
+    d["autowisard"]["classes"][0][0] = [0, 1 << d["autowisard"]["config"]["tuple_size"], 1]
+
+
 def _drop_row(d: dict[str, Any]) -> None:
     d["qlearning"]["table"].pop()
 
@@ -79,10 +87,10 @@ CASES = [
     ("partial-type", _set("autowisard.config.partial", 1), ["autowisard.config.partial"]),
     ("theta-negative", _set("autowisard.config.theta", -1.0), ["autowisard.config.theta"]),
     ("seed-range", _set("autowisard.config.seed", 2**64), ["autowisard.config.seed"]),
-    ("mapping-rows", _set("autowisard.mapping", [[0, 1, 2]]), ["autowisard.mapping", "10 items"]),
+    ("mapping-rows", _set("autowisard.mapping", [[0, 1]]), ["autowisard.mapping", "items, got '1 items'"]),
     ("mapping-perm", _swap_mapping, ["permutation"]),
-    ("ram-range", _set("autowisard.classes.0.0", [10, 0, 1]), ["(ram)"]),
-    ("address-range", _set("autowisard.classes.0.0", [0, 8, 1]), ["(address)"]),
+    ("ram-range", _ram_past_the_end, ["(ram)"]),
+    ("address-range", _address_past_the_end, ["(address)"]),
     ("zero-cell", _set("autowisard.classes.0.0", [0, 0, 0]), ["(value)"]),
     ("bool-cell", _set("autowisard.classes.0.0", [0, True, 1]), ["(address)"]),
     ("counts-length", _set("autowisard.counts", [1]), ["autowisard.counts"]),
