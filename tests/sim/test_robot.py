@@ -102,7 +102,7 @@ def test_driving_into_a_wall_stops_short_of_it() -> None:
 
 
 def test_spins_change_the_heading_exactly() -> None:
-    robot = SimRobot(room(), pose=(2.0, 2.0, 0.0))
+    robot = SimRobot(room(), pose=(2.0, 2.0, 0.0), spin_deg=15.0)
     assert robot.act(SPIN_LEFT) == Outcome(hit=False, moved_m=0.0)
     assert robot.pose == (2.0, 2.0, 15.0)  # counter-clockwise
     robot.act(SPIN_RIGHT)
@@ -140,7 +140,7 @@ def test_bad_actions_are_rejected(action: object) -> None:
 def test_numpy_integer_actions_are_accepted() -> None:
     robot = SimRobot(room(), pose=(2.0, 2.0, 0.0))
     robot.act(np.int64(SPIN_LEFT))  # type: ignore[arg-type]
-    assert robot.pose[2] == 15.0
+    assert robot.pose[2] == robot.spin_deg
 
 
 def test_bad_parameters_are_rejected() -> None:
@@ -172,9 +172,9 @@ def test_defaults_per_kind() -> None:
     sonar13 = SimRobot("env1")
     ev3 = SimRobot("ev3-arena", "ev3")
     assert (sonar13.kind, sonar13.radius_m, sonar13.step_m, sonar13.spin_deg, sonar13.max_range_m) == (
-        "sonar13", 0.15, 0.05, 15.0, 1.5,
+        "sonar13", 0.15, 0.05, 30.0, 1.5,
     )  # fmt: skip
-    assert (ev3.kind, ev3.radius_m, ev3.step_m, ev3.spin_deg, ev3.max_range_m) == ("ev3", 0.085, 0.03, 15.0, 2.55)
+    assert (ev3.kind, ev3.radius_m, ev3.step_m, ev3.spin_deg, ev3.max_range_m) == ("ev3", 0.085, 0.03, 45.0, 2.55)
 
 
 # -------------------------------------------------------------------------------------------- ev3

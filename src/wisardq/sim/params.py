@@ -6,8 +6,9 @@ argument is not given; :func:`wisardq.sim.world.load_world` checks start poses w
 
 sonar13 (paper §IV, Figure 8): a round robot of 0.30 m diameter, the size of a small sonar robot
 in a 6 x 4 m room (Figure 10). It moves 5 cm per forward cycle (a third of its radius, so a hit
-stops it close to the obstacle) and spins 15°, the spacing of its 13 sonars, so one spin shifts the
-pattern by one sensor. Sonars read up to 1.5 m from the body surface: far enough to see the next
+stops it close to the obstacle) and spins 30°, twice the spacing of its 13 sonars, so one spin
+shifts the pattern by two sensors (docs/calibration.md: 15° spins gave 10.4 % hits in env1's first
+500 cycles, 30° gave 6.4 %, with the same state counts). Sonars read up to 1.5 m from the body surface: far enough to see the next
 wall of a room, short enough that open space reads "far".
 
 ev3 (paper §V, Figures 14-16): a LEGO EV3 two-wheel robot, about 0.17 m wide -> radius 0.085 m.
@@ -23,7 +24,7 @@ from __future__ import annotations
 
 SONAR13_RADIUS_M = 0.15
 SONAR13_STEP_M = 0.05
-SONAR13_SPIN_DEG = 15.0
+SONAR13_SPIN_DEG = 30.0
 SONAR13_MAX_RANGE_M = 1.5
 
 EV3_RADIUS_M = 0.085
