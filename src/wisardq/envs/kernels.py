@@ -1,0 +1,99 @@
+"""Compiled steps of the robot environments: one robot (:func:`step_one`) and a batch in parallel.
+
+Both compose the simulator's kernels in the order of the paper's loop (Figure 7, one cycle):
+``move_kernel`` (the action; a blocked forward move is a hit), the reward of Table 2 / Table 5 with
+the last-spin rule, then the sensor kernel and the Table 1 / Table 4 encoder through
+:func:`wisardq.sim.rollout.sense_encode`. The single environment and the vector environment call
+the same :func:`step_one`, so a vector of N equals N single environments bit for bit (tested).
+
+``par`` is a float row in the column layout of :mod:`wisardq.sim.rollout` (``P_STEP`` ...
+``P_THRESHOLD``; the learner columns are unused here).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from wisardq.rl.rewards import next_last_spin, reward
+from wisardq.robot import FORWARD
+from wisardq.sim.robot import move_kernel
+from wisardq.sim.rollout import P_RADIUS, P_SPIN, P_STEP, sense_encode
+
+
+@njit(cache=True)
+def step_one(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    kind: int,
+    pose: np.ndarray,
+    action: int,
+    par: np.ndarray,
+    rewards: np.ndarray,
+    last_spin: np.ndarray,
+    sensors: np.ndarray,
+    bits: np.ndarray,
+) -> tuple[float, bool]:
+    """One cycle: act, reward (Tables 2/5), sense and encode (Tables 1/4). Returns (reward, hit)."""
+    hit = move_kernel(
+        segments, circles, meta, cell_start, cell_items, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS]
+    )
+    r = reward(rewards, action, last_spin[0], hit and action == FORWARD)
+    last_spin[0] = next_last_spin(action, last_spin[0])
+    sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensors, bits)
+    return r, hit
+
+
+@njit(cache=True)
+def sense_one(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    kind: int,
+    pose: np.ndarray,
+    par: np.ndarray,
+    sensors: np.ndarray,
+    bits: np.ndarray,
+) -> None:
+    """The reading after a reset: sense and encode only."""
+    sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensors, bits)
+
+
+@njit(cache=True, parallel=True)
+def step_batch(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    kind: int,
+    poses: np.ndarray,
+    actions: np.ndarray,
+    sense_only: np.ndarray,
+    par: np.ndarray,
+    rewards: np.ndarray,
+    last_spin: np.ndarray,
+    sensors: np.ndarray,
+    bits: np.ndarray,
+    out_rewards: np.ndarray,
+    out_hits: np.ndarray,
+) -> None:
+    """:func:`step_one` for B robots in parallel threads; robot b with ``sense_only[b]`` just senses
+    (it was reset this call), with reward 0 and no hit."""
+    for b in prange(poses.shape[0]):
+        if sense_only[b]:
+            sense_one(segments, circles, meta, cell_start, cell_items, kind, poses[b], par, sensors[b], bits[b])
+            out_rewards[b] = 0.0
+            out_hits[b] = False
+        else:
+            r, hit = step_one(
+                segments, circles, meta, cell_start, cell_items, kind, poses[b], actions[b], par, rewards,
+                last_spin[b : b + 1], sensors[b], bits[b],
+            )  # fmt: skip
+            out_rewards[b] = r
+            out_hits[b] = hit
