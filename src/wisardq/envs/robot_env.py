@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -59,7 +59,7 @@ class RobotConfig:
         threshold: float | None,
         rewards: RewardTable | None,
         random_start: bool,
-        robot_params: dict[str, float | None],
+        robot_params: dict[str, Any],
     ) -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}")
@@ -113,7 +113,7 @@ class RobotConfig:
 
 
 class _RobotEnv(gym.Env[np.ndarray, np.int64]):
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}  # noqa: RUF012
     KIND = "sonar13"
     DEFAULT_WORLD = "env1"
 
