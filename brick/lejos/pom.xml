@@ -48,10 +48,22 @@
         <configuration>
           <release>${maven.compiler.release}</release>
           <compilerArgs>
-            <arg>-Xlint:all,-options</arg>
+            <arg>-Xlint:all,-options,-strictfp</arg>
           </compilerArgs>
           <showWarnings>true</showWarnings>
         </configuration>
+        <executions>
+          <execution>
+            <!-- The brick's Oracle Java 8 embedded runtime is the compact3 profile: use nothing beyond it. -->
+            <id>default-compile</id>
+            <configuration>
+              <compilerArgs combine.children="append">
+                <arg>-profile</arg>
+                <arg>compact3</arg>
+              </compilerArgs>
+            </configuration>
+          </execution>
+        </executions>
       </plugin>
       <plugin>
         <groupId>org.apache.maven.plugins</groupId>

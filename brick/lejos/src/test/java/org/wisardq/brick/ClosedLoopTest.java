@@ -90,4 +90,39 @@ class ClosedLoopTest {
     void simResetPlacesTheServedRobotAsWisardqRunDoes() throws Exception {
         closedLoop(wisardq(), 42, 0, true); // served with seed 0, reset to 42 by the controller
     }
+
+    private static String python(String bin, String script, Path dir) throws Exception {
+        Path py = new File(bin).toPath().resolveSibling("python");
+        Process p = new ProcessBuilder(py.toString(), "-c", script).directory(dir.toFile())
+                .redirectError(dir.resolve("py.err").toFile()).start();
+        BufferedReader r = new BufferedReader(new InputStreamReader(p.getInputStream(), StandardCharsets.UTF_8));
+        StringBuilder sb = new StringBuilder();
+        String line;
+        while ((line = r.readLine()) != null) {
+            sb.append(line).append('\n');
+        }
+        assertTrue(p.waitFor(120, TimeUnit.SECONDS));
+        assertEquals(0, p.exitValue(), new String(Files.readAllBytes(dir.resolve("py.err")), StandardCharsets.UTF_8));
+        return sb.toString();
+    }
+
+    /** A knowledge file written here loads in wisardq and in the ev3dev controller, and they read the same values. */
+    @Test
+    void javaKnowledgeLoadsInWisardqAndTheEv3devController() throws Exception {
+        String bin = wisardq();
+        for (String f : Vectors.agentVectors()) {
+            Agent a = KnowledgeTest.replayed(new Replay(f));
+            Path k = tmp.resolve("java-" + f);
+            Knowledge.save(k, a);
+            Object mine = Json.parse(Knowledge.dumps(a));
+            String viaWisardq = python(bin, "import sys, json\nfrom wisardq import knowledge\n"
+                    + "print(json.dumps(knowledge.to_dict(knowledge.load('" + k + "'))))", tmp);
+            Vectors.assertSame(mine, Json.parse(viaWisardq.trim()), f + " read by wisardq");
+            Path ev3dev = Vectors.dir().resolve("../brick/ev3dev").normalize();
+            Assumptions.assumeTrue(Files.isRegularFile(ev3dev.resolve("wisardq_brick.py")), "brick/ev3dev not present");
+            String viaEv3dev = python(bin, "import sys, json\nsys.path.insert(0, '" + ev3dev + "')\nimport wisardq_brick as w\n"
+                    + "print(json.dumps(w.to_dict(w.load('" + k + "'))))", tmp);
+            Vectors.assertSame(mine, Json.parse(viaEv3dev.trim()), f + " read by the ev3dev controller");
+        }
+    }
 }
