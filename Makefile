@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 
 ## run: the main job - the paper's simulation experiment on the built-in default world
 run: $(STAMP)
-	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out runs/env1
+	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out runs/env1 --overwrite
 
 ## test: lint, type check and the whole test suite (the Java controller's JUnit tests included)
 test: $(STAMP) java-test
@@ -31,7 +31,7 @@ bench: $(STAMP)
 	$(VENV)/bin/wisardq bench
 
 reproduce: $(STAMP)
-	$(VENV)/bin/wisardq reproduce --out runs/reproduce
+	$(VENV)/bin/wisardq reproduce --out runs/reproduce --overwrite
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache .mypy_cache .ruff_cache
