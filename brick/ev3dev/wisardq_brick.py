@@ -839,9 +839,9 @@ class EV3Robot(object):
         else:
             raise ValueError("action must be 0, 1 or 2, got %r" % (action,))
         self.tank.on_for_seconds(left, right, seconds, brake=True, block=False)
-        deadline = time.time() + seconds
+        deadline = time.monotonic() + seconds  # not time.time(): NTP may step the clock
         hit = False
-        while time.time() < deadline and not self.interrupted:
+        while time.monotonic() < deadline and not self.interrupted:
             if action == FORWARD and self._pressed():
                 hit = True
                 self.stop()  # pushing on into the obstacle helps nobody

@@ -10,7 +10,6 @@ import sys
 import threading
 from collections.abc import Iterator
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -324,18 +323,23 @@ def test_serve_port_in_use_exit_2():
 
 # -- the closed loop (issue 6, "Show"): served simulator + brick controller == wisardq alone ---------------
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [1, 7, 2**63 + 3])
-def test_closed_loop_bit_for_bit(brick: ModuleType, tmp_path: Path, seed: int):
+@pytest.mark.parametrize(
+    ("robot", "world", "preset", "seed"),
+    [("ev3", "ev3-arena", "paper-ev3", 1), ("ev3", "ev3-arena", "paper-ev3", 7),
+     ("ev3", "ev3-arena", "paper-ev3", 2**63 + 3), ("sonar13", "env1", "paper-sim", 5)],
+    ids=["ev3-1", "ev3-7", "ev3-big", "sonar13-5"],
+)  # fmt: skip
+def test_closed_loop_bit_for_bit(tmp_path: Path, robot: str, world: str, preset: str, seed: int):
     from wisardq.runner import simulate
     from wisardq.sim.world import load_world
 
-    run = simulate(load_world("ev3-arena"), "ev3", 250, seed, preset_name="paper-ev3")
+    run = simulate(load_world(world), robot, 250, seed, preset_name=preset)
     expected = json.loads(knowledge.dumps(knowledge.to_dict(run.agent)))
 
-    proc, host, port = _serve("--robot", "ev3", "--world", "ev3-arena", "--seed", str(seed))
+    proc, host, port = _serve("--robot", robot, "--world", world, "--seed", str(seed))
     try:
         out = tmp_path / "k.json"
-        code, _stdout, err = run_brick_cli("--sim", f"{host}:{port}", "--preset", "paper-ev3", "--cycles", "250",
+        code, _stdout, err = run_brick_cli("--sim", f"{host}:{port}", "--preset", preset, "--cycles", "250",
                                            "--seed", str(seed), "--knowledge-out", str(out), "--quiet")  # fmt: skip
         assert code == 0, err
     finally:
