@@ -1,0 +1,153 @@
+"""Running chunks of a sweep: many runs, different settings, one batched kernel call per chunk.
+
+:func:`wisardq.runner.simulate_batch` advances B robots that share one configuration. A sweep's chunk
+mixes settings (any values that keep the array shapes: same tuple size and class cap), so
+:func:`simulate_mixed` does the same steps with one configuration and one robot body per run. Each
+robot's run depends only on its own setting and seed, not on the rest of its batch, so a run gives
+the same row whichever chunk or backend it ran in (``tests/sweep`` checks this against
+``simulate_batch``).
+
+A :class:`Job` is what a backend ships to a worker: plain data plus the loaded world (picklable).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from wisardq import metrics
+from wisardq.presets import PRESETS
+from wisardq.rng import derive_seed
+from wisardq.runner import SIM_STREAM, Run, Trace, make_agent
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.rollout import AgentArrays, run_batch
+from wisardq.sim.world import World
+from wisardq.sweep.spec import RunSpec, Setting, Spec, agent_config, robot_params, shape_key
+
+# Metric columns of the table, from metrics.compute without the curves and the config (the parameter
+# columns say what varied). Order is the table's column order.
+METRIC_COLUMNS: dict[str, type] = {
+    "robot": str,
+    "preset": str,
+    "cycles": int,
+    "hits": int,
+    "hit_rate": float,
+    "forward_moves": int,
+    "forward_share": float,
+    "distance_m": float,
+    "coverage": float,
+    "states": int,
+    "new_states": int,
+    "cap_events": int,
+    "events_created": int,
+    "events_trained": int,
+    "events_recognized": int,
+}
+ID_COLUMNS: dict[str, type] = {"sweep": str, "run_id": str, "setting": int, "world": str, "seed": int}
+
+
+@dataclass(frozen=True)
+class Job:
+    """A chunk of runs in one world that can share a batch; everything a worker needs."""
+
+    sweep: str
+    robot: str
+    preset: str
+    cycles: int
+    world_name: str
+    world: World
+    runs: tuple[RunSpec, ...]
+    settings: tuple[Setting, ...]  # settings[i] belongs to runs[i]
+    params: tuple[str, ...]  # the parameter columns, in table order
+
+
+def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
+    """Cut pending runs (in :meth:`Spec.runs` order) into chunks of at most ``chunk`` that share world and shapes."""
+    jobs: list[Job] = []
+    group: list[RunSpec] = []
+
+    def flush() -> None:
+        if group:
+            w = group[0].world
+            jobs.append(
+                Job(
+                    spec.fingerprint,
+                    spec.robot,
+                    spec.preset,
+                    spec.cycles,
+                    w,
+                    spec.worlds[w],
+                    tuple(group),
+                    tuple(spec.settings[r.setting] for r in group),
+                    tuple(spec.params),
+                )
+            )
+            group.clear()
+
+    key = None
+    for r in pending:
+        k = (r.world, shape_key(spec.settings[r.setting]))
+        if k != key or len(group) >= chunk:
+            flush()
+            key = k
+        group.append(r)
+    flush()
+    return jobs
+
+
+def simulate_mixed(
+    world: World, robot_kind: str, preset_name: str, cycles: int, items: list[tuple[Setting, int]]
+) -> list[Run]:
+    """One run per (setting, seed), all advanced together by the batched kernel (shapes must agree)."""
+    base = PRESETS[preset_name]
+    agents, robots, names = [], [], []
+    for setting, seed in items:
+        agent, name = make_agent(robot_kind, preset_name, seed, None, agent_config(base, setting))
+        agents.append(agent)
+        names.append(name)
+        robots.append(SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **robot_params(setting)))
+    before = [a.n_states for a in agents]
+    for a in agents:
+        a.state = -1
+    arrays = AgentArrays.stack(agents, robots)
+    traces = [Trace.empty(cycles) for _ in items]
+    done, step = 0, 5_000
+    while done < cycles:
+        n = min(step, cycles - done)
+        out = run_batch(world.index, arrays, n)
+        for b, t in enumerate(traces):
+            t.fill(out, b, done, n)
+        done += n
+    arrays.unstack(agents, robots)
+    for a, t in zip(agents, traces, strict=True):
+        a.events += np.bincount(t.events[t.events >= 0], minlength=3)
+    return [
+        Run(world, rb, ag, name, seed, b0, t)
+        for ag, name, rb, (_, seed), b0, t in zip(agents, names, robots, items, before, traces, strict=True)
+    ]
+
+
+def row_of(m: dict[str, Any]) -> dict[str, Any]:
+    """The table's metric columns from a ``metrics.json`` dict."""
+    row = {k: m[k] for k in METRIC_COLUMNS if not k.startswith("events_")}
+    for name, count in m["events"].items():
+        row[f"events_{name}"] = count
+    return row
+
+
+def run_job(job: Job) -> list[dict[str, Any]]:
+    """Run a chunk; one row per run: ids, parameter values, metrics."""
+    runs = simulate_mixed(
+        job.world, job.robot, job.preset, job.cycles, [(s, r.seed) for s, r in zip(job.settings, job.runs, strict=True)]
+    )
+    rows = []
+    for r, setting, run in zip(job.runs, job.settings, runs, strict=True):
+        m = metrics.compute(run, world_name=job.world_name)
+        row: dict[str, Any] = {"sweep": job.sweep, "run_id": r.run_id, "setting": r.setting, "world": r.world,
+                               "seed": r.seed}  # fmt: skip
+        row.update({p: setting.get(p) for p in job.params})
+        row.update(row_of(m))
+        rows.append(row)
+    return rows

@@ -1,0 +1,654 @@
+"""Sweep specs: the YAML file behind ``wisardq sweep``, validated with errors that name file, line and key.
+
+::
+
+    robot: sonar13                 # sonar13 or ev3 (required)
+    preset: paper-sim              # optional; the robot's paper preset by default
+    worlds: [env1, env2]           # built-in names or YAML paths (relative to this file)
+    cycles: 500                    # optional; 500 for sonar13, 250 for ev3
+    seeds: 20                      # 20 -> seeds 0..19; or a list [3, 7]; or {from: 100, count: 20}
+    fixed:                         # optional: the same value in every run
+      qlearning.alpha: 0.2
+    grid:                          # the cartesian product of these values ...
+      autowisard.tuple_size: [2, 3]
+      autowisard.w_min: {linspace: [0.6, 0.8, 3]}
+      robot.spin_deg: {from: 15, to: 45, step: 15}
+    # random:                      # ... or a seeded random sample
+    #   samples: 50
+    #   seed: 1
+    #   params:
+    #     qlearning.epsilon: {uniform: [0.0, 0.3]}
+    #     encoder.threshold: {loguniform: [0.02, 0.2]}
+    #     autowisard.tuple_size: {choice: [2, 3, 5]}
+    #     autowisard.max_classes: {int: [32, 128]}
+    invalid: error                 # or skip: drop settings the agent or robot refuses (e.g. w_min >= w_max)
+
+A setting is one assignment of the swept parameters; a run is one setting in one world with one seed.
+Every setting is checked up front by building its agent configuration and robot, so a value the
+agent would refuse is an error before any work (or, with ``invalid: skip``, a dropped setting).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import hashlib
+import itertools
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from wisardq.errors import UsageError
+from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
+from wisardq.runner import DEFAULT_CYCLES
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
+
+KeyPath = tuple[str | int, ...]
+
+TOP_KEYS = ("robot", "preset", "worlds", "cycles", "seeds", "fixed", "grid", "random", "invalid")
+RANDOM_KEYS = ("samples", "seed", "params")
+DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
+MAX_RUNS = 10_000_000
+
+
+@dataclass(frozen=True)
+class Param:
+    """A sweepable parameter: ``section.field`` with its value type (float, int, bool; theta may be null)."""
+
+    name: str
+    kind: type
+    nullable: bool = False
+    robots: tuple[str, ...] = ROBOTS
+
+    @property
+    def section(self) -> str:
+        return self.name.split(".", 1)[0]
+
+    @property
+    def field(self) -> str:
+        return self.name.split(".", 1)[1]
+
+    @property
+    def shape(self) -> bool:
+        """True when the value changes array shapes (runs of different values cannot share a batch)."""
+        return self.name in ("autowisard.tuple_size", "autowisard.max_classes")
+
+
+PARAMS: dict[str, Param] = {
+    p.name: p
+    for p in (
+        Param("autowisard.tuple_size", int),
+        Param("autowisard.w_min", float),
+        Param("autowisard.w_max", float),
+        Param("autowisard.theta", float, nullable=True),
+        Param("autowisard.partial", bool),
+        Param("autowisard.max_classes", int),  # qlearning.max_states follows it
+        Param("qlearning.alpha", float),
+        Param("qlearning.gamma", float),
+        Param("qlearning.epsilon", float),
+        Param("encoder.threshold", float),
+        Param("rewards.hit", float),
+        Param("rewards.forward", float),
+        Param("rewards.spin_same", float),
+        Param("rewards.spin_opposite", float),
+        Param("robot.step_m", float),
+        Param("robot.spin_deg", float),
+        Param("robot.radius_m", float),
+        Param("robot.max_range_m", float),
+        Param("robot.touch_reach_m", float, robots=("ev3",)),
+    )
+}
+SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "robot")
+
+Setting = dict[str, Any]  # parameter name -> value (already of the parameter's type)
+
+
+class SpecError(UsageError):
+    """A sweep spec that cannot be used; the message names the file, line and key."""
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a sweep: a setting (by index) in a world with a seed; ``run_id`` is stable across restarts."""
+
+    run_id: str
+    setting: int
+    world: str
+    seed: int
+
+
+@dataclass
+class Spec:
+    path: Path
+    robot: str
+    preset: str
+    worlds: dict[str, World]  # world name -> loaded world, in spec order
+    world_digests: dict[str, str]
+    cycles: int
+    seeds: list[int]
+    fixed: Setting
+    swept: list[str]  # names of the parameters that vary, in spec order
+    settings: list[Setting]  # fixed + swept values of each setting
+    skipped: list[tuple[Setting, str]]  # with invalid: skip, the settings dropped and why
+
+    @property
+    def params(self) -> list[str]:
+        """Columns of the table: fixed parameters, then swept ones."""
+        return [*self.fixed, *[p for p in self.swept if p not in self.fixed]]
+
+    @property
+    def fingerprint(self) -> str:
+        """Short hash of everything that defines the runs and their results (not of the YAML layout)."""
+        body = {
+            "robot": self.robot,
+            "preset": self.preset,
+            "worlds": self.world_digests,
+            "cycles": self.cycles,
+            "seeds": self.seeds,
+            "settings": self.settings,
+        }
+        return hashlib.sha256(_canonical(body).encode()).hexdigest()[:16]
+
+    def runs(self) -> list[RunSpec]:
+        """Every run, grouped so that runs that can share a batch (same world, same shapes) are adjacent."""
+        out = []
+        order = sorted(range(len(self.settings)), key=lambda i: shape_key(self.settings[i]))
+        for world in self.worlds:
+            for i in order:
+                for seed in self.seeds:
+                    out.append(RunSpec(run_id(self, i, world, seed), i, world, seed))
+        return out
+
+
+def _canonical(obj: Any) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def run_id(spec: Spec, setting: int, world: str, seed: int) -> str:
+    body = {
+        "robot": spec.robot,
+        "preset": spec.preset,
+        "world": spec.world_digests[world],
+        "cycles": spec.cycles,
+        "seed": seed,
+        "setting": spec.settings[setting],
+    }
+    return hashlib.sha256(_canonical(body).encode()).hexdigest()[:20]
+
+
+def shape_key(setting: Setting) -> tuple[int, int]:
+    """(tuple_size, max_classes): runs with the same key can run in one batched call."""
+    return (
+        int(setting.get("autowisard.tuple_size", -1) or -1),
+        int(setting.get("autowisard.max_classes", -1) or -1),
+    )
+
+
+# ------------------------------------------------------------------------------------------- configs
+
+
+def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
+    """``base`` with the agent parameters of ``setting`` (``robot.*`` are left out; see :func:`robot_params`)."""
+    by_section: dict[str, dict[str, Any]] = {}
+    for name, value in setting.items():
+        p = PARAMS[name]
+        if p.section != "robot":
+            by_section.setdefault(p.section, {})[p.field] = value
+    cfg = base
+    if "autowisard" in by_section:
+        cfg = dataclasses.replace(cfg, autowisard=dataclasses.replace(cfg.autowisard, **by_section["autowisard"]))
+        if "max_classes" in by_section["autowisard"]:
+            q = dataclasses.replace(cfg.qlearning, max_states=by_section["autowisard"]["max_classes"])
+            cfg = dataclasses.replace(cfg, qlearning=q)
+    if "qlearning" in by_section:
+        cfg = dataclasses.replace(cfg, qlearning=dataclasses.replace(cfg.qlearning, **by_section["qlearning"]))
+    if "encoder" in by_section:
+        cfg = dataclasses.replace(cfg, encoder=dataclasses.replace(cfg.encoder, **by_section["encoder"]))
+    if "rewards" in by_section:
+        cfg = dataclasses.replace(cfg, rewards=dataclasses.replace(cfg.rewards, **by_section["rewards"]))
+    return cfg
+
+
+def robot_params(setting: Setting) -> dict[str, Any]:
+    return {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+
+
+def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
+    """None if the agent and robot accept the setting, else what they said."""
+    try:
+        cfg = agent_config(PRESETS[preset], setting)
+        cfg.with_seed(0)
+        SimRobot(world, robot, seed=0, **robot_params(setting))
+    except (ValueError, TypeError) as e:
+        return str(e)
+    return None
+
+
+# -------------------------------------------------------------------------------------------- loading
+
+
+class _Reader:
+    """Problems with key paths and YAML lines, reported together as one :class:`SpecError`."""
+
+    def __init__(self, source: str, lines: dict[KeyPath, int]) -> None:
+        self.source = source
+        self.lines = lines
+        self.problems: list[str] = []
+
+    def where(self, path: KeyPath) -> str:
+        line = None
+        for n in range(len(path), -1, -1):
+            if path[:n] in self.lines:
+                line = self.lines[path[:n]]
+                break
+        key = ".".join(str(p) if isinstance(p, str) else f"[{p}]" for p in path).replace(".[", "[")
+        return f"{self.source}{f':{line}' if line else ''}: {key or '<top level>'}"
+
+    def add(self, path: KeyPath, what: str) -> None:
+        self.problems.append(f"{self.where(path)}: {what}")
+
+    def raise_if_any(self) -> None:
+        if self.problems:
+            raise SpecError("\n".join(self.problems))
+
+
+def _lines(node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int], dups: list[KeyPath]) -> None:
+    lines.setdefault(path, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        seen: set[str] = set()
+        for k, v in node.value:
+            key = str(k.value)
+            sub = (*path, key)
+            lines[sub] = k.start_mark.line + 1
+            if key in seen:
+                dups.append(sub)
+            seen.add(key)
+            _lines(v, sub, lines, dups)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _lines(item, (*path, i), lines, dups)
+
+
+def _suggest(word: str, choices: list[str] | tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_number(v: Any) -> bool:
+    return (isinstance(v, int | float) and not isinstance(v, bool)) and math.isfinite(v)
+
+
+def _coerce(p: Param, v: Any) -> Any:
+    """The value as the parameter's type, or raise ValueError saying what was expected."""
+    if v is None and p.nullable:
+        return None
+    if p.kind is bool:
+        if isinstance(v, bool):
+            return v
+        raise ValueError(f"expected true or false, got {v!r}")
+    if p.kind is int:
+        if _is_int(v) or (isinstance(v, float) and v.is_integer()):
+            return int(v)
+        raise ValueError(f"expected an integer, got {v!r}")
+    if _is_number(v):
+        return float(v)
+    raise ValueError(f"expected a finite number{' or null' if p.nullable else ''}, got {v!r}")
+
+
+def _param(r: _Reader, path: KeyPath, name: Any, robot: str) -> Param | None:
+    if not isinstance(name, str) or name not in PARAMS:
+        text = str(name)
+        section = text.split(".", 1)[0]
+        if section not in SECTIONS:
+            r.add(path, f"unknown parameter {text!r}: expected SECTION.FIELD with SECTION one of {', '.join(SECTIONS)}")
+        else:
+            fields = [n for n in PARAMS if n.startswith(section + ".")]
+            r.add(path, f"unknown parameter {text!r}{_suggest(text, fields)}; {section} has: {', '.join(fields)}")
+        return None
+    p = PARAMS[name]
+    if robot in ROBOTS and robot not in p.robots:
+        r.add(path, f"{name} applies to the {'/'.join(p.robots)} robot only, not {robot}")
+        return None
+    return p
+
+
+def _values(r: _Reader, path: KeyPath, p: Param, raw: Any) -> list[Any]:
+    """Grid values: a list, {linspace: [a, b, n]} or {from: a, to: b, step: s} (inclusive)."""
+    values: list[Any]
+    if isinstance(raw, list):
+        values = raw
+    elif isinstance(raw, dict) and set(raw) == {"linspace"}:
+        spec = raw["linspace"]
+        if not (isinstance(spec, list) and len(spec) == 3 and all(_is_number(x) for x in spec)):
+            r.add((*path, "linspace"), f"expected [start, stop, count], got {spec!r}")
+            return []
+        a, b, n = spec
+        if not (_is_int(n) and n >= 1):
+            r.add((*path, "linspace"), f"count must be a positive integer, got {n!r}")
+            return []
+        values = [a + (b - a) * i / (n - 1) if n > 1 else a for i in range(n)]
+        values = [round(v, 12) for v in values]
+    elif isinstance(raw, dict) and set(raw) == {"from", "to", "step"}:
+        a, b, s = raw["from"], raw["to"], raw["step"]
+        if not all(_is_number(x) for x in (a, b, s)):
+            r.add(path, f"from, to and step must be numbers, got {a!r}, {b!r}, {s!r}")
+            return []
+        if s <= 0 or b < a:
+            r.add(path, f"need step > 0 and to >= from, got from {a}, to {b}, step {s}")
+            return []
+        n = math.floor((b - a) / s + 1e-9) + 1
+        if n > 100_000:
+            r.add(path, f"{n} values is too many for one parameter")
+            return []
+        values = [round(a + i * s, 12) for i in range(n)]
+    else:
+        r.add(path, f"expected a list of values, {{linspace: [start, stop, count]}} or {{from, to, step}}, got {raw!r}")
+        return []
+    if not values:
+        r.add(path, "no values")
+        return []
+    out = []
+    for i, v in enumerate(values):
+        try:
+            out.append(_coerce(p, v))
+        except ValueError as e:
+            r.add((*path, i) if isinstance(raw, list) else path, str(e))
+    if len(set(map(repr, out))) != len(out):
+        r.add(path, f"repeated values in {out!r}")
+    return out
+
+
+def _distribution(r: _Reader, path: KeyPath, p: Param, raw: Any) -> tuple[str, Any] | None:
+    if not (isinstance(raw, dict) and len(raw) == 1 and next(iter(raw)) in DISTRIBUTIONS):
+        r.add(path, f"expected one of {{uniform: [lo, hi]}}, {{loguniform: [lo, hi]}}, {{int: [lo, hi]}}, "
+                    f"{{choice: [values]}}, got {raw!r}")  # fmt: skip
+        return None
+    kind, arg = next(iter(raw.items()))
+    sub = (*path, kind)
+    if kind == "choice":
+        if not (isinstance(arg, list) and arg):
+            r.add(sub, f"expected a non-empty list of values, got {arg!r}")
+            return None
+        try:
+            return kind, [_coerce(p, v) for v in arg]
+        except ValueError as e:
+            r.add(sub, str(e))
+            return None
+    if not (isinstance(arg, list) and len(arg) == 2 and all(_is_number(x) for x in arg)):
+        r.add(sub, f"expected [lo, hi] numbers, got {arg!r}")
+        return None
+    lo, hi = arg
+    if not lo <= hi:
+        r.add(sub, f"bad range: lo {lo} > hi {hi}")
+        return None
+    if kind == "int":
+        if p.kind is not int or not (_is_int(lo) and _is_int(hi)):
+            r.add(sub, f"int needs an integer parameter and integer bounds ({p.name} is {p.kind.__name__})")
+            return None
+    elif p.kind is not float:
+        r.add(sub, f"{kind} needs a number parameter; {p.name} is {p.kind.__name__} (use choice)")
+        return None
+    if kind == "loguniform" and not lo > 0:
+        r.add(sub, f"loguniform needs lo > 0, got {lo}")
+        return None
+    return kind, (lo, hi)
+
+
+def _draw(rng: Any, kind: str, arg: Any) -> Any:
+    if kind == "choice":
+        return arg[rng.below(len(arg))]
+    lo, hi = arg
+    if kind == "int":
+        return lo + rng.below(hi - lo + 1)
+    u = rng.random()
+    if kind == "uniform":
+        return lo + (hi - lo) * u
+    return math.exp(math.log(lo) + (math.log(hi) - math.log(lo)) * u)
+
+
+def _seeds(r: _Reader, raw: Any) -> list[int]:
+    path: KeyPath = ("seeds",)
+    if _is_int(raw):
+        if raw < 1:
+            r.add(path, f"a seed count must be >= 1, got {raw}")
+            return []
+        return list(range(raw))
+    if isinstance(raw, dict) and set(raw) == {"from", "count"}:
+        a, n = raw["from"], raw["count"]
+        if not (_is_int(a) and _is_int(n) and a >= 0 and n >= 1 and a + n <= 2**64):
+            r.add(path, f"expected from >= 0 and count >= 1 (integers, below 2**64), got from {a!r}, count {n!r}")
+            return []
+        return list(range(a, a + n))
+    if isinstance(raw, list) and raw:
+        bad = [(i, s) for i, s in enumerate(raw) if not (_is_int(s) and 0 <= s < 2**64)]
+        for i, s in bad:
+            r.add((*path, i), f"a seed is an integer in [0, 2**64), got {s!r}")
+        if len(set(raw)) != len(raw):
+            r.add(path, "repeated seeds")
+        return [] if bad else list(raw)
+    r.add(path, f"expected a count, a list of seeds or {{from: S, count: N}}, got {raw!r}")
+    return []
+
+
+def _world_file(entry: str, base: Path) -> Path | None:
+    if entry in builtin_worlds():
+        return WORLDS_DIR / f"{entry}.yaml"
+    p = Path(entry)
+    p = p if p.is_absolute() else base / p
+    return p if p.is_file() else None
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and check a sweep spec; raises :class:`SpecError` naming the file, line and key of each problem."""
+    source = str(path)
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise SpecError(f"{source}: cannot read the sweep spec: {e}") from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f":{mark.line + 1}" if mark is not None else ""
+        raise SpecError(f"{source}{where}: not valid YAML: {getattr(e, 'problem', None) or e}") from None
+    lines: dict[KeyPath, int] = {}
+    dups: list[KeyPath] = []
+    if node is not None:
+        _lines(node, (), lines, dups)
+    r = _Reader(source, lines)
+    for d in dups:
+        r.add(d, "duplicate key")
+    if not isinstance(data, dict):
+        r.add((), f"a sweep spec is a mapping with keys {', '.join(TOP_KEYS)}")
+        r.raise_if_any()
+    assert isinstance(data, dict)
+    for k in data:
+        if k not in TOP_KEYS:
+            r.add((str(k),), f"unknown key{_suggest(str(k), TOP_KEYS)}; expected one of {', '.join(TOP_KEYS)}")
+    for k in ("robot", "worlds", "seeds"):
+        if k not in data:
+            r.add((), f"missing key {k!r}")
+
+    robot = data.get("robot", "sonar13")
+    if robot not in ROBOTS:
+        r.add(("robot",), f"expected one of {', '.join(ROBOTS)}, got {robot!r}")
+    preset = data.get("preset", DEFAULT_PRESET.get(robot, "paper-sim"))
+    if preset not in PRESETS:
+        r.add(("preset",), f"unknown preset {preset!r}; expected one of {', '.join(PRESETS)}")
+    elif robot in ROBOTS and PRESETS[preset].robot != robot:
+        r.add(("preset",), f"preset {preset!r} is for robot {PRESETS[preset].robot!r}, not {robot!r}")
+    cycles = data.get("cycles", DEFAULT_CYCLES.get(robot, 500))
+    if not (_is_int(cycles) and cycles >= 1):
+        r.add(("cycles",), f"expected a positive integer, got {cycles!r}")
+
+    worlds: dict[str, World] = {}
+    digests: dict[str, str] = {}
+    raw_worlds = data.get("worlds", [])
+    if isinstance(raw_worlds, str):
+        raw_worlds = [raw_worlds]
+    if not (isinstance(raw_worlds, list) and raw_worlds):
+        r.add(("worlds",), f"expected a world name or a non-empty list of them, got {raw_worlds!r}")
+        raw_worlds = []
+    for i, entry in enumerate(raw_worlds):
+        wpath: KeyPath = ("worlds", i)
+        if not isinstance(entry, str):
+            r.add(wpath, f"expected a world name or path, got {entry!r}")
+            continue
+        file = _world_file(entry, p.parent)
+        if file is None:
+            r.add(
+                wpath, f"unknown world {entry!r}: not a built-in world ({', '.join(builtin_worlds())}) and no such file"
+            )
+            continue
+        try:
+            w = load_world(file)
+        except WorldError as e:
+            r.add(wpath, str(e))
+            continue
+        if w.name in worlds:
+            r.add(wpath, f"two worlds named {w.name!r}")
+            continue
+        worlds[w.name] = w
+        digests[w.name] = w.name + ":" + hashlib.sha256(file.read_bytes()).hexdigest()[:16]
+
+    seeds = _seeds(r, data["seeds"]) if "seeds" in data else []
+
+    fixed: Setting = {}
+    raw_fixed = data.get("fixed", {}) or {}
+    if not isinstance(raw_fixed, dict):
+        r.add(("fixed",), f"expected a mapping of parameter: value, got {raw_fixed!r}")
+        raw_fixed = {}
+    for name, v in raw_fixed.items():
+        prm = _param(r, ("fixed", str(name)), name, robot)
+        if prm is not None:
+            try:
+                fixed[prm.name] = _coerce(prm, v)
+            except ValueError as e:
+                r.add(("fixed", prm.name), str(e))
+
+    swept: list[str] = []
+    combos: list[Setting] = []
+    if "grid" in data and "random" in data:
+        r.add(("random",), "use either grid or random, not both")
+    elif "grid" in data:
+        grid = data["grid"]
+        if not (isinstance(grid, dict) and grid):
+            r.add(("grid",), f"expected a mapping of parameter: values, got {grid!r}")
+        else:
+            axes: list[tuple[str, list[Any]]] = []
+            for name, raw in grid.items():
+                gpath: KeyPath = ("grid", str(name))
+                prm = _param(r, gpath, name, robot)
+                if prm is None:
+                    continue
+                if prm.name in fixed:
+                    r.add(gpath, "is also in fixed")
+                    continue
+                axes.append((prm.name, _values(r, gpath, prm, raw)))
+            swept = [n for n, _ in axes]
+            total = math.prod(len(v) for _, v in axes)
+            if total * max(len(seeds), 1) * max(len(worlds), 1) > MAX_RUNS:
+                r.add(
+                    ("grid",), f"{total} settings x {len(seeds)} seeds x {len(worlds)} worlds is over {MAX_RUNS} runs"
+                )
+            elif all(v for _, v in axes):
+                combos = [dict(zip(swept, vals, strict=True)) for vals in itertools.product(*(v for _, v in axes))]
+    elif "random" in data:
+        combos, swept = _random(r, data["random"], robot, fixed)
+    else:
+        combos = [{}]
+
+    invalid = data.get("invalid", "error")
+    if invalid not in ("error", "skip"):
+        r.add(("invalid",), f"expected error or skip, got {invalid!r}")
+    r.raise_if_any()
+
+    settings: list[Setting] = []
+    skipped: list[tuple[Setting, str]] = []
+    any_world = next(iter(worlds.values()))
+    checked: dict[str, str | None] = {}
+    for c in combos:
+        s = {**fixed, **c}
+        key = _canonical(s)
+        if key not in checked:
+            checked[key] = check_setting(robot, preset, any_world, s)
+        problem = checked[key]
+        if problem is None:
+            settings.append(s)
+        elif invalid == "skip":
+            skipped.append((s, problem))
+        else:
+            where = "fixed" if not c else ("grid" if "grid" in data else "random")
+            vals = ", ".join(f"{k}={v!r}" for k, v in s.items())
+            r.add((where,), f"the setting {vals} is refused: {problem} (pass invalid: skip to drop such settings)")
+            break
+    if not settings and not r.problems:
+        r.add((), f"every setting is refused ({len(skipped)} skipped), nothing to run")
+    r.raise_if_any()
+    if "random" in data:  # distinct samples only: a repeated setting would be a repeated run
+        unique = {_canonical(s): s for s in settings}
+        settings = list(unique.values())
+    return Spec(
+        path=p,
+        robot=robot,
+        preset=preset,
+        worlds=worlds,
+        world_digests=digests,
+        cycles=cycles,
+        seeds=seeds,
+        fixed=fixed,
+        swept=swept,
+        settings=settings,
+        skipped=skipped,
+    )
+
+
+def _random(r: _Reader, raw: Any, robot: str, fixed: Setting) -> tuple[list[Setting], list[str]]:
+    from wisardq.rng import SplitMix64
+
+    if not isinstance(raw, dict):
+        r.add(("random",), f"expected a mapping with keys {', '.join(RANDOM_KEYS)}, got {raw!r}")
+        return [], []
+    for k in raw:
+        if k not in RANDOM_KEYS:
+            r.add(("random", str(k)), f"unknown key{_suggest(str(k), RANDOM_KEYS)}; expected {', '.join(RANDOM_KEYS)}")
+    n: Any = raw.get("samples")
+    if not (_is_int(n) and 1 <= n <= MAX_RUNS):
+        r.add(("random", "samples"), f"expected a positive integer, got {n!r}")
+        n = 0
+    seed = raw.get("seed", 0)
+    if not (_is_int(seed) and 0 <= seed < 2**64):
+        r.add(("random", "seed"), f"expected an integer seed in [0, 2**64), got {seed!r}")
+        seed = 0
+    params = raw.get("params")
+    if not (isinstance(params, dict) and params):
+        r.add(("random", "params"), f"expected a mapping of parameter: distribution, got {params!r}")
+        return [], []
+    dists: list[tuple[str, str, Any]] = []
+    for name, d in params.items():
+        path: KeyPath = ("random", "params", str(name))
+        prm = _param(r, path, name, robot)
+        if prm is None:
+            continue
+        if prm.name in fixed:
+            r.add(path, "is also in fixed")
+            continue
+        got = _distribution(r, path, prm, d)
+        if got is not None:
+            dists.append((prm.name, *got))
+    if r.problems:
+        return [], []
+    rng = SplitMix64(seed)
+    combos = [{name: _draw(rng, kind, arg) for name, kind, arg in dists} for _ in range(n)]
+    return combos, [name for name, _, _ in dists]
