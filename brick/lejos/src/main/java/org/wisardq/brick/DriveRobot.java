@@ -8,8 +8,8 @@ import java.io.IOException;
  *
  * <ul>
  *   <li>forward: both wheels turn the angle for {@link Geometry#stepCm}; the move is blocked (hit)
- *       when a touch sensor is pressed before or during it, a motor stalls, or it overruns its
- *       time; the motors are stopped at once then.</li>
+ *       when a touch sensor is pressed before, during or right at the end of it, a motor stalls,
+ *       or it overruns its time; the motors are stopped at once then.</li>
  *   <li>spin left / right: the wheels turn opposite ways by the angle for {@link Geometry#spinDeg}
  *       (left wheel back and right wheel forward = spin left); a spin never hits.</li>
  *   <li>sense: the ultrasonic's metres as cm; no echo (+Infinity, NaN, or at least 2.55 m) reads
@@ -173,6 +173,9 @@ public final strictfp class DriveRobot implements Robot {
         }
         if (!forward) {
             return new Outcome(false, 0.0);
+        }
+        if (!hit && (hw.touchLeft() || hw.touchRight())) {
+            hit = true; // pressed as the move ended: the robot ran into something
         }
         int[] t1 = hw.tachoCounts();
         double deg = ((t1[0] - t0[0]) + (t1[1] - t0[1])) / 2.0 * g.motorSign;

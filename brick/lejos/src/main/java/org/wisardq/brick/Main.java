@@ -49,7 +49,16 @@ public final class Main {
 
     private Main() {}
 
+    /** Arguments for a start without any (the leJOS menu runs programs without arguments). */
+    static final String ARGS_FILE = "wisardq-brick.args";
+
     public static void main(String[] args) {
+        if (args.length == 0) {
+            String[] fromFile = argsFile();
+            if (fromFile != null) {
+                args = fromFile;
+            }
+        }
         int code = run(args, System.out, System.err, true);
         if (!shuttingDown) {
             System.exit(code);
@@ -57,6 +66,22 @@ public final class Main {
     }
 
     private static volatile boolean shuttingDown;
+
+    /** The words of wisardq-brick.args beside the jar, or null when there is no such file. */
+    static String[] argsFile() {
+        try {
+            java.net.URL where = Main.class.getProtectionDomain().getCodeSource().getLocation();
+            Path jar = Paths.get(where.toURI());
+            Path file = (Files.isDirectory(jar) ? jar : jar.getParent()).resolve(ARGS_FILE);
+            if (!Files.isRegularFile(file)) {
+                return null;
+            }
+            String text = new String(Files.readAllBytes(file), java.nio.charset.StandardCharsets.UTF_8).trim();
+            return text.isEmpty() ? new String[0] : text.split("\\s+");
+        } catch (IOException | java.net.URISyntaxException | RuntimeException e) {
+            return null;
+        }
+    }
 
     static Options parse(String[] args) throws UsageException {
         Options o = new Options();

@@ -142,6 +142,15 @@ class DriveRobotTest {
     }
 
     @Test
+    void aBumperPressedAsTheMoveEndsIsAHit() throws IOException {
+        FakeHardware hw = new FakeHardware();
+        hw.pressLeftAt = 61; // reached exactly with the last degree of the move
+        Outcome o = robot(hw).act(Actions.FORWARD);
+        assertTrue(o.hit);
+        assertEquals(0.0298, o.movedM, 0.0005);
+    }
+
+    @Test
     void pressedBeforeTheMoveIsAHitWithoutMoving() throws IOException {
         FakeHardware hw = new FakeHardware();
         hw.right = true;

@@ -242,4 +242,39 @@ class MainTest {
         assertEquals(2, p.exitValue());
         assertEquals("wisardq-brick: error: --cycles expects an integer in [0, 100000000], got \"-3\"", stderr.trim());
     }
+
+    /** Started without arguments (as the leJOS menu starts programs), it reads wisardq-brick.args beside itself. */
+    @Test
+    void withoutArgumentsItReadsTheArgsFileBesideIt() throws Exception {
+        final Path src = Paths.get(System.getProperty("brick.classes.dir", "target/classes"));
+        final Path copy = tmp.resolve("programs");
+        Files.walkFileTree(src, new java.nio.file.SimpleFileVisitor<Path>() {
+            @Override
+            public java.nio.file.FileVisitResult preVisitDirectory(Path d, java.nio.file.attribute.BasicFileAttributes a)
+                    throws IOException {
+                Files.createDirectories(copy.resolve(src.relativize(d).toString()));
+                return java.nio.file.FileVisitResult.CONTINUE;
+            }
+
+            @Override
+            public java.nio.file.FileVisitResult visitFile(Path f, java.nio.file.attribute.BasicFileAttributes a) throws IOException {
+                Files.copy(f, copy.resolve(src.relativize(f).toString()));
+                return java.nio.file.FileVisitResult.CONTINUE;
+            }
+        });
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path out = tmp.resolve("menu.json");
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            Files.write(copy.resolve(Main.ARGS_FILE), (String.join(" ", simArgs(r, server, out)) + " --quiet\n")
+                    .getBytes(StandardCharsets.UTF_8));
+            List<String> cmd = Arrays.asList(Paths.get(System.getProperty("java.home"), "bin", "java").toString(), "-cp",
+                    copy.toString(), "org.wisardq.brick.Main");
+            Process p = new ProcessBuilder(cmd).directory(tmp.toFile()).start();
+            String stdout = read(p.getInputStream()), stderr = read(p.getErrorStream());
+            assertTrue(p.waitFor(60, TimeUnit.SECONDS));
+            assertEquals(0, p.exitValue(), stderr);
+            assertTrue(stdout.startsWith("done: 250 cycles"), stdout);
+        }
+        Vectors.assertSame(r.expected().get("knowledge"), Replay.sections(Knowledge.load(out)), "menu start");
+    }
 }
