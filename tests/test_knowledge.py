@@ -75,10 +75,11 @@ CASES = [
     (("format",), "pickle", "format"),
     (("robot",), "hexapod", "robot"),
     (("encoder", "kind"), "ev3", "encoder.kind"),
+    (("encoder", "threshold"), 0, "encoder.threshold: expected a number > 0"),
     (("autowisard", "config", "tuple_size"), 40, "tuple_size"),
     (("autowisard", "config", "w_min_count"), 1, "w_min_count"),
     (("autowisard", "mapping", 0, 0), 31, "mapping[0][0]"),
-    (("autowisard", "mapping", 0), [0, 0, 0], "permutation"),
+    (("autowisard", "mapping", 0), [0, 0], "permutation"),  # paper presets: tuple size 2
     (("autowisard", "counts"), [1], "counts"),
     (("autowisard", "classes", 0, 0, 1), 8, "address"),
     (("autowisard", "classes", 0, 0, 2), 2**40, "value"),

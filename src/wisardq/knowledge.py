@@ -206,9 +206,11 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
         raise ck.fail("version", f"{VERSION} (this wisardq reads version {VERSION})", top["version"])
     robot = ck.str_(top["robot"], "robot", ROBOTS)
     enc = ck.obj(top["encoder"], "encoder", {"kind", "threshold"})
-    encoder = EncoderConfig(
-        ck.str_(enc["kind"], "encoder.kind", ROBOTS), ck.num(enc["threshold"], "encoder.threshold", 0)
-    )
+    kind = ck.str_(enc["kind"], "encoder.kind", ROBOTS)
+    threshold = ck.num(enc["threshold"], "encoder.threshold", 0)
+    if not threshold > 0:
+        raise ck.fail("encoder.threshold", "a number > 0", threshold)
+    encoder = EncoderConfig(kind, threshold)
     if encoder.kind != robot:
         raise ck.fail("encoder.kind", f"{robot!r} to match robot", encoder.kind)
 

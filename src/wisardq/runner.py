@@ -135,38 +135,92 @@ def simulate_batch(
 ) -> list[Run]:
     """One run per seed, all robots advanced together by the fused, parallel rollout kernel.
 
-    ``knowledge_in[b]`` (if given) is the knowledge robot b starts from. ``on_cycle(i)`` is called
-    after each chunk with the number of cycles done so far (for progress bars).
+    ``knowledge_in[b]`` (if given) is the knowledge robot b starts from. ``on_cycle(done)`` is
+    called after each chunk with the number of cycles done so far (for progress bars).
     """
-    if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
-        raise UsageError(f"cycles must be a positive integer, got {cycles!r}")
-    if not seeds:
-        raise UsageError("at least one seed is needed")
-    starts = knowledge_in or [None] * len(seeds)
-    made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
-    agents = [a for a, _ in made]
-    try:
-        robots = [SimRobot(world, robot_kind, seed=derive_seed(s, SIM_STREAM), **(robot_params or {})) for s in seeds]
-    except (ValueError, TypeError) as e:
-        raise UsageError(f"robot parameters: {e}") from None
-    before = [a.n_states for a in agents]
-    for a in agents:
-        a.state = -1  # a new run starts from a new reading, whatever was learned before
-    arrays = AgentArrays.stack(agents, robots)
-    traces = [Trace.empty(cycles) for _ in seeds]
-    done = 0
-    while done < cycles:
-        n = min(chunk, cycles - done)
-        out = run_batch(world.index, arrays, n)
-        for b, t in enumerate(traces):
-            t.fill(out, b, done, n)
-        done += n
+    session = Session.start(world, robot_kind, cycles, seeds, preset_name=preset_name, knowledge_in=knowledge_in,
+                            config=config, robot_params=robot_params)  # fmt: skip
+    while not session.finished:
+        done = session.advance(chunk)
         if on_cycle is not None:
             on_cycle(done)
-    arrays.unstack(agents, robots)
-    for a, t in zip(agents, traces, strict=True):
-        a.events += np.bincount(t.events[t.events >= 0], minlength=3)
-    return [
-        Run(world, rb, ag, name, s, b0, t)
-        for (ag, name), rb, s, b0, t in zip(made, robots, seeds, before, traces, strict=True)
-    ]
+    return session.finish()
+
+
+class Session:
+    """Runs in progress: B robots advanced chunk by chunk, which a checkpoint can save and resume."""
+
+    def __init__(
+        self,
+        world: World,
+        robots: list[SimRobot],
+        agents: list[SelfLearningAgent],
+        presets: list[str],
+        seeds: list[int],
+        states_before: list[int],
+        traces: list[Trace],
+        cycles: int,
+        done: int = 0,
+    ) -> None:
+        self.world, self.robots, self.agents, self.presets = world, robots, agents, presets
+        self.seeds, self.states_before, self.traces = seeds, states_before, traces
+        self.cycles, self.done = cycles, done
+        self.arrays = AgentArrays.stack(agents, robots)
+
+    @classmethod
+    def start(
+        cls,
+        world: World,
+        robot_kind: str,
+        cycles: int,
+        seeds: list[int],
+        *,
+        preset_name: str | None = None,
+        knowledge_in: list[str | Path | None] | None = None,
+        config: AgentConfig | None = None,
+        robot_params: dict[str, Any] | None = None,
+    ) -> Session:
+        if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
+            raise UsageError(f"cycles must be a positive integer, got {cycles!r}")
+        if not seeds:
+            raise UsageError("at least one seed is needed")
+        starts = knowledge_in or [None] * len(seeds)
+        made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
+        agents = [a for a, _ in made]
+        try:
+            robots = [SimRobot(world, robot_kind, seed=derive_seed(s, SIM_STREAM), **(robot_params or {}))
+                      for s in seeds]  # fmt: skip
+        except (ValueError, TypeError) as e:
+            raise UsageError(f"robot parameters: {e}") from None
+        before = [a.n_states for a in agents]
+        for a in agents:
+            a.state = -1  # a new run starts from a new reading, whatever was learned before
+        return cls(world, robots, agents, [n for _, n in made], list(seeds), before,
+                   [Trace.empty(cycles) for _ in seeds], cycles)  # fmt: skip
+
+    @property
+    def finished(self) -> bool:
+        return self.done >= self.cycles
+
+    def advance(self, n: int) -> int:
+        """Run up to ``n`` more cycles (never past ``cycles``); returns the cycles done so far."""
+        n = min(n, self.cycles - self.done)
+        if n > 0:
+            out = run_batch(self.world.index, self.arrays, n)
+            for b, t in enumerate(self.traces):
+                t.fill(out, b, self.done, n)
+            self.done += n
+        return self.done
+
+    def sync(self) -> None:
+        """Copy the compiled state back into the agent and robot objects."""
+        self.arrays.unstack(self.agents, self.robots)
+
+    def finish(self) -> list[Run]:
+        self.sync()
+        runs = []
+        for b, (ag, rb) in enumerate(zip(self.agents, self.robots, strict=True)):
+            t = self.traces[b]
+            ag.events[:] = np.bincount(t.events[t.events >= 0], minlength=3)
+            runs.append(Run(self.world, rb, ag, self.presets[b], self.seeds[b], self.states_before[b], t))
+        return runs

@@ -55,7 +55,7 @@ def test_class_cap_is_never_exceeded(cap, seed):
 
 
 def test_trained_class_is_lifted_exactly_to_w_max_by_partial_learning():
-    aw = AutoWiSARD(tuple_size=3, w_min=0.2, w_max=0.9, seed=11)  # N=10, W_min=2, W_max=9
+    aw = AutoWiSARD(tuple_size=3, w_min=0.2, w_max=0.9, partial=True, seed=11)  # N=10, W_min=2, W_max=9
     x = random_patterns(1, 4)[0]
     aw.learn(x)
     y = x.copy()
