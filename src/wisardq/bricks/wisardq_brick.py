@@ -1,0 +1,1 @@
+../../../brick/ev3dev/wisardq_brick.py

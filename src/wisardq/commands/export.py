@@ -1,0 +1,100 @@
+"""``wisardq export --brick ev3dev|lejos DIR``: what to copy to an EV3 brick.
+
+Writes the brick controller and a knowledge file into DIR: the knowledge given with
+``--knowledge`` (learned in the simulator, ev3 robot), or a fresh one from the ``paper-ev3``
+preset and ``--seed``. ev3dev gets ``wisardq_brick.py`` (Python 3.5); leJOS gets the jar built by
+Maven from ``brick/lejos``. DIR also gets ``README.txt`` with the commands to copy and run. What the
+brick learns comes back as a knowledge file that ``wisardq run --knowledge`` loads.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import subprocess
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from wisardq import knowledge
+from wisardq.agent import SelfLearningAgent
+from wisardq.cliargs import seed
+from wisardq.errors import UsageError
+from wisardq.presets import preset
+
+REPO = Path(__file__).resolve().parents[3]  # the source checkout, for the leJOS Maven project
+
+EV3DEV_README = """wisardq for ev3dev (docs/ev3dev.md)
+
+  scp wisardq_brick.py knowledge.json robot@ev3dev.local:~
+  ssh robot@ev3dev.local
+  python3 wisardq_brick.py --knowledge-in knowledge.json --cycles 250 --knowledge-out learned.json
+
+then bring learned.json back and continue in the simulator:
+
+  scp robot@ev3dev.local:~/learned.json .
+  wisardq run --robot ev3 --world ev3-arena --knowledge learned.json
+"""
+
+LEJOS_README = """wisardq for leJOS EV3 (docs/lejos.md)
+
+  scp wisardq-brick.jar knowledge.json root@10.0.1.1:/home/lejos/programs/
+  ssh root@10.0.1.1
+  cd /home/lejos/programs
+  jrun -jar wisardq-brick.jar --knowledge-in knowledge.json --cycles 250 --knowledge-out learned.json
+
+then bring learned.json back: scp root@10.0.1.1:/home/lejos/programs/learned.json .
+"""
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("export", help="write a brick controller and a knowledge file to copy to an EV3",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("--brick", choices=("ev3dev", "lejos"), required=True, help="the brick's platform")
+    p.add_argument("dir", metavar="DIR", help="folder to write (created; existing files are not replaced)")
+    p.add_argument("--knowledge", metavar="FILE", help="knowledge learned before (ev3 robot)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of a fresh knowledge file (default 0)")
+    p.add_argument("--overwrite", action="store_true", help="replace files already in DIR")
+    p.set_defaults(func=run)
+
+
+def ev3dev_controller() -> bytes:
+    return resources.files("wisardq").joinpath("bricks/wisardq_brick.py").read_bytes()
+
+
+def lejos_jar() -> Path:
+    pom = REPO / "brick" / "lejos" / "pom.xml"
+    if not pom.exists():
+        raise UsageError("--brick lejos needs the wisardq source checkout (brick/lejos/pom.xml) to build the jar")
+    mvn = shutil.which("mvn")
+    if mvn is None:
+        raise UsageError("--brick lejos needs Maven (mvn) on the PATH to build brick/lejos")
+    done = subprocess.run([mvn, "-q", "-f", str(pom), "-DskipTests", "package"], capture_output=True, text=True)
+    jar = pom.parent / "target" / "wisardq-brick.jar"
+    if done.returncode != 0 or not jar.exists():
+        raise RuntimeError(f"mvn package failed:\n{done.stdout}\n{done.stderr}")
+    return jar
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.dir)
+    names = ["knowledge.json", "README.txt", "wisardq_brick.py" if args.brick == "ev3dev" else "wisardq-brick.jar"]
+    clash = [n for n in names if (out / n).exists()]
+    if clash and not args.overwrite:
+        raise UsageError(f"{out}: {', '.join(clash)} already there; pass --overwrite to replace")
+    agent = (
+        knowledge.load(args.knowledge, robot="ev3")
+        if args.knowledge
+        else SelfLearningAgent(preset("paper-ev3").with_seed(args.seed))
+    )
+    controller = ev3dev_controller() if args.brick == "ev3dev" else lejos_jar().read_bytes()
+    out.mkdir(parents=True, exist_ok=True)
+    knowledge.save(out / "knowledge.json", agent)
+    knowledge.write_atomic(out / "README.txt", EV3DEV_README if args.brick == "ev3dev" else LEJOS_README)
+    target = out / names[2]
+    tmp = target.with_name(f".{target.name}.tmp")
+    tmp.write_bytes(controller)
+    tmp.chmod(0o755)
+    tmp.replace(target)
+    print(f"wrote {', '.join(str(out / n) for n in names)}")
+    return 0

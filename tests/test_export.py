@@ -1,0 +1,50 @@
+"""Sim to brick and back: an exported controller continues the simulator's knowledge, and its
+knowledge loads back into wisardq."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+from wisardq import knowledge
+from wisardq.bridge import RobotServer
+from wisardq.cli import main
+from wisardq.sim.robot import SimRobot
+
+
+def test_export_ev3dev_round_trip(tmp_path):
+    assert main(["run", "--robot", "ev3", "--world", "ev3-arena", "--seed", "3", "--out", str(tmp_path / "sim"),
+                 "--quiet"]) == 0  # fmt: skip
+    learned = tmp_path / "sim" / "knowledge.json"
+    out = tmp_path / "brick"
+    assert main(["export", "--brick", "ev3dev", str(out), "--knowledge", str(learned)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["README.txt", "knowledge.json", "wisardq_brick.py"]
+    assert json.loads((out / "knowledge.json").read_text()) == json.loads(learned.read_text())
+
+    before = knowledge.load(out / "knowledge.json")
+    with RobotServer(SimRobot("ev3-arena", "ev3", seed=9)) as server:
+        host, port = server.address
+        p = subprocess.run(
+            [sys.executable, str(out / "wisardq_brick.py"), "--sim", f"{host}:{port}", "--cycles", "120",
+             "--knowledge-in", str(out / "knowledge.json"), "--knowledge-out", str(tmp_path / "back.json"), "--quiet"],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    back = knowledge.load(tmp_path / "back.json", robot="ev3")
+    assert back.n_states >= before.n_states  # the brick kept what the simulator learned ...
+    assert not np.array_equal(back.q.q_values()[: before.n_states], before.q.q_values())  # ... and learned more
+    assert main(["run", "--robot", "ev3", "--world", "ev3-arena", "--knowledge", str(tmp_path / "back.json"),
+                 "--out", str(tmp_path / "again"), "--quiet"]) == 0  # fmt: skip
+
+
+def test_export_refuses_to_overwrite_and_checks_the_robot(tmp_path, capsys):
+    out = tmp_path / "brick"
+    assert main(["export", "--brick", "ev3dev", str(out), "--seed", "5"]) == 0
+    assert main(["export", "--brick", "ev3dev", str(out)]) == 2
+    assert "already there" in capsys.readouterr().err
+    assert main(["run", "--out", str(tmp_path / "sonar"), "--quiet", "--cycles", "50"]) == 0
+    assert main(["export", "--brick", "ev3dev", str(tmp_path / "b2"), "--knowledge",
+                 str(tmp_path / "sonar" / "knowledge.json")]) == 2  # fmt: skip
+    assert "robot: expected 'ev3'" in capsys.readouterr().err
+    assert not (tmp_path / "b2").exists()
