@@ -32,9 +32,13 @@ def ray_segment(x: float, y: float, dx: float, dy: float, x0: float, y0: float, 
         return INF
     wx = x0 - x
     wy = y0 - y
-    t = (wx * ey - wy * ex) / denom
+    # s first, t only when s is on the segment: the same expressions and roundings as computing
+    # both, one division fewer for most misses.
     s = (wx * dy - wy * dx) / denom
-    if t >= 0.0 and s >= 0.0 and s <= 1.0:
+    if not (s >= 0.0 and s <= 1.0):
+        return INF
+    t = (wx * ey - wy * ex) / denom
+    if t >= 0.0:
         return t
     return INF
 
@@ -147,6 +151,12 @@ def cast_ray(
     ny = int(meta[4])
     gx1 = gx0 + nx * cell
     gy1 = gy0 + ny * cell
+    if gx0 < x and x < gx1 and gy0 < y and y < gy1 and max_range >= 0.0:
+        # Inside the grid box (every robot is): the slab clip below gives t_in = 0 exactly and
+        # px, py = x, y, so skip its four divisions.
+        i = int(min(max(np.floor((x - gx0) / cell), 0.0), nx - 1.0))
+        j = int(min(max(np.floor((y - gy0) / cell), 0.0), ny - 1.0))
+        return _walk(segments, circles, cell_start, cell_items, gx0, gy0, cell, nx, ny, x, y, dx, dy, i, j, max_range)
     # Clip the ray to the grid box (slabs); every item lies inside it.
     t_in = 0.0
     t_out = max_range
@@ -170,26 +180,50 @@ def cast_ray(
     py = y + t_in * dy
     i = int(min(max(np.floor((px - gx0) / cell), 0.0), nx - 1.0))
     j = int(min(max(np.floor((py - gy0) / cell), 0.0), ny - 1.0))
+    return _walk(segments, circles, cell_start, cell_items, gx0, gy0, cell, nx, ny, x, y, dx, dy, i, j, max_range)
+
+
+@njit(cache=True)
+def _exit_x(gx0: float, cell: float, i: int, x: float, dx: float) -> float:
+    """Distance along the ray to the x border through which it leaves column i."""
+    if dx > 0.0:
+        return (gx0 + (i + 1) * cell - x) / dx
+    if dx < 0.0:
+        return (gx0 + i * cell - x) / dx
+    return INF
+
+
+@njit(cache=True)
+def _walk(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    gx0: float,
+    gy0: float,
+    cell: float,
+    nx: int,
+    ny: int,
+    x: float,
+    y: float,
+    dx: float,
+    dy: float,
+    i: int,
+    j: int,
+    max_range: float,
+) -> float:
+    """The DDA walk of :func:`cast_ray` from cell (i, j)."""
     si = 1 if dx > 0.0 else -1
     sj = 1 if dy > 0.0 else -1
     best = INF
+    # Exit distances computed from the cell borders (no drift from summing deltas); a step along
+    # x leaves ty as it was and vice versa, so only the axis that moved is recomputed.
+    tx = _exit_x(gx0, cell, i, x, dx)
+    ty = _exit_x(gy0, cell, j, y, dy)
     while True:
         c = j * nx + i
         for p in range(cell_start[c], cell_start[c + 1]):
             best = min(best, _item_ray(segments, circles, cell_items[p], x, y, dx, dy))
-        # Exit distances recomputed from the cell borders each step: no drift from summing deltas.
-        if dx > 0.0:
-            tx = (gx0 + (i + 1) * cell - x) / dx
-        elif dx < 0.0:
-            tx = (gx0 + i * cell - x) / dx
-        else:
-            tx = INF
-        if dy > 0.0:
-            ty = (gy0 + (j + 1) * cell - y) / dy
-        elif dy < 0.0:
-            ty = (gy0 + j * cell - y) / dy
-        else:
-            ty = INF
         t_exit = min(tx, ty)
         if best <= t_exit or t_exit >= max_range:
             break
@@ -197,10 +231,12 @@ def cast_ray(
             i += si
             if i < 0 or i >= nx:
                 break
+            tx = _exit_x(gx0, cell, i, x, dx)
         else:
             j += sj
             if j < 0 or j >= ny:
                 break
+            ty = _exit_x(gy0, cell, j, y, dy)
     return best if best < max_range else max_range
 
 
