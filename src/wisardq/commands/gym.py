@@ -1,0 +1,197 @@
+"""``wisardq gym ENV_ID``: train the AutoWiSARD + Q-learning agent on a Gymnasium environment, then evaluate it.
+
+Any environment with a Discrete action space; the encoder follows the observation space
+(thermometer for Box, one-hot for Discrete, bits for MultiBinary). Tuned defaults for FrozenLake-v1
+and CartPole-v1 live in ``wisardq.hybrid.GYM_PRESETS``; ``--set key=value`` overrides any of them.
+Training episodes explore (epsilon schedule); evaluation episodes are greedy and do not learn.
+
+Examples::
+
+    wisardq gym FrozenLake-v1 --seeds 5          # 10,000 training, 1,000 greedy episodes per seed
+    wisardq gym CartPole-v1 --seed 3 --json
+    wisardq gym wisardq/SonarRobot-v0 --episodes 20 --set resolution=4
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import fields, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wisardq.cliargs import positive_int, seed
+from wisardq.errors import UsageError
+
+CURVE_WINDOW = 100  # training returns are averaged over this many episodes for "episodes needed"
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("gym", help="train and evaluate the AutoWiSARD + Q-learning agent on a Gymnasium env",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("env_id", metavar="ENV_ID",
+                   help="a Gymnasium id, e.g. FrozenLake-v1, CartPole-v1, wisardq/SonarRobot-v0")
+    p.add_argument("--episodes", type=positive_int, help="training episodes (default: the preset's)")
+    p.add_argument("--eval-episodes", type=positive_int, help="greedy evaluation episodes (default: the preset's)")
+    p.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
+    p.add_argument("--seeds", type=positive_int, default=1, help="how many seeds from --seed on (default 1)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a HybridConfig field (JSON value), e.g. --set gamma=0.95 --set resolution=[0,0,8,8]")
+    p.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE",
+                   help="keyword for gymnasium.make (JSON value), e.g. --env-arg is_slippery=false")
+    p.add_argument("--plot", metavar="PNG", help="write the learning curves (training returns) to this file")
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.set_defaults(func=run)
+
+
+def _pairs(items: list[str], what: str) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise UsageError(f"{what} {item!r}: expected KEY=VALUE")
+        try:
+            out[key] = json.loads(text)
+        except json.JSONDecodeError:
+            out[key] = text  # a bare word is a string
+    return out
+
+
+def _config(env_id: str, overrides: dict[str, Any]) -> Any:
+    from wisardq.hybrid import HybridConfig, config_for
+
+    names = {f.name for f in fields(HybridConfig)}
+    unknown = sorted(set(overrides) - names)
+    if unknown:
+        raise UsageError(f"--set {', '.join(unknown)}: unknown; expected one of {', '.join(sorted(names))}")
+    fixed = {}
+    for k, v in overrides.items():
+        if k == "bounds" and v is not None:
+            v = tuple(tuple(b) if b is not None else None for b in v)
+        elif isinstance(v, list):
+            v = tuple(v)
+        fixed[k] = v
+    try:
+        return replace(config_for(env_id), **fixed)
+    except (TypeError, ValueError) as e:
+        raise UsageError(f"--set: {e}") from None
+
+
+def _make(env_id: str, env_args: dict[str, Any]) -> Any:
+    import gymnasium as gym
+
+    import wisardq.envs  # noqa: F401 - registers wisardq/SonarRobot-v0 and wisardq/EV3Robot-v0
+
+    try:
+        return gym.make(env_id, **env_args)
+    except gym.error.Error as e:
+        raise UsageError(f"environment {env_id!r}: {e}") from None
+    except TypeError as e:
+        raise UsageError(f"environment {env_id!r}: bad --env-arg: {e}") from None
+
+
+def episodes_needed(returns: list[float], target: float | None, window: int = CURVE_WINDOW) -> int | None:
+    """The first episode at which the mean of the last ``window`` training returns reached ``target``."""
+    if target is None or len(returns) < window:
+        return None
+    avg = np.convolve(np.asarray(returns, dtype=float), np.ones(window) / window, mode="valid")
+    hit = np.flatnonzero(avg >= target)
+    return int(hit[0] + window) if hit.size else None
+
+
+def train_and_evaluate(env_id: str, cfg: Any, seed_value: int, episodes: int, eval_episodes: int,
+                       env_args: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
+    from wisardq.hybrid import AutoWiSARDQAgent
+
+    env = _make(env_id, env_args)
+    try:
+        agent = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=seed_value)
+    except ValueError as e:
+        raise UsageError(f"{env_id}: {e}") from None
+    tr = agent.train(env, episodes, seed=seed_value)
+    ev = agent.evaluate(_make(env_id, env_args), eval_episodes, seed=seed_value)
+    success = env_id.startswith("FrozenLake")
+    figure = ev.success_rate if success else ev.mean_return
+    return {
+        "seed": seed_value,
+        "train_episodes": episodes,
+        "train_steps": int(sum(tr.lengths)),
+        "train_wall_s": tr.wall_s,
+        "episodes_needed": episodes_needed(tr.returns, cfg.target),
+        "eval_episodes": eval_episodes,
+        "eval_mean_return": ev.mean_return,
+        "eval_std_return": float(np.std(ev.returns)),
+        "eval_success_rate": ev.success_rate,
+        "eval_figure": "success_rate" if success else "mean_return",
+        "solved": None if cfg.target is None else bool(figure >= cfg.target),
+        "states": agent.n_states,
+        "model_bytes": agent.memory_bytes(),
+        "train_returns": tr.returns,
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    cfg = _config(args.env_id, _pairs(args.set, "--set"))
+    env_args = _pairs(args.env_arg, "--env-arg")
+    episodes = args.episodes or cfg.episodes
+    eval_episodes = args.eval_episodes or cfg.eval_episodes
+    results = []
+    for k in range(args.seeds):
+        s = args.seed + k
+        if not args.json:
+            print(f"seed {s}: training {episodes} episodes ...", file=sys.stderr, flush=True)
+        results.append(train_and_evaluate(args.env_id, cfg, s, episodes, eval_episodes, env_args))
+    solved = [r["solved"] for r in results if r["solved"] is not None]
+    summary = {
+        "env_id": args.env_id,
+        "config": cfg.to_dict(),
+        "env_args": env_args,
+        "target": cfg.target,
+        "seeds_solved": sum(solved) if solved else None,
+        "seeds": [{k: v for k, v in r.items() if k != "train_returns"} for r in results],
+    }
+    if args.plot:
+        _plot(Path(args.plot), args.env_id, results)
+    if args.json:
+        print(json.dumps(summary, indent=1))
+        return 0
+    figure = results[0]["eval_figure"]
+    print(f"{args.env_id}: {episodes} training episodes, {eval_episodes} greedy evaluation episodes per seed")
+    success = figure == "success_rate"
+    print(f"{'seed':>6} {'states':>6} {'bytes':>7} {'train s':>8} {'needed':>7} {'eval mean':>10} {'std':>8}"
+          + (f" {'success':>8}" if success else ""))  # fmt: skip
+    for r in results:
+        needed = "-" if r["episodes_needed"] is None else str(r["episodes_needed"])
+        print(f"{r['seed']:>6} {r['states']:>6} {r['model_bytes']:>7} {r['train_wall_s']:>8.1f} {needed:>7} "
+              f"{r['eval_mean_return']:>10.3f} {r['eval_std_return']:>8.3f}"
+              + (f" {r['eval_success_rate']:>8.3f}" if success else ""))  # fmt: skip
+    if cfg.target is not None:
+        print(f"solved ({figure} >= {cfg.target}): {summary['seeds_solved']} of {len(results)} seeds")
+    if args.plot:
+        print(f"learning curves: {args.plot}")
+    return 0
+
+
+def _plot(path: Path, env_id: str, results: list[dict[str, Any]]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for r in results:
+        y = np.asarray(r["train_returns"], dtype=float)
+        w = min(CURVE_WINDOW, y.size)
+        avg = np.convolve(y, np.ones(w) / w, mode="valid")
+        ax.plot(np.arange(w, y.size + 1), avg, label=f"seed {r['seed']}", lw=1)
+    ax.set_xlabel("training episode")
+    ax.set_ylabel(f"return, mean of the last {CURVE_WINDOW}")
+    ax.set_title(f"AutoWiSARD + Q-learning on {env_id} (training, with exploration)")
+    ax.legend(fontsize=7)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,409 @@
+"""AutoWiSARD + Q-learning on any Gymnasium environment with a Discrete action space (the paper's future work).
+
+The robot's loop (Figure 7) generalised: an encoder chosen from the observation space turns each
+observation into bits, AutoWiSARD invents a state for them, tabular Q-learning learns an action per
+state. Encoders (:func:`make_encoder`):
+
+- ``Box`` -> :class:`~wisardq.encoding.ThermometerEncoder` per dimension (``resolution`` bits each,
+  0 drops a dimension) over the space's bounds, or over user-given ``bounds`` where they are infinite;
+- ``Discrete`` -> :class:`~wisardq.encoding.OneHotEncoder` (``copies`` times);
+- ``MultiBinary`` -> the bits as they are; ``Tuple`` / ``Dict`` -> their parts, concatenated.
+
+Episodic environments differ from the robot's continuing task in one rule: a *terminated* step's
+target is its reward alone (no bootstrap); a truncated one bootstraps as usual. Exploration and the
+learning rate follow schedules over training episodes (:class:`HybridConfig`). Greedy evaluation
+does not learn: states come from :meth:`AutoWiSARD.classify`.
+
+:data:`GYM_PRESETS` holds the tuned defaults per environment id (measured in docs/gym.md).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from wisardq.encoding import OneHotEncoder, ThermometerEncoder
+from wisardq.rl import qlearning as Q
+from wisardq.rl.qlearning import QConfig, QLearner
+from wisardq.wnn.autowisard import AutoWiSARD
+
+SCHEDULES = ("constant", "linear", "exponential")
+EVAL_SEED_OFFSET = 1_000_003  # evaluation episodes use other env seeds than training ones
+
+
+# ----------------------------------------------------------------------------------- encoders
+
+
+class BoxEncoder:
+    """A Box observation as thermometer bits, one :class:`ThermometerEncoder` per kept dimension."""
+
+    def __init__(
+        self,
+        low: np.ndarray,
+        high: np.ndarray,
+        resolution: int | Sequence[int] = 8,
+        bounds: Sequence[tuple[float, float] | None] | None = None,
+    ) -> None:
+        lo = np.asarray(low, dtype=np.float64).ravel()
+        hi = np.asarray(high, dtype=np.float64).ravel()
+        d = lo.size
+        res = [int(resolution)] * d if isinstance(resolution, int | np.integer) else [int(r) for r in resolution]
+        if len(res) != d:
+            raise ValueError(f"resolution needs one value per dimension ({d}), got {len(res)}")
+        if any(r < 0 for r in res):
+            raise ValueError(f"resolution values must be >= 0, got {res}")
+        if bounds is not None and len(bounds) != d:
+            raise ValueError(f"bounds needs one (low, high) or None per dimension ({d}), got {len(bounds)}")
+        self.dims: list[int] = []
+        self.parts: list[ThermometerEncoder] = []
+        for i in range(d):
+            if res[i] == 0:
+                continue
+            b = bounds[i] if bounds is not None else None
+            a, z = (float(b[0]), float(b[1])) if b is not None else (float(lo[i]), float(hi[i]))
+            if not (math.isfinite(a) and math.isfinite(z)):
+                raise ValueError(
+                    f"dimension {i} of the Box is unbounded ({a}, {z}): give bounds for it, e.g. --bounds"
+                )
+            self.dims.append(i)
+            self.parts.append(ThermometerEncoder(np.array([a]), np.array([z]), res[i]))
+        if not self.parts:
+            raise ValueError("every dimension has resolution 0: nothing to encode")
+        self.size = d
+
+    @property
+    def bits(self) -> int:
+        return sum(p.bits for p in self.parts)
+
+    def __call__(self, x: Any) -> np.ndarray:
+        v = np.asarray(x, dtype=np.float64).ravel()
+        if v.size != self.size:
+            raise ValueError(f"observation must have {self.size} values, got {v.size}")
+        return np.concatenate([p(v[i : i + 1]) for i, p in zip(self.dims, self.parts, strict=True)])
+
+
+class DiscreteEncoder:
+    """A Discrete observation (with its ``start``) as a one-hot vector, ``copies`` times."""
+
+    def __init__(self, n: int, start: int = 0, copies: int = 1) -> None:
+        self.start = int(start)
+        self.onehot = OneHotEncoder(int(n), copies)
+
+    @property
+    def bits(self) -> int:
+        return self.onehot.bits
+
+    def __call__(self, x: Any) -> np.ndarray:
+        return self.onehot(int(x) - self.start)
+
+
+class MultiBinaryEncoder:
+    """MultiBinary observations are bit patterns already (flattened)."""
+
+    def __init__(self, shape: tuple[int, ...]) -> None:
+        self.shape = tuple(shape)
+
+    @property
+    def bits(self) -> int:
+        return int(np.prod(self.shape))
+
+    def __call__(self, x: Any) -> np.ndarray:
+        return np.asarray(x).astype(np.uint8).ravel()
+
+
+class ConcatEncoder:
+    """Tuple and Dict spaces: the parts' bits back to back (Dict in key order)."""
+
+    def __init__(self, parts: list[tuple[Any, Any]]) -> None:
+        self.parts = parts  # (key or index, encoder)
+
+    @property
+    def bits(self) -> int:
+        return sum(e.bits for _, e in self.parts)
+
+    def __call__(self, x: Any) -> np.ndarray:
+        return np.concatenate([e(x[k]) for k, e in self.parts])
+
+
+Encoder = BoxEncoder | DiscreteEncoder | MultiBinaryEncoder | ConcatEncoder
+
+
+def make_encoder(
+    space: Any,
+    resolution: int | Sequence[int] = 8,
+    bounds: Sequence[tuple[float, float] | None] | None = None,
+    copies: int = 1,
+) -> Encoder:
+    """The encoder for a Gymnasium observation space (see the module docstring)."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.Box):
+        return BoxEncoder(space.low, space.high, resolution, bounds)
+    if isinstance(space, spaces.Discrete):
+        return DiscreteEncoder(int(space.n), int(space.start), copies)
+    if isinstance(space, spaces.MultiBinary):
+        return MultiBinaryEncoder(tuple(space.shape))
+    if isinstance(space, spaces.Tuple):
+        return ConcatEncoder([(i, make_encoder(s, resolution, None, copies)) for i, s in enumerate(space.spaces)])
+    if isinstance(space, spaces.Dict):
+        return ConcatEncoder([(k, make_encoder(s, resolution, None, copies)) for k, s in space.spaces.items()])
+    raise ValueError(f"no encoder for observation space {space}: expected Box, Discrete, MultiBinary, Tuple or Dict")
+
+
+# ------------------------------------------------------------------------------------- config
+
+
+@dataclass(frozen=True)
+class HybridConfig:
+    """Settings of :class:`AutoWiSARDQAgent`; defaults are the paper's where it has one (Tables 3, 6).
+
+    :param resolution: thermometer bits per Box dimension (an int for all, or one per dimension; 0 drops it).
+    :param bounds: (low, high) per Box dimension, or None to keep the space's bound (needed where it is infinite).
+    :param copies: one-hot copies for Discrete observations.
+    :param tuple_size: AutoWiSARD tuple size n (paper default 2, docs/calibration.md).
+    :param w_min, w_max: AutoWiSARD learning window as fractions of N (0.7 / 0.87 calibrated for the robot).
+    :param theta: AutoWiSARD learning-control constant (None = always train inside the window).
+    :param max_classes: class cap (= Q-table rows).
+    :param alpha, gamma: Q-learning rate and discount (Table 3: 0.1, 0.9); ``alpha_end`` < alpha decays it.
+    :param epsilon_start, epsilon_end, decay_episodes, schedule: exploration schedule over training
+        episodes: ``constant`` (epsilon_start throughout), ``linear`` or ``exponential`` from start to
+        end over ``decay_episodes`` (Table 3's 0.1 is ``constant`` 0.1).
+    :param episodes: default training episodes for ``wisardq gym``.
+    :param eval_episodes: default greedy evaluation episodes for ``wisardq gym``.
+    :param target: the evaluation figure that counts as solved (mean return; FrozenLake: success rate).
+    """
+
+    resolution: int | tuple[int, ...] = 8
+    bounds: tuple[tuple[float, float] | None, ...] | None = None
+    copies: int = 1
+    tuple_size: int = 2
+    w_min: float = 0.7
+    w_max: float = 0.87
+    theta: float | None = None
+    max_classes: int = 256
+    alpha: float = 0.1
+    alpha_end: float | None = None
+    gamma: float = 0.9
+    epsilon_start: float = 0.1
+    epsilon_end: float = 0.1
+    decay_episodes: int = 1
+    schedule: str = "constant"
+    episodes: int = 1_000
+    eval_episodes: int = 100
+    target: float | None = None
+    notes: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        if self.schedule not in SCHEDULES:
+            raise ValueError(f"schedule must be one of {', '.join(SCHEDULES)}, got {self.schedule!r}")
+        for name in ("epsilon_start", "epsilon_end", "alpha", "gamma"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"{name} must be in [0, 1], got {v}")
+        if self.alpha_end is not None and not 0.0 <= self.alpha_end <= 1.0:
+            raise ValueError(f"alpha_end must be in [0, 1], got {self.alpha_end}")
+        if self.decay_episodes < 1 or self.episodes < 1:
+            raise ValueError("decay_episodes and episodes must be >= 1")
+
+    def epsilon(self, episode: int) -> float:
+        return _schedule(self.schedule, self.epsilon_start, self.epsilon_end, episode, self.decay_episodes)
+
+    def alpha_at(self, episode: int) -> float:
+        if self.alpha_end is None:
+            return self.alpha
+        kind = self.schedule if self.schedule != "constant" else "linear"
+        return _schedule(kind, self.alpha, self.alpha_end, episode, self.decay_episodes)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def _schedule(kind: str, start: float, end: float, episode: int, span: int) -> float:
+    if kind == "constant":
+        return start
+    f = min(1.0, episode / span)
+    if kind == "linear":
+        return start + f * (end - start)
+    if start <= 0 or end <= 0:
+        return start + f * (end - start)
+    return float(start * (end / start) ** f)
+
+
+# Tuned defaults per environment id (docs/gym.md has the measured figures and the reasons).
+GYM_PRESETS: dict[str, HybridConfig] = {
+    # 16 one-hot cells: any two differ in 2 of 16 bits, so a window W_min = 0.9 N gives every cell its
+    # own class (AutoWiSARD reduces to a table here); gamma near 1 because the only reward is the goal.
+    "FrozenLake-v1": HybridConfig(
+        copies=1, w_min=0.9, w_max=1.0, max_classes=16, alpha=0.1, alpha_end=0.01, gamma=0.99,
+        epsilon_start=1.0, epsilon_end=0.01, decay_episodes=8_000, schedule="linear", episodes=10_000,
+        eval_episodes=1_000, target=0.70, notes="one class per cell",
+    ),
+    # Pole angle and angular velocity decide; cart position and velocity get 0 bits. Bounds where the
+    # space is infinite: velocities that a balancing pole does not leave.
+    "CartPole-v1": HybridConfig(
+        resolution=(0, 0, 5, 2), bounds=(None, None, (-0.21, 0.21), (-0.87, 0.87)), w_min=0.8, w_max=1.0,
+        max_classes=64, alpha=0.5, alpha_end=0.1, gamma=0.99, epsilon_start=1.0, epsilon_end=0.01,
+        decay_episodes=300, schedule="exponential", episodes=500, target=195.0,
+        notes="pole angle 6 x angular velocity 3",
+    ),
+}
+DEFAULT_CONFIG = HybridConfig(
+    alpha=0.1, gamma=0.99, epsilon_start=1.0, epsilon_end=0.05, decay_episodes=500, schedule="linear"
+)
+
+
+def config_for(env_id: str) -> HybridConfig:
+    """The preset for ``env_id`` (matched without the namespace/version too), else the generic default."""
+    return GYM_PRESETS.get(env_id, DEFAULT_CONFIG)
+
+
+# ------------------------------------------------------------------------------------ kernels
+
+
+@njit(cache=True)
+def td_update(
+    table: np.ndarray, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float, gamma: float
+) -> None:
+    """Q-learning's update (:func:`wisardq.rl.qlearning.update`); a terminal step's target is r alone."""
+    if not terminal:
+        Q.update(table, s, a, r, s_next, alpha, gamma)
+        return
+    delta = r - table[s, a]
+    table[s, a] = table[s, a] + alpha * delta
+
+
+# -------------------------------------------------------------------------------------- agent
+
+
+@dataclass
+class TrainResult:
+    returns: list[float]
+    lengths: list[int]
+    states: list[int]  # classes after each episode
+    wall_s: float
+
+
+@dataclass
+class EvalResult:
+    returns: list[float]
+    lengths: list[int]
+    wall_s: float
+
+    @property
+    def mean_return(self) -> float:
+        return float(np.mean(self.returns))
+
+    @property
+    def success_rate(self) -> float:
+        """Share of episodes with a positive return (the goal, in FrozenLake)."""
+        return float(np.mean(np.asarray(self.returns) > 0))
+
+
+class AutoWiSARDQAgent:
+    """AutoWiSARD states + tabular Q-learning for an environment with a Discrete action space.
+
+    :param observation_space: picks the encoder (:func:`make_encoder`).
+    :param action_space: a ``Discrete`` space; its ``n`` is the Q-table width.
+    :param config: a :class:`HybridConfig` (default :data:`DEFAULT_CONFIG`; see :func:`config_for`).
+    :param seed: seeds the AutoWiSARD mapping and the epsilon-greedy draws (sub-streams 1 and 2).
+    """
+
+    def __init__(self, observation_space: Any, action_space: Any, config: HybridConfig | None = None, seed: int = 0):
+        from gymnasium import spaces
+
+        if not isinstance(action_space, spaces.Discrete):
+            raise ValueError(f"AutoWiSARDQAgent needs a Discrete action space, got {action_space}")
+        self.config = cfg = config or DEFAULT_CONFIG
+        self.encoder = make_encoder(observation_space, cfg.resolution, cfg.bounds, cfg.copies)
+        self.action_start = int(action_space.start)
+        n_actions = int(action_space.n)
+        self.autowisard = AutoWiSARD(
+            self.encoder.bits, min(cfg.tuple_size, self.encoder.bits), w_min=cfg.w_min, w_max=cfg.w_max,
+            theta=cfg.theta, max_classes=cfg.max_classes, seed=seed,
+        )  # fmt: skip
+        self.q = QLearner(
+            QConfig(alpha=cfg.alpha, gamma=cfg.gamma, epsilon=cfg.epsilon_start, n_actions=n_actions,
+                    max_states=cfg.max_classes, seed=seed),
+            actions=tuple(str(i) for i in range(n_actions)),
+        )  # fmt: skip
+        self.seed = seed
+
+    # -- one step at a time ------------------------------------------------------------------
+    def observe(self, obs: Any) -> int:
+        """Learn the observation's pattern; its state."""
+        s, _ = self.autowisard.learn(self.encoder(obs))
+        self.q.ensure_state(s)
+        return s
+
+    def state_of(self, obs: Any) -> int:
+        """The state of an observation without learning (the nearest class)."""
+        return max(self.autowisard.classify(self.encoder(obs)), 0)
+
+    def act(self, s: int, epsilon: float) -> int:
+        return int(Q.act(self.q.table, s, epsilon, self.q.rng.state))
+
+    def greedy(self, s: int) -> int:
+        return int(Q.greedy(self.q.table, s))
+
+    def update(self, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float | None = None) -> None:
+        td_update(self.q.table, s, a, float(r), s_next, bool(terminal), self.config.alpha if alpha is None else alpha,
+                  self.config.gamma)  # fmt: skip
+
+    # -- whole episodes ------------------------------------------------------------------------
+    def train(
+        self, env: Any, episodes: int | None = None, *, seed: int | None = None,
+        on_episode: Callable[[int, float], None] | None = None,
+    ) -> TrainResult:  # fmt: skip
+        """Train for ``episodes`` episodes; the first reset is seeded with ``seed`` (default the agent's)."""
+        n = episodes if episodes is not None else self.config.episodes
+        returns, lengths, states = [], [], []
+        start = time.perf_counter()
+        env_seed = self.seed if seed is None else seed
+        for ep in range(n):
+            eps, alpha = self.config.epsilon(ep), self.config.alpha_at(ep)
+            obs, _ = env.reset(seed=env_seed if ep == 0 else None)
+            s = self.observe(obs)
+            total, steps, done = 0.0, 0, False
+            while not done:
+                a = self.act(s, eps)
+                obs, r, terminated, truncated, _ = env.step(a + self.action_start)
+                s2 = self.observe(obs)
+                self.update(s, a, float(r), s2, bool(terminated), alpha)
+                s, total, steps = s2, total + float(r), steps + 1
+                done = bool(terminated or truncated)
+            returns.append(total)
+            lengths.append(steps)
+            states.append(self.n_states)
+            if on_episode is not None:
+                on_episode(ep, total)
+        return TrainResult(returns, lengths, states, time.perf_counter() - start)
+
+    def evaluate(self, env: Any, episodes: int = 100, *, seed: int | None = None) -> EvalResult:
+        """Greedy episodes without learning."""
+        returns, lengths = [], []
+        start = time.perf_counter()
+        env_seed = (self.seed if seed is None else seed) + EVAL_SEED_OFFSET
+        for ep in range(episodes):
+            obs, _ = env.reset(seed=env_seed if ep == 0 else None)
+            total, steps, done = 0.0, 0, False
+            while not done:
+                obs, r, terminated, truncated, _ = env.step(self.greedy(self.state_of(obs)) + self.action_start)
+                total, steps = total + float(r), steps + 1
+                done = bool(terminated or truncated)
+            returns.append(total)
+            lengths.append(steps)
+        return EvalResult(returns, lengths, time.perf_counter() - start)
+
+    @property
+    def n_states(self) -> int:
+        return self.autowisard.n_classes
+
+    def memory_bytes(self) -> int:
+        """The learned model: AutoWiSARD's used RAMs, counts and mapping plus the used Q rows."""
+        return self.autowisard.memory_bytes() + int(self.q.table[: self.n_states].nbytes)
