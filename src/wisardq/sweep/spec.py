@@ -199,19 +199,14 @@ def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
         p = PARAMS[name]
         if p.section != "robot":
             by_section.setdefault(p.section, {})[p.field] = value
-    cfg = base
-    if "autowisard" in by_section:
-        cfg = dataclasses.replace(cfg, autowisard=dataclasses.replace(cfg.autowisard, **by_section["autowisard"]))
-        if "max_classes" in by_section["autowisard"]:
-            q = dataclasses.replace(cfg.qlearning, max_states=by_section["autowisard"]["max_classes"])
-            cfg = dataclasses.replace(cfg, qlearning=q)
-    if "qlearning" in by_section:
-        cfg = dataclasses.replace(cfg, qlearning=dataclasses.replace(cfg.qlearning, **by_section["qlearning"]))
-    if "encoder" in by_section:
-        cfg = dataclasses.replace(cfg, encoder=dataclasses.replace(cfg.encoder, **by_section["encoder"]))
-    if "rewards" in by_section:
-        cfg = dataclasses.replace(cfg, rewards=dataclasses.replace(cfg.rewards, **by_section["rewards"]))
-    return cfg
+    parts: dict[str, Any] = {}
+    for section in ("autowisard", "qlearning", "encoder", "rewards"):
+        if section in by_section:
+            parts[section] = dataclasses.replace(getattr(base, section), **by_section[section])
+    if "max_classes" in by_section.get("autowisard", {}):  # one Q row per state: the Q table follows the cap
+        q = parts.get("qlearning", base.qlearning)
+        parts["qlearning"] = dataclasses.replace(q, max_states=by_section["autowisard"]["max_classes"])
+    return dataclasses.replace(base, **parts) if parts else base
 
 
 def robot_params(setting: Setting) -> dict[str, Any]:
