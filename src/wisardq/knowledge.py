@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from wisardq import atomic
 from wisardq.agent import SelfLearningAgent
 from wisardq.encoding import PATTERN_BITS
 from wisardq.presets import ROBOTS, AgentConfig, EncoderConfig
@@ -81,33 +80,13 @@ def dumps(data: dict[str, Any]) -> str:
     return json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n"
 
 
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that readers see the old file or the new one, never half."""
-    target = Path(path)
-    directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-    try:
-        # mkstemp creates 0600; give the file the mode an ordinary open() would (0666 less umask).
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    dir_fd = os.open(directory, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
+def write_atomic(path: str | Path, text: str, staging: Path | None = None) -> None:
+    """Write ``text`` so that readers see the old file or the new one, never half (wisardq.atomic)."""
+    atomic.write_text(path, text, staging)
 
 
-def save(path: str | Path, agent: SelfLearningAgent) -> None:
-    write_atomic(path, dumps(to_dict(agent)))
+def save(path: str | Path, agent: SelfLearningAgent, staging: Path | None = None) -> None:
+    write_atomic(path, dumps(to_dict(agent)), staging)
 
 
 # -- reading ------------------------------------------------------------------------------------

@@ -48,7 +48,7 @@ def trace(path: Path, world: World, poses: np.ndarray, hits: np.ndarray, radius:
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, format="png")
     plt.close(fig)
 
 
@@ -74,7 +74,7 @@ def curves(
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, format="png")
     plt.close(fig)
 
 
@@ -94,5 +94,5 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
             ax.axis("off")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, format="png")
     plt.close(fig)

@@ -8,18 +8,23 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
-from wisardq import knowledge, metrics, plots
+from wisardq import atomic, checkpoint, knowledge, metrics, plots
 from wisardq.cliargs import positive_int, seed
+from wisardq.errors import UsageError
 from wisardq.presets import PRESETS, ROBOTS
 from wisardq.runfolder import check_target, run_folder
-from wisardq.runner import DEFAULT_CYCLES, Run, resolve_world, simulate
+from wisardq.runner import DEFAULT_CYCLES, Run, Session, resolve_world
+
+CHUNK = 5_000  # cycles per compiled call between progress-bar updates
 
 
 def add_parser(sub: Any) -> None:
@@ -37,26 +42,38 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--knowledge", metavar="FILE", help="start from a knowledge file learned before")
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/WORLD-ROBOT-seedS)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
+    p.add_argument(
+        "--checkpoint-every",
+        type=positive_int,
+        metavar="N",
+        help="save a checkpoint every N cycles into the run folder (crash-safe; see --resume)",
+    )
+    p.add_argument("--resume", metavar="DIR", help="continue a checkpointed run that was interrupted")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     p.add_argument("--json", action="store_true", help="print metrics.json to stdout")
     p.set_defaults(func=run)
 
 
-def write_run_folder(folder: Path, r: Run, m: dict[str, Any]) -> None:
-    (folder / "metrics.json").write_text(json.dumps(m, indent=1) + "\n")
-    knowledge.save(folder / "knowledge.json", r.agent)
+def write_run_folder(folder: Path, r: Run, m: dict[str, Any], staging: Path | None = None) -> None:
+    """metrics.json, knowledge.json and the four figures, each written atomically."""
+    atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
+    knowledge.save(folder / "knowledge.json", r.agent, staging)
     t = r.trace
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
-    plots.trace(folder / "trace.png", r.world, t.poses, t.hits, r.robot.radius_m, f"Traced path: {label}")
     x = metrics.curve_points(m["cycles"])
-    plots.curves(folder / "states.png", [("states", m["states_curve"])], "states", f"States vs run cycles: {label}", x)
-    plots.curves(folder / "hits.png", [("hits", m["hits_curve"])], "cumulative hits", f"Hits vs run cycles: {label}", x)
     aw = r.agent.autowisard
-    plots.patterns(
-        folder / "patterns.png",
-        [aw.mental_image(s) for s in range(aw.n_classes)],
-        f"The {aw.n_classes} states the robot invented ({label})",
-    )
+    figures: list[tuple[str, Callable[[Path], None]]] = [
+        ("trace.png", lambda p: plots.trace(p, r.world, t.poses, t.hits, r.robot.radius_m, f"Traced path: {label}")),
+        ("states.png", lambda p: plots.curves(p, [("states", m["states_curve"])], "states",
+                                              f"States vs run cycles: {label}", x)),
+        ("hits.png", lambda p: plots.curves(p, [("hits", m["hits_curve"])], "cumulative hits",
+                                            f"Hits vs run cycles: {label}", x)),
+        ("patterns.png", lambda p: plots.patterns(p, [aw.mental_image(s) for s in range(aw.n_classes)],
+                                                  f"The {aw.n_classes} states the robot invented ({label})")),
+    ]  # fmt: skip
+    for name, draw in figures:
+        with atomic.atomic_output(folder / name, staging) as tmp:
+            draw(tmp)
 
 
 def summary(m: dict[str, Any], out: Path) -> str:
@@ -75,26 +92,75 @@ def summary(m: dict[str, Any], out: Path) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.resume:
+        return resume(args)
     world = resolve_world(args.world)
     cycles = args.cycles or DEFAULT_CYCLES[args.robot]
     out = Path(args.out or f"runs/{world.name}-{args.robot}-seed{args.seed}")
     check_target(out, args.overwrite)  # fail before the work, not after
-    bar = tqdm(total=cycles, unit="cycle", disable=args.quiet or args.json, file=sys.stderr, leave=False)
+    session = Session.start(world, args.robot, cycles, [args.seed], preset_name=args.preset,
+                            knowledge_in=[args.knowledge])  # fmt: skip
+    saved = {"world": args.world, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
+             "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every}  # fmt: skip
+    if args.checkpoint_every:
+        return run_checkpointed(args, session, out, saved, fresh=True)
+    bar = progress_bar(args, cycles)
     start = time.perf_counter()
-    r = simulate(
-        world,
-        args.robot,
-        cycles,
-        args.seed,
-        preset_name=args.preset,
-        knowledge_in=args.knowledge,
-        on_cycle=lambda i: bar.update(1) if (i + 1) % 50 == 0 or i + 1 == cycles else None,
-    )
+    while not session.finished:
+        bar.update(session.advance(CHUNK) - bar.n)
+    r = session.finish()[0]
     elapsed = time.perf_counter() - start
     bar.close()
     m = metrics.compute(r, world_name=args.world, elapsed_s=elapsed)
     with run_folder(out, args.overwrite) as folder:
         write_run_folder(folder, r, m)
+    return report(args, m, out)
+
+
+def run_checkpointed(args: argparse.Namespace, session: Session, out: Path, saved: dict[str, Any], fresh: bool) -> int:
+    """Advance in steps of ``checkpoint_every`` cycles, saving a checkpoint after each step."""
+    staging = out.with_name(f".{out.name}.staging")
+    staging.mkdir(parents=True, exist_ok=True)
+    if fresh:
+        if out.exists() and args.overwrite:
+            shutil.rmtree(out)
+        out.mkdir(parents=True, exist_ok=True)
+        checkpoint.save(out, session, saved, staging)  # resumable from the very first cycle
+    bar = progress_bar(args, session.cycles)
+    bar.update(session.done)
+    start = time.perf_counter()
+    while not session.finished:
+        bar.update(session.advance(saved["checkpoint_every"]) - bar.n)
+        if not session.finished:
+            checkpoint.save(out, session, saved, staging)
+    r = session.finish()[0]
+    elapsed = time.perf_counter() - start
+    bar.close()
+    m = metrics.compute(r, world_name=saved["world"], elapsed_s=elapsed)
+    write_run_folder(out, r, m, staging)
+    checkpoint.clear(out)
+    shutil.rmtree(staging, ignore_errors=True)
+    return report(args, m, out)
+
+
+def resume(args: argparse.Namespace) -> int:
+    """Continue a run killed after a checkpoint; it finishes exactly as if never interrupted."""
+    out = Path(args.resume)
+    if not out.is_dir():
+        raise UsageError(f"--resume {out}: no such run folder")
+    if not checkpoint.exists(out):
+        if (out / "metrics.json").exists():
+            raise UsageError(f"--resume {out}: the run is already finished")
+        raise UsageError(f"--resume {out}: no checkpoint there (start runs with --checkpoint-every N)")
+    session, saved = checkpoint.load(out)
+    return run_checkpointed(args, session, out, saved, fresh=False)
+
+
+def progress_bar(args: argparse.Namespace, cycles: int) -> tqdm:
+    return tqdm(total=cycles, unit="cycle", disable=args.quiet or args.json, file=sys.stderr, leave=False)
+
+
+def report(args: argparse.Namespace, m: dict[str, Any], out: Path) -> int:
     if args.json:
         print(json.dumps(m, indent=1))
     elif not args.quiet:
