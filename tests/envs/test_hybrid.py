@@ -1,0 +1,122 @@
+"""AutoWiSARDQAgent on any Discrete-action Gymnasium env: encoders from the space, learning, determinism."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+from wisardq.cli import main
+from wisardq.commands.gym import episodes_needed
+from wisardq.encoding import ThermometerEncoder
+from wisardq.hybrid import (
+    AutoWiSARDQAgent,
+    BoxEncoder,
+    DiscreteEncoder,
+    HybridConfig,
+    MultiBinaryEncoder,
+    config_for,
+    make_encoder,
+    td_update,
+)
+
+
+def test_encoders_follow_the_space():
+    box = spaces.Box(np.array([-1.0, 0.0, 5.0]), np.array([1.0, 10.0, 6.0]), dtype=np.float64)
+    enc = make_encoder(box, resolution=(4, 0, 3))
+    assert isinstance(enc, BoxEncoder) and enc.bits == 7  # dimension 1 dropped
+    x = np.array([0.3, 7.0, 5.9])
+    want = np.concatenate([ThermometerEncoder([-1.0], [1.0], 4)(x[:1]), ThermometerEncoder([5.0], [6.0], 3)(x[2:])])
+    assert np.array_equal(enc(x), want)
+    d = make_encoder(spaces.Discrete(5, start=2), copies=2)
+    assert isinstance(d, DiscreteEncoder) and d.bits == 10
+    assert np.array_equal(d(4), np.array([0, 0, 1, 0, 0] * 2))
+    mb = make_encoder(spaces.MultiBinary(30))
+    assert isinstance(mb, MultiBinaryEncoder) and np.array_equal(mb(np.ones(30, np.int8)), np.ones(30, np.uint8))
+    both = make_encoder(spaces.Dict({"a": spaces.Discrete(3), "b": spaces.MultiBinary(2)}))
+    assert np.array_equal(both({"a": 1, "b": np.array([1, 1])}), [0, 1, 0, 1, 1])
+
+
+def test_unbounded_box_needs_bounds():
+    box = spaces.Box(-np.inf, np.inf, shape=(2,), dtype=np.float64)
+    with pytest.raises(ValueError, match="dimension 0 of the Box is unbounded"):
+        make_encoder(box)
+    enc = make_encoder(box, resolution=2, bounds=[(-1.0, 1.0), (0.0, 3.0)])
+    assert enc(np.array([5.0, 1.5])).tolist() == [1, 1, 1, 0]
+    with pytest.raises(ValueError, match="Discrete action space"):
+        AutoWiSARDQAgent(spaces.Discrete(3), spaces.Box(-1, 1, (1,)))
+
+
+def test_terminal_update_does_not_bootstrap():
+    table = np.zeros((2, 2))
+    table[1] = [10.0, 4.0]
+    td_update(table, 0, 1, 1.0, 1, True, 0.5, 0.9)
+    assert table[0, 1] == 0.5  # 0 + 0.5 * (1 - 0)
+    td_update(table, 0, 0, 1.0, 1, False, 0.5, 0.9)
+    assert table[0, 0] == pytest.approx(0.5 * (1.0 + 0.9 * 10.0))
+
+
+def test_schedules():
+    lin = HybridConfig(epsilon_start=1.0, epsilon_end=0.1, decay_episodes=10, schedule="linear")
+    assert [lin.epsilon(e) for e in (0, 5, 10, 50)] == pytest.approx([1.0, 0.55, 0.1, 0.1])
+    exp = HybridConfig(epsilon_start=1.0, epsilon_end=0.01, decay_episodes=2, schedule="exponential")
+    assert [exp.epsilon(e) for e in (0, 1, 2)] == pytest.approx([1.0, 0.1, 0.01])
+    assert HybridConfig().epsilon(123) == 0.1  # Table 3's constant epsilon
+    with pytest.raises(ValueError, match="schedule"):
+        HybridConfig(schedule="cosine")
+
+
+def test_frozenlake_slippery_is_learned():
+    env = gym.make("FrozenLake-v1")
+    cfg = HybridConfig(**{**config_for("FrozenLake-v1").to_dict(), "decay_episodes": 1500})
+    agent = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=0)
+    before = agent.evaluate(gym.make("FrozenLake-v1"), 200)
+    assert before.success_rate == 0.0  # an empty table always goes left
+    agent.train(env, 2000)
+    assert agent.n_states == 16  # every cell its own class (W_min = 0.9 N)
+    after = agent.evaluate(gym.make("FrozenLake-v1"), 200)
+    assert after.success_rate > 0.2  # the full budget (docs/gym.md) reaches >= 0.70
+
+
+def test_cartpole_learns_beyond_chance_and_is_deterministic():
+    def run(seed):
+        env = gym.make("CartPole-v1")
+        cfg = HybridConfig(**{**config_for("CartPole-v1").to_dict(), "decay_episodes": 40})
+        agent = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=seed)
+        untrained = agent.evaluate(gym.make("CartPole-v1"), 5, seed=seed).mean_return
+        tr = agent.train(env, 80, seed=seed)
+        return untrained, tr, agent.evaluate(gym.make("CartPole-v1"), 5, seed=seed).mean_return
+
+    u, tr, ev = run(2)
+    assert u < 20  # always pushing one way drops the pole in ~10 steps
+    assert ev > 50  # after 80 episodes the greedy policy balances several times longer
+    u2, tr2, ev2 = run(2)
+    assert tr2.returns == tr.returns and ev2 == ev
+
+
+def test_episodes_needed():
+    assert episodes_needed([0.0] * 5 + [1.0] * 10, 0.5, window=4) == 7
+    assert episodes_needed([0.0] * 10, 0.5, window=4) is None
+    assert episodes_needed([1.0] * 10, None) is None
+
+
+def test_gym_command_json(capsys):
+    rc = main(["gym", "FrozenLake-v1", "--episodes", "50", "--eval-episodes", "10", "--seed", "2", "--json",
+               "--env-arg", "is_slippery=false", "--set", "decay_episodes=40"])  # fmt: skip
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["env_id"] == "FrozenLake-v1" and out["config"]["decay_episodes"] == 40
+    (s,) = out["seeds"]
+    assert s["seed"] == 2 and s["train_episodes"] == 50 and s["eval_episodes"] == 10
+    assert 0 <= s["eval_success_rate"] <= 1 and s["states"] >= 1 and s["model_bytes"] > 0
+
+
+@pytest.mark.parametrize("argv", [
+    ["gym", "NoSuchEnv-v0"], ["gym", "Pendulum-v1", "--episodes", "1"], ["gym", "CartPole-v1", "--set", "nope=1"],
+    ["gym", "CartPole-v1", "--set", "schedule=cosine"], ["gym", "CartPole-v1", "--set", "resolution=8"],
+    ["gym", "CartPole-v1", "--env-arg", "wind=1", "--episodes", "1"], ["gym", "CartPole-v1", "--set", "gamma"],
+])  # fmt: skip
+def test_gym_command_bad_input_exits_2(argv, capsys):
+    assert main(argv) == 2
+    assert "error" in capsys.readouterr().err
