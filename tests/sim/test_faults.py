@@ -13,19 +13,25 @@ from wisardq.sim.faults import FaultySensors
 from wisardq.sim.robot import SimRobot
 
 
-@pytest.mark.parametrize(
-    ("world", "kind", "preset_name"), [("env1", "sonar13", "paper-sim"), ("ev3-arena", "ev3", "paper-ev3")]
-)
+WORLDS = [("env1", "sonar13", "paper-sim"), ("ev3-arena", "ev3", "paper-ev3")]
+
+
+@pytest.mark.parametrize(("world", "kind", "preset_name"), WORLDS)
 def test_learning_survives_glitching_sensors(world, kind, preset_name):
-    robot = FaultySensors(SimRobot(world, kind, seed=1), rate=0.3, seed=7)
-    agent = SelfLearningAgent(preset(preset_name).with_seed(2))
-    cycles = agent.run(robot, 3000)
-    assert robot.glitches > 700  # about 30 % of 3001 readings
-    assert np.all(np.isfinite(agent.q.q_values()))
-    hits = np.array([c.hit for c in cycles])
-    forward = np.array([c.action == FORWARD and not c.hit for c in cycles])
-    assert hits[-500:].mean() < hits[:500].mean() or hits[-500:].mean() < 0.05  # it still learns
-    assert forward[-500:].mean() > 0.4
+    first, last, forward = [], [], []
+    for seed in range(6):
+        robot = FaultySensors(SimRobot(world, kind, seed=seed), rate=0.3, seed=7)
+        agent = SelfLearningAgent(preset(preset_name).with_seed(seed))
+        cycles = agent.run(robot, 2000)
+        assert robot.glitches > 450  # about 30 % of 2001 readings were corrupted
+        assert np.all(np.isfinite(agent.q.q_values()))
+        hits = np.array([c.hit for c in cycles])
+        fwd = np.array([c.action == FORWARD and not c.hit for c in cycles])
+        first.append(hits[:500].mean())
+        last.append(hits[-500:].mean())
+        forward.append(fwd[-500:].mean())
+    assert np.mean(last) < np.mean(first)  # it still learns to avoid obstacles ...
+    assert np.mean(forward) > 0.5  # ... and still travels
 
 
 def test_each_glitch_reads_as_far():
