@@ -67,7 +67,8 @@ def test_summary_mean_and_spread():
     rows = [run_policy(RandomPolicy, "env1", "sonar13", 50, s) for s in (0, 1, 2)]
     (d,) = summarise(rows)
     hr = [r.hit_rate for r in rows]
-    assert d["hit_rate"]["mean"] == pytest.approx(np.mean(hr)) and d["hit_rate"]["std"] == pytest.approx(np.std(hr, ddof=1))
+    assert d["hit_rate"]["mean"] == pytest.approx(np.mean(hr))
+    assert d["hit_rate"]["std"] == pytest.approx(np.std(hr, ddof=1))
     assert d["states"] is None and d["seeds"] == 3
 
 

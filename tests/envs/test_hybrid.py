@@ -91,7 +91,7 @@ def test_cartpole_learns_beyond_chance_and_is_deterministic():
     u, tr, ev = run(2)
     assert u < 20  # always pushing one way drops the pole in ~10 steps
     assert ev > 50  # after 80 episodes the greedy policy balances several times longer
-    u2, tr2, ev2 = run(2)
+    _, tr2, ev2 = run(2)
     assert tr2.returns == tr.returns and ev2 == ev
 
 
