@@ -368,9 +368,11 @@ public final class Main {
                 }
             });
         } catch (IOException | RuntimeException e) {
-            failure = e.getMessage() == null ? e.toString() : e.getMessage();
-            code = 1;
             done = completed[0];
+            if (!stop.set) {
+                failure = e.getMessage() == null ? e.toString() : e.getMessage();
+                code = 1;
+            } // else: the shutdown hook closed the robot under a running cycle: a user stop, not a failure
         } finally {
             try {
                 robot.close();
