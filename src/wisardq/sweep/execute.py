@@ -44,7 +44,12 @@ METRIC_COLUMNS: dict[str, type] = {
     "events_created": int,
     "events_trained": int,
     "events_recognized": int,
+    # the learning window as the kernel uses it: RAM counts (settings with equal counts run identically)
+    "rams": int,
+    "w_min_count": int,
+    "w_max_count": int,
 }
+WINDOW_COLUMNS = ("rams", "w_min_count", "w_max_count")
 ID_COLUMNS: dict[str, type] = {"sweep": str, "run_id": str, "setting": int, "world": str, "seed": int}
 
 
@@ -131,9 +136,11 @@ def simulate_mixed(
 
 def row_of(m: dict[str, Any]) -> dict[str, Any]:
     """The table's metric columns from a ``metrics.json`` dict."""
-    row = {k: m[k] for k in METRIC_COLUMNS if not k.startswith("events_")}
+    row = {k: m[k] for k in METRIC_COLUMNS if not k.startswith("events_") and k not in WINDOW_COLUMNS}
     for name, count in m["events"].items():
         row[f"events_{name}"] = count
+    for k in WINDOW_COLUMNS:
+        row[k] = m["config"]["autowisard"][k]
     return row
 
 

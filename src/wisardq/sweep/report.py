@@ -30,6 +30,7 @@ from wisardq.sweep.spec import PARAMS
 from wisardq.sweep.table import read_table
 
 MAX_PANELS = 8
+PANELS_PER_ROW = 3
 MAX_LISTED = 25
 DPI = 110
 
@@ -42,6 +43,7 @@ class Group:
     states: np.ndarray
     hit_rate: np.ndarray
     hits: np.ndarray
+    window: str = ""  # "W_min..W_max of N" in RAM counts, when the table has them
 
     @property
     def n(self) -> int:
@@ -82,6 +84,11 @@ def _sort_key(v: Any) -> tuple[int, Any]:
     return (0, v) if v is not None else (1, 0)
 
 
+def _arrays(v: list[tuple[float, float, float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    a = np.array(v, dtype=np.float64).reshape(-1, 3)
+    return a[:, 0], a[:, 1], a[:, 2]
+
+
 def load_groups(path: Path) -> tuple[dict[str, Any], list[str], dict[str, list[Group]]]:
     """(table facts, swept parameter names, world -> groups) from a sweep table."""
     t = read_table(path)
@@ -103,12 +110,16 @@ def load_groups(path: Path) -> tuple[dict[str, Any], list[str], dict[str, list[G
         "values": {p: sorted(set(cols[p]), key=_sort_key) for p in swept},
     }
     acc: dict[str, dict[tuple[Any, ...], list[tuple[float, float, float]]]] = defaultdict(lambda: defaultdict(list))
+    windows: dict[tuple[Any, ...], str] = {}
+    has_window = {"rams", "w_min_count", "w_max_count"} <= set(t.column_names)
     for i in range(t.num_rows):
         key = tuple(cols[p][i] for p in swept)
         acc[cols["world"][i]][key].append((cols["states"][i], cols["hit_rate"][i], cols["hits"][i]))
+        if has_window:
+            windows[key] = f"{cols['w_min_count'][i]}..{cols['w_max_count'][i]} of {cols['rams'][i]}"
     groups = {
         w: [
-            Group(k, *(np.array(col, dtype=np.float64) for col in zip(*v, strict=True)))
+            Group(k, *_arrays(v), window=windows.get(k, ""))
             for k, v in sorted(by.items(), key=lambda kv: [_sort_key(x) for x in kv[0]])
         ]
         for w, by in acc.items()
@@ -144,15 +155,21 @@ def heatmaps(
     for g in groups:
         facet = () if averaged else tuple(g.setting[i] for i in io)
         cells[facet][(g.setting[ix], g.setting[iy] if y else None)].append(g)
-    ncol = len(facets)
+    ncol = min(len(facets), PANELS_PER_ROW)
+    block = -(-len(facets) // ncol)  # rows of panels per metric: states first, then hit rate
     # one colour scale per metric over all panels, so that panels compare at a glance
     scale = {
         "states": (min(g.states_mean for g in groups), max(g.states_mean for g in groups)),
         "hit": (min(g.hit_mean for g in groups), max(g.hit_mean for g in groups)),
     }
     fig, axes = plt.subplots(
-        2, ncol, figsize=(1.2 + max(3.2, 0.9 * len(xs)) * ncol, 2 * (1.4 + max(2.2, 0.55 * len(ys)))), squeeze=False
+        2 * block,
+        ncol,
+        figsize=(1.2 + max(3.2, 0.9 * len(xs)) * ncol, 2 * block * (1.4 + max(2.2, 0.55 * len(ys)))),
+        squeeze=False,
     )
+    for r, k in itertools.product(range(2), range(len(facets), block * ncol)):  # empty slots of the last row
+        axes[r * block + k // ncol][k % ncol].set_visible(False)
     for c, facet in enumerate(facets):
         for r, (metric, name, cmap, fmt) in enumerate(
             (("states", "states", "viridis", "{:.1f}\n±{:.1f}"), ("hit", "hit rate", "magma_r", "{:.1%}\n±{:.1%}"))
@@ -164,7 +181,7 @@ def heatmaps(
                 j, i = ys.index(vy), xs.index(vx)
                 mean[j, i] = a.mean()
                 sd[j, i] = a.std(ddof=1) if a.size > 1 else 0.0
-            ax = axes[r][c]
+            ax = axes[r * block + c // ncol][c % ncol]
             lo, hi = scale[metric] if not averaged else (np.nanmin(mean), np.nanmax(mean))
             im = ax.imshow(np.ma.masked_invalid(mean), cmap=cmap, aspect="auto", origin="lower", vmin=lo, vmax=hi)
             fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label=f"mean {name}")
@@ -184,7 +201,7 @@ def heatmaps(
             title = _label(others, facet) if facet else ("mean over " + ", ".join(others) if averaged else "")
             ax.set_title(f"{name}: {world}" + (f"\n{title}" if title else ""), fontsize=9)
     fig.suptitle(f"{world}: mean ± sd over seeds", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
     path = out / f"heatmap-{world}.png"
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
@@ -194,6 +211,8 @@ def heatmaps(
 def _row(names: list[str], g: Group) -> str:
     vals = " | ".join(_fmt(v) for v in g.setting)
     lead = f"| {vals} " if names else "| (one setting) "
+    if g.window:
+        lead += f"| {g.window} "
     return (
         f"{lead}| {g.states_mean:.2f} ± {g.states_sd:.2f} | {g.hit_mean:.2%} ± {g.hit_sd:.2%} "
         f"| {g.hits.mean():.1f} | {g.n} |"
@@ -238,12 +257,17 @@ def report(
         lines += ["Fixed: " + ", ".join(f"`{p}` = {_fmt(v)}" for p, v in facts["fixed"].items())]
     lines += [
         "",
-        "Each figure is the mean ± the standard deviation over the seeds of a setting (sample sd).",
+        "Each figure is the mean ± the standard deviation over the seeds of a setting (sample sd). "
+        "The window column is the learning window as the kernel applies it, W_min..W_max RAMs of N; "
+        "settings with the same window (and the same other values) run identically.",
         "",
     ]
     header = "| " + " | ".join(f"`{p}`" for p in swept) + " | states | hit rate | hits | seeds |" if swept else (
         "| setting | states | hit rate | hits | seeds |")  # fmt: skip
-    rule = "|" + "---|" * (max(len(swept), 1) + 4)
+    window = any(g.window for gs in groups.values() for g in gs)
+    if window:
+        header = header.replace(" | states |", " | window (RAMs) | states |", 1)
+    rule = "|" + "---|" * (max(len(swept), 1) + 4 + window)
     for world, gs in groups.items():
         target = targets.get(world)
         ok, top = best(gs, target, tolerance)
