@@ -39,7 +39,11 @@ def add_parser(sub: Any) -> None:
     g = p.add_argument_group("sweep")
     g.add_argument("--format", choices=("parquet", "csv"), help="table format (default parquet)")
     g.add_argument("--backend", choices=("local", "ray"), help="where runs go (default local: all cores here)")
-    g.add_argument("--address", metavar="auto|HOST:PORT", help="Ray cluster to join (default: start one here)")
+    g.add_argument(
+        "--address",
+        metavar="auto|HOST:PORT",
+        help="Ray cluster to join (default: one started on this machine with ray start, else a new local one)",
+    )
     g.add_argument("--chunk", type=positive_int, help="runs per batched call / Ray task (default: automatic)")
     g.add_argument("--overwrite", action="store_true", help="discard an existing table instead of resuming it")
     g = p.add_argument_group("report")
