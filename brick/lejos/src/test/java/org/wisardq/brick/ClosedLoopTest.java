@@ -19,6 +19,7 @@ import java.util.regex.Pattern;
 
 import org.junit.jupiter.api.Assumptions;
 import org.junit.jupiter.api.Test;
+import org.junit.jupiter.api.Timeout;
 import org.junit.jupiter.api.io.TempDir;
 
 /**
@@ -30,6 +31,7 @@ import org.junit.jupiter.api.io.TempDir;
  * executable ({@code make java-test} passes .venv/bin/wisardq when it exists), and is skipped
  * otherwise, so {@code mvn verify} works on a machine with Java alone.
  */
+@Timeout(value = 600, unit = TimeUnit.SECONDS, threadMode = Timeout.ThreadMode.SEPARATE_THREAD)
 class ClosedLoopTest {
     @TempDir
     Path tmp;
@@ -57,12 +59,23 @@ class ClosedLoopTest {
 
         Process serve = new ProcessBuilder(bin, "serve", "--robot", "ev3", "--world", "ev3-arena", "--seed",
                 Long.toUnsignedString(serveSeed), "--port", "0").redirectErrorStream(true).start();
+        final Process server = serve;
+        Thread reaper = new Thread(server::destroyForcibly); // a test stopped by its timeout leaves no server behind
+        Runtime.getRuntime().addShutdownHook(reaper);
         try {
             BufferedReader out = new BufferedReader(new InputStreamReader(serve.getInputStream(), StandardCharsets.UTF_8));
-            String line = out.readLine(); // "listening on 127.0.0.1:PORT", printed once the socket is bound
-            assertTrue(line != null, "wisardq serve printed its address");
-            Matcher m = Pattern.compile("listening on (\\S+:\\d+)").matcher(line);
-            assertTrue(m.find(), "wisardq serve said: " + line);
+            // "listening on 127.0.0.1:PORT", printed once the socket is bound (warnings may come first)
+            Matcher m = null;
+            StringBuilder said = new StringBuilder();
+            for (String line = out.readLine(); line != null && said.length() < 20000; line = out.readLine()) {
+                said.append(line).append('\n');
+                Matcher x = Pattern.compile("listening on (\\S+:\\d+)").matcher(line);
+                if (x.find()) {
+                    m = x;
+                    break;
+                }
+            }
+            assertTrue(m != null, "wisardq serve did not say where it listens: " + said);
             Path mine = tmp.resolve("java-" + seed + ".json");
             List<String> args = new java.util.ArrayList<String>(Arrays.asList("--sim", m.group(1), "--preset", "paper-ev3",
                     "--cycles", "250", "--seed", Long.toUnsignedString(seed), "--knowledge-out", mine.toString(), "--quiet"));
@@ -75,6 +88,7 @@ class ClosedLoopTest {
         } finally {
             serve.destroy();
             serve.waitFor(10, TimeUnit.SECONDS);
+            Runtime.getRuntime().removeShutdownHook(reaper);
         }
     }
 
