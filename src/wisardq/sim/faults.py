@@ -54,7 +54,7 @@ class FaultySensors:
 
     @property
     def pose(self) -> tuple[float, float, float]:
-        return self.robot.pose  # type: ignore[attr-defined, no-any-return]
+        return self.robot.pose  # type: ignore[attr-defined]
 
 
 def is_finite_table(table: np.ndarray) -> bool:

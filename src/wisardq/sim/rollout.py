@@ -302,47 +302,19 @@ def run_batch(world_index: tuple[np.ndarray, ...], arrays: AgentArrays, cycles: 
     robots in parallel threads. Without ``record`` only the final state is kept (for speed).
     """
     out = BatchTrace.empty(arrays.size, cycles, record)
-    kernel: Any = rollout_kernel_b1 if arrays.size == 1 else batch_rollout_kernel
-    kernel(
-        *world_index, arrays.poses, arrays.par, arrays.ipar, arrays.rams, arrays.counts, arrays.awmeta,
-        arrays.mappings, arrays.aw_rng, arrays.tables, arrays.q_rng, arrays.rewards, cycles,
-        out.states, out.events, out.n_classes, out.actions, out.hits, out.rewards, out.poses, record,
-    )  # fmt: skip
+    a = arrays
+    serial: Any = rollout_kernel  # numba's Dispatcher stubs cannot type the *world_index call
+    parallel: Any = batch_rollout_kernel
+    if a.size == 1:  # one robot: the serial kernel on row 0's views
+        serial(
+            *world_index, a.poses[0], a.par[0], a.ipar[0], a.rams[0], a.counts[0], a.awmeta[0], a.mappings[0],
+            a.aw_rng[0], a.tables[0], a.q_rng[0], a.rewards[0], cycles, out.states[0], out.events[0],
+            out.n_classes[0], out.actions[0], out.hits[0], out.rewards[0], out.poses[0], record,
+        )  # fmt: skip
+    else:
+        parallel(
+            *world_index, a.poses, a.par, a.ipar, a.rams, a.counts, a.awmeta, a.mappings, a.aw_rng, a.tables,
+            a.q_rng, a.rewards, cycles, out.states, out.events, out.n_classes, out.actions, out.hits, out.rewards,
+            out.poses, record,
+        )  # fmt: skip
     return out
-
-
-@njit(cache=True)
-def rollout_kernel_b1(
-    segments: np.ndarray,
-    circles: np.ndarray,
-    meta: np.ndarray,
-    cell_start: np.ndarray,
-    cell_items: np.ndarray,
-    poses: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
-    rams: np.ndarray,
-    counts: np.ndarray,
-    awmeta: np.ndarray,
-    mappings: np.ndarray,
-    aw_rng: np.ndarray,
-    tables: np.ndarray,
-    q_rng: np.ndarray,
-    rewards: np.ndarray,
-    cycles: int,
-    out_states: np.ndarray,
-    out_events: np.ndarray,
-    out_classes: np.ndarray,
-    out_actions: np.ndarray,
-    out_hits: np.ndarray,
-    out_rewards: np.ndarray,
-    out_poses: np.ndarray,
-    record: bool,
-) -> None:
-    """The batch signature for a single robot, without the parallel runtime."""
-    rollout_kernel(
-        segments, circles, meta, cell_start, cell_items, poses[0], par[0], ipar[0], rams[0], counts[0],
-        awmeta[0], mappings[0], aw_rng[0], tables[0], q_rng[0], rewards[0], cycles,
-        out_states[0], out_events[0], out_classes[0], out_actions[0], out_hits[0], out_rewards[0],
-        out_poses[0], record,
-    )  # fmt: skip

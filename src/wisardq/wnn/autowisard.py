@@ -166,45 +166,24 @@ class AutoWiSARD:
         """How often the class cap turned a "create" into a "train"."""
         return int(self.meta[K.META_CAP_EVENTS])
 
+    def _rule(self) -> tuple[int, int, float, bool]:
+        """The kernel arguments that fix the policy: W_min, W_max, theta, partial."""
+        c = self.config
+        return c.w_min_count, c.w_max_count, c.theta_value, c.partial
+
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
         """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""
-        c = self.config
-        s, e = K.learn(
-            self.rams,
-            self.counts,
-            self.meta,
-            self.mapping,
-            c.w_min_count,
-            c.w_max_count,
-            c.theta_value,
-            c.partial,
-            as_bits(bits, c.input_bits),
-            self.rng.state,
-            self._addr,
-            self._scratch,
-        )
+        x = as_bits(bits, self.config.input_bits)
+        s, e = K.learn(self.rams, self.counts, self.meta, self.mapping, *self._rule(), x, self.rng.state,
+                       self._addr, self._scratch)  # fmt: skip
         return int(s), K.EVENT_NAMES[e]
 
     def learn_many(self, patterns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """learn() over rows in order; returns (states, event codes 0/1/2 = created/trained/recognized)."""
-        c = self.config
-        x = as_bit_matrix(patterns, c.input_bits)
+        x = as_bit_matrix(patterns, self.config.input_bits)
         states = np.empty(x.shape[0], dtype=np.int64)
         events = np.empty(x.shape[0], dtype=np.int64)
-        K.learn_many(
-            self.rams,
-            self.counts,
-            self.meta,
-            self.mapping,
-            c.w_min_count,
-            c.w_max_count,
-            c.theta_value,
-            c.partial,
-            x,
-            self.rng.state,
-            states,
-            events,
-        )
+        K.learn_many(self.rams, self.counts, self.meta, self.mapping, *self._rule(), x, self.rng.state, states, events)
         return states, events
 
     def classify(self, bits: np.ndarray | list[int]) -> int:
