@@ -6,11 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq.rng import derive_seed
 from wisardq.robot import ACTIONS
-from wisardq.runner import DEFAULT_CYCLES, SIM_STREAM, make_agent
+from wisardq.runner import DEFAULT_CYCLES, make_agent, make_robot
 from wisardq.sim.render import Frame
-from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
 
 TRAIL = 2_000  # poses kept for the drawn trail
@@ -31,7 +29,7 @@ class LiveRun:
     ) -> None:
         self.world = world
         self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in)
-        self.robot = SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM))
+        self.robot = make_robot(world, robot_kind, seed)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
         self.agent.state = -1
         self.bits = self.agent.encode(self.robot.sense())

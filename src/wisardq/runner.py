@@ -81,6 +81,14 @@ def resolve_world(name: str) -> World:
         raise UsageError(str(e)) from None
 
 
+def make_robot(world: World, robot_kind: str, seed: int, robot_params: dict[str, Any] | None = None) -> SimRobot:
+    """The simulated robot of a run with this seed (its start pose draws from stream 3)."""
+    try:
+        return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **(robot_params or {}))
+    except (ValueError, TypeError) as e:
+        raise UsageError(f"robot parameters: {e}") from None
+
+
 def make_agent(
     robot_kind: str,
     preset_name: str | None,
@@ -187,11 +195,7 @@ class Session:
         starts = knowledge_in or [None] * len(seeds)
         made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
         agents = [a for a, _ in made]
-        try:
-            robots = [SimRobot(world, robot_kind, seed=derive_seed(s, SIM_STREAM), **(robot_params or {}))
-                      for s in seeds]  # fmt: skip
-        except (ValueError, TypeError) as e:
-            raise UsageError(f"robot parameters: {e}") from None
+        robots = [make_robot(world, robot_kind, s, robot_params) for s in seeds]
         before = [a.n_states for a in agents]
         for a in agents:
             a.state = -1  # a new run starts from a new reading, whatever was learned before
