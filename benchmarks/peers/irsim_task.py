@@ -31,7 +31,7 @@ from pathlib import Path
 # by irsim), and the envs are created with the packages' own no-display flags.
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 WORLD = HERE / "irsim_world.yaml"
@@ -78,10 +78,8 @@ def run_single(irsim, steps: int) -> tuple[float, dict, list[float]]:
     x, y = np.asarray(env.get_robot_state()).ravel()[:2]
     assert abs(np.hypot(x - 5, y - 6) - 1.0) < 0.05, (x, y)
     assert not env.robot.collision, "robot collided: task world is wrong"
-    try:
+    with contextlib.suppress(Exception):
         env.end(0)
-    except Exception:
-        pass
     return steps / dt, kwargs, ranges
 
 

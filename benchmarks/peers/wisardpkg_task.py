@@ -76,14 +76,14 @@ def random30(n=20000, bits=30, classes=4, tuple_size=3, flip=0.2, repeats=3):
 
     t_train, w = timed(train, repeats)
     t_cls, pred = timed(lambda: w.classify(X), repeats)
-    acc = float(np.mean([p == t for p, t in zip(pred, y)]))
+    acc = float(np.mean([p == t for p, t in zip(pred, y, strict=True)]))
     # Bleaching (on by default) raises the vote threshold one step at a time
     # until one class wins; RAM counts grow with the training set, so classify
     # cost grows with it. Same model without bleaching, for reference:
     w_nb = wp.Wisard(tuple_size, indexes=idx, bleachingActivated=False)
     w_nb.train(X, y)
     t_cls_nb, pred_nb = timed(lambda: w_nb.classify(X), repeats)
-    acc_nb = float(np.mean([p == t for p, t in zip(pred_nb, y)]))
+    acc_nb = float(np.mean([p == t for p, t in zip(pred_nb, y, strict=True)]))
 
     # single-pattern classify latency
     lat = []
@@ -113,7 +113,7 @@ def digits_data():
     X = (d.data > 7).astype(int)
     y = d.target
     perm = np.random.default_rng(SEED).permutation(len(y))
-    n_tr = int(round(0.7 * len(y)))
+    n_tr = round(0.7 * len(y))
     tr, te = perm[:n_tr], perm[n_tr:]
     return X, y, tr, te
 
@@ -125,15 +125,15 @@ def digits(tuple_sizes=(2, 4, 8, 16, 32), repeats=3):
     idx = seeded_indexes(X.shape[1], SEED)
     rows = []
     for ts in tuple_sizes:
-        def train():
+        def train(ts=ts):
             w = wp.Wisard(ts, indexes=idx)
             w.train(Xtr, ytr)
             return w
         t_train, w = timed(train, repeats)
-        t_cls, pred = timed(lambda: w.classify(Xte), repeats)
+        t_cls, pred = timed(lambda w=w: w.classify(Xte), repeats)
         rows.append({
             "tuple_size": ts,
-            "test_accuracy": round(float(np.mean([p == t for p, t in zip(pred, yte)])), 4),
+            "test_accuracy": round(float(np.mean([p == t for p, t in zip(pred, yte, strict=True)])), 4),
             "train_patterns_per_s": round(len(Xtr) / t_train, 1),
             "classify_patterns_per_s": round(len(Xte) / t_cls, 1),
         })
@@ -155,7 +155,7 @@ def digits_default_mapping(tuple_sizes=(4, 8, 16), rounds=3):
             w = wp.Wisard(ts)
             w.train(Xtr, ytr)
             pred = w.classify(Xte)
-            accs[ts].append(float(np.mean([p == t for p, t in zip(pred, yte)])))
+            accs[ts].append(float(np.mean([p == t for p, t in zip(pred, yte, strict=True)])))
     return [{"tuple_size": ts, "accuracies": [round(a, 4) for a in v],
              "min": round(min(v), 4), "max": round(max(v), 4)}
             for ts, v in accs.items()]
@@ -187,7 +187,7 @@ def cluswisard_online(bits=30, warm=1000, steps=3000, params=(3, 0.1, 10, 5)):
         hits += p[0] == lab[0]
     us = lambda a: np.array(a[200:]) / 1e3  # noqa: E731
     return {
-        "params": dict(zip(("addressSize", "minScore", "threshold", "discriminatorsLimit"), params)),
+        "params": dict(zip(("addressSize", "minScore", "threshold", "discriminatorsLimit"), params, strict=True)),
         "bits": bits, "warm_patterns": warm, "steps": steps,
         "step_us_median": round(float(np.median(us(lat))), 2),
         "step_us_p90": round(float(np.percentile(us(lat), 90)), 2),
@@ -199,7 +199,7 @@ def cluswisard_online(bits=30, warm=1000, steps=3000, params=(3, 0.1, 10, 5)):
 
 def purity(assign, truth) -> float:
     by = {}
-    for a, t in zip(assign, truth):
+    for a, t in zip(assign, truth, strict=True):
         by.setdefault(a, Counter())[t] += 1
     return sum(c.most_common(1)[0][1] for c in by.values()) / len(truth)
 
@@ -246,24 +246,36 @@ def cluswisard_digits(settings=CLUS_SETTINGS):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
+    ap.add_argument("--only", default="",
+                    help="comma-separated sections to run (random30,digits,digits_default_mapping,"
+                         "cluswisard_online,cluswisard_digits); default all")
+    ap.add_argument("--clus-settings", default="",
+                    help="cluswisard_digits settings as JSON [[addressSize, minScore, threshold, limit], ...]")
     args = ap.parse_args()
+    only = {s for s in args.only.split(",") if s}
+    want = lambda name: not only or name in only  # noqa: E731
     n = 2000 if args.quick else 20000
-    rnd, lat = random30(n=n, repeats=1 if args.quick else 3)
     out = {
         "peer": "wisardpkg",
         "version": md.version("wisardpkg"),
         "numpy_seed": SEED,
         "python": platform.python_version(),
-        "random30": rnd,
-        "latency": lat,
-        "digits": digits(repeats=1 if args.quick else 3),
-        "digits_default_mapping": digits_default_mapping(rounds=1 if args.quick else 3),
-        "cluswisard_online": cluswisard_online(steps=500 if args.quick else 3000),
-        "cluswisard_digits": cluswisard_digits(CLUS_SETTINGS[:2] if args.quick else CLUS_SETTINGS),
-        "note": "wisardpkg has no seed: mappings reseed from time(NULL) each second; "
-                "Wisard figures use an explicit numpy-seeded `indexes` permutation, "
-                "ClusWisard figures cannot be seeded and vary run to run.",
     }
+    if want("random30") or want("latency"):
+        out["random30"], out["latency"] = random30(n=n, repeats=1 if args.quick else 3)
+    if want("digits"):
+        out["digits"] = digits(repeats=1 if args.quick else 3)
+    if want("digits_default_mapping"):
+        out["digits_default_mapping"] = digits_default_mapping(rounds=1 if args.quick else 3)
+    if want("cluswisard_online"):
+        out["cluswisard_online"] = cluswisard_online(steps=500 if args.quick else 3000)
+    if want("cluswisard_digits"):
+        settings = [tuple(s) for s in json.loads(args.clus_settings)] if args.clus_settings else (
+            CLUS_SETTINGS[:2] if args.quick else CLUS_SETTINGS)
+        out["cluswisard_digits"] = cluswisard_digits(settings)
+    out["note"] = ("wisardpkg has no seed: mappings reseed from time(NULL) each second; "
+                   "Wisard figures use an explicit numpy-seeded `indexes` permutation, "
+                   "ClusWisard figures cannot be seeded and vary run to run.")
     print(json.dumps(out))
 
 

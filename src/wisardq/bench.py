@@ -1,0 +1,414 @@
+"""Benchmarks behind ``wisardq bench`` (and ``benchmarks/bench_sim.py``): our figures and the peers'.
+
+Our task is the peers' task (``benchmarks/peers/irsim_task.py``): one differential-drive robot of
+radius 0.2 m with 13 range beams over ±90° reaching 5 m from its centre, in a 10 x 10 m world with
+4 boundary walls, 5 discs and 5 boxes (:data:`PEER_WORLD_YAML`, the same obstacles as
+``benchmarks/peers/irsim_world.yaml``), headless. Where the peers only step physics and read the
+lidar, every one of our cycles is the whole self-learning loop of the paper: sense, encode
+(Table 1), AutoWiSARD learn, Q-learning act and update, move, collide, reward.
+
+Figures (each the median and min-max of ``repeats`` fresh runs, each run after an untimed warm-up):
+
+* ``single_cycles_per_s`` - one robot, fused rollout, every cycle recorded (as ``wisardq run``);
+* ``batch_robot_cycles_per_s`` - B robots in the parallel batched rollout (not recorded);
+* ``cycles_per_s_10000_segments`` - one robot in :func:`poly_world` with 10,004 segments;
+* ``autowisard_step_us`` - one AutoWiSARD learn step in a compiled loop, on the 30-bit patterns the
+  robot sees in the peer world (paper-sim preset);
+* ``cold_start_s`` / ``warm_start_s`` - a ``wisardq run`` process (500 cycles in the peer world,
+  figures written) with an empty / a filled ``NUMBA_CACHE_DIR``.
+
+The peers run as subprocesses in their own venvs (``benchmarks/.venv-*``, made by
+``benchmarks/peers.sh``); a peer whose venv is missing is reported as skipped.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shlex
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from wisardq.agent import SelfLearningAgent
+from wisardq.encoding import encode_sonar13
+from wisardq.presets import preset
+from wisardq.robot import SonarReading
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.rollout import AgentArrays, run_batch
+from wisardq.sim.world import World, world_from_dict
+from wisardq.wnn.autowisard import AutoWiSARD
+from wisardq.wnn.autowisard_kernels import EVENT_NAMES
+
+# The peers' body and lidar: radius 0.2 m, range 5 m from the centre (ours is from the surface).
+ROBOT_PARAMS: dict[str, Any] = {"radius_m": 0.2, "max_range_m": 4.8}
+PRESET = "paper-sim"
+
+PEER_WORLD_YAML = """\
+# The peers' task world (benchmarks/peers/irsim_world.yaml) as a wisardq world: 10 x 10 m
+# (the 4 boundary walls are added by the loader), 5 discs and 5 boxes, start (5, 5) facing +x.
+name: peer10
+size: [10.0, 10.0]
+circles:
+  - {center: [2.0, 2.0], radius: 0.4}
+  - {center: [8.0, 2.0], radius: 0.4}
+  - {center: [2.0, 8.5], radius: 0.4}
+  - {center: [8.0, 8.5], radius: 0.4}
+  - {center: [5.0, 2.0], radius: 0.5}
+boxes:
+  - {center: [1.5, 5.0], size: [0.8, 0.6]}
+  - {center: [8.5, 5.0], size: [0.8, 0.6]}
+  - {center: [5.0, 9.2], size: [1.0, 0.4]}
+  - {center: [3.0, 3.5], size: [0.6, 0.6]}
+  - {center: [7.0, 3.5], size: [0.6, 0.6]}
+start: [5.0, 5.0, 0]
+"""
+
+# Obstacle centres of the peer world, used by poly_world.
+PEER_CENTRES = ((2.0, 2.0), (8.0, 2.0), (2.0, 8.5), (8.0, 8.5), (5.0, 2.0),
+                (1.5, 5.0), (8.5, 5.0), (5.0, 9.2), (3.0, 3.5), (7.0, 3.5))  # fmt: skip
+
+GOALS = {
+    "single_cycles_per_s": (">=", 250_000.0),
+    "batch_robot_cycles_per_s": (">=", 1_000_000.0),
+    "cycles_per_s_10000_segments": (">=", 100_000.0),
+    "autowisard_step_us": ("<=", 1.0),
+    "cold_start_s": ("<=", 10.0),
+    "warm_start_s": ("<=", 1.5),
+}
+
+
+def peer_world() -> World:
+    return world_from_dict(yaml.safe_load(PEER_WORLD_YAML), source="<peer world>")
+
+
+def poly_world(n_segments: int) -> World:
+    """The peer world's layout with its obstacles as regular polygons: about ``n_segments`` segments.
+
+    4 boundary walls plus k <= 10 polygons (at the peer obstacles' centres, radius 0.4 m) of v >= 3
+    edges each, k and v chosen so that 4 + k * v is close to ``n_segments`` (10 -> 10, 10,000 ->
+    10,004). The robot starts at (5, 5) facing +x, as in the peer world.
+    """
+    k = max(1, min(len(PEER_CENTRES), (n_segments - 4) // 3))
+    v = max(3, round((n_segments - 4) / k))
+    polys = []
+    for i, (cx, cy) in enumerate(PEER_CENTRES[:k]):
+        phase = 0.1 * i
+        angles = [2 * math.pi * q / v + phase for q in range(v)]
+        polys.append([[cx + 0.4 * math.cos(a), cy + 0.4 * math.sin(a)] for a in angles])
+    data = {"name": f"poly{4 + k * v}", "size": [10.0, 10.0], "polygons": polys, "start": [5.0, 5.0, 0.0]}
+    return world_from_dict(data, source=f"<poly world {n_segments}>")
+
+
+@dataclass
+class Stat:
+    """Median and range of repeated measurements."""
+
+    values: list[float]
+    unit: str
+
+    @property
+    def median(self) -> float:
+        return float(statistics.median(self.values))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"median": self.median, "min": min(self.values), "max": max(self.values),
+                "repeats": len(self.values), "unit": self.unit, "values": self.values}  # fmt: skip
+
+
+def make_arrays(world: World, batch: int, first_seed: int = 0) -> AgentArrays:
+    """Fresh paper-sim agents with seeds first_seed.. on peer-sized robots, stacked for the kernels."""
+    seeds = range(first_seed, first_seed + batch)
+    agents = [SelfLearningAgent(preset(PRESET).with_seed(s)) for s in seeds]
+    robots = [SimRobot(world, "sonar13", seed=s, **ROBOT_PARAMS) for s in seeds]
+    return AgentArrays.stack(agents, robots)
+
+
+def rollout_rate(world: World, batch: int, cycles: int, repeats: int, *, record: bool, warmup: int = 1000) -> Stat:
+    """Robot-cycles per second of ``batch`` fresh robots: warm-up cycles untimed, then ``cycles`` timed."""
+    rates = []
+    for r in range(repeats):
+        arrays = make_arrays(world, batch, first_seed=r)
+        run_batch(world.index, arrays, warmup, record=False)  # compiles on first use; learns a little
+        t0 = time.perf_counter()
+        run_batch(world.index, arrays, cycles, record=record)
+        rates.append(batch * cycles / (time.perf_counter() - t0))
+    return Stat(rates, "robot-cycles/s" if batch > 1 else "cycles/s")
+
+
+def robot_patterns(world: World, cycles: int, seed: int = 0) -> np.ndarray:
+    """The 30-bit patterns a paper-sim robot senses over ``cycles`` cycles of a fused run."""
+    arrays = make_arrays(world, 1, seed)
+    out = run_batch(world.index, arrays, cycles, record=True)
+    robot = SimRobot(world, "sonar13", **ROBOT_PARAMS)
+    threshold = preset(PRESET).encoder.threshold
+    pats = np.empty((cycles + 1, 30), dtype=np.uint8)
+    for i, p in enumerate(out.poses[0]):
+        robot.pose_array[:] = p
+        reading = robot.sense()
+        assert isinstance(reading, SonarReading)
+        pats[i] = encode_sonar13(reading.ranges, threshold)
+    return pats
+
+
+def autowisard_step(patterns: np.ndarray, repeats: int) -> dict[str, Any]:
+    """One learn step of a paper-sim AutoWiSARD: in a compiled loop (learn_many) and called from Python."""
+    cfg = preset(PRESET).autowisard
+    per_step = []
+    for _ in range(repeats):
+        aw = AutoWiSARD.from_config(cfg)
+        aw.learn_many(patterns[:10])  # compile
+        aw = AutoWiSARD.from_config(cfg)
+        t0 = time.perf_counter()
+        _, events = aw.learn_many(patterns)
+        per_step.append((time.perf_counter() - t0) / len(patterns) * 1e6)
+    aw = AutoWiSARD.from_config(cfg)
+    n = min(len(patterns), 5000)
+    lat = np.empty(n)
+    for i in range(n):
+        x = patterns[i]
+        t0 = time.perf_counter_ns()
+        aw.learn(x)
+        lat[i] = (time.perf_counter_ns() - t0) / 1e3
+    lat = lat[min(200, n // 2) :]
+    return {
+        "compiled": Stat(per_step, "us/step"),
+        "python_call_us_median": float(np.median(lat)),
+        "python_call_us_p90": float(np.percentile(lat, 90)),
+        "patterns": len(patterns),
+        "classes": int(aw.n_classes),
+        "events": {name: int((events == code).sum()) for code, name in enumerate(EVENT_NAMES)},
+    }
+
+
+class ProcessFailed(RuntimeError):
+    pass
+
+
+def run_process_time(repeats: int, cycles: int = 500) -> tuple[Stat, Stat]:
+    """Wall time of ``python -m wisardq run`` in the peer world: empty numba cache, then a warm one.
+
+    Raises :class:`ProcessFailed` (with the process's stderr) if a run fails.
+    """
+    cold, warm = [], []
+    with tempfile.TemporaryDirectory(prefix="wisardq-bench-") as tmp:
+        world = Path(tmp) / "peer10.yaml"
+        world.write_text(PEER_WORLD_YAML)
+
+        def once(cache: Path, k: int) -> float:
+            env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+            cmd = [sys.executable, "-m", "wisardq", "run", "--world", str(world), "--cycles", str(cycles),
+                   "--quiet", "--overwrite", "--out", str(Path(tmp) / f"run{k}")]  # fmt: skip
+            t0 = time.perf_counter()
+            p = subprocess.run(cmd, env=env, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            if p.returncode != 0:
+                raise ProcessFailed(f"{shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()[-400:]}")
+            return time.perf_counter() - t0
+
+        for r in range(repeats):
+            cache = Path(tmp) / f"cache{r}"
+            cold.append(once(cache, r))
+            warm.append(once(cache, r))
+            shutil.rmtree(cache, ignore_errors=True)
+    return Stat(cold, "s"), Stat(warm, "s")
+
+
+# ----------------------------------------------------------------------------------------- peers
+
+PEERS = {"ir-sim": ".venv-irsim", "irsim-x": ".venv-irsimx", "wisardpkg": ".venv-wisardpkg"}
+
+
+def find_benchmarks_dir() -> Path | None:
+    """The repository's ``benchmarks/`` (with ``peers/``): from the working directory or the source tree."""
+    for base in (Path.cwd(), Path(__file__).resolve().parents[2]):
+        if (base / "benchmarks" / "peers").is_dir():
+            return base / "benchmarks"
+    return None
+
+
+def run_peer(bench_dir: Path, peer: str, args: list[str], timeout: float = 900.0) -> dict[str, Any]:
+    """Run a peer task script in the peer's venv; its one JSON line, or {"skipped": why}."""
+    py = bench_dir / PEERS[peer] / "bin" / "python"
+    if not py.exists():
+        return {"skipped": f"no venv {py.parent.parent} (make it with: bash benchmarks/peers.sh)"}
+    script = "wisardpkg_task.py" if peer == "wisardpkg" else "irsim_task.py"
+    cmd = [str(py), str(bench_dir / "peers" / script), *args]
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired:
+        return {"skipped": f"timed out after {timeout:.0f} s: {' '.join(cmd)}"}
+    lines = [ln for ln in p.stdout.splitlines() if ln.startswith("{")]
+    if p.returncode != 0 or not lines:
+        return {"skipped": f"failed (exit {p.returncode}): {p.stderr.strip()[-300:]}"}
+    out: dict[str, Any] = json.loads(lines[-1])
+    out["command"] = " ".join(cmd)
+    return out
+
+
+# --------------------------------------------------------------------------------------- machine
+
+
+def machine() -> dict[str, Any]:
+    import numba
+
+    model = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    layer: str
+    try:
+        layer = numba.threading_layer()
+    except ValueError:
+        layer = "not initialised"
+    return {
+        "cpu": model,
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+        "numba": numba.__version__,
+        "numpy": np.__version__,
+        "numba_threads": numba.get_num_threads(),
+        "numba_threading_layer": layer,
+        "platform": platform.platform(),
+        "loadavg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
+    }
+
+
+# ------------------------------------------------------------------------------------------ main
+
+
+@dataclass
+class Budget:
+    """How much work each figure gets; ``quick`` is for smoke tests."""
+
+    repeats: int = 5
+    single_cycles: int = 200_000
+    batch: int = 256
+    batch_cycles: int = 2_000
+    big_batch: int = 1024
+    segments_cycles: int = 100_000
+    aw_patterns: int = 100_000
+    start_repeats: int = 3
+    peer_steps: int = 2000
+
+    @classmethod
+    def quick(cls) -> Budget:
+        return cls(repeats=1, single_cycles=2_000, batch=4, batch_cycles=200, big_batch=8, segments_cycles=1_000,
+                   aw_patterns=1_000, start_repeats=1, peer_steps=50)  # fmt: skip
+
+
+def run_all(budget: Budget, *, peers: bool = True, starts: bool = True,
+            log: Callable[[str], None] = lambda s: None) -> dict[str, Any]:  # fmt: skip
+    """Every figure (ours, then the peers'), as one JSON-able dict."""
+    b = budget
+    res: dict[str, Any] = {"machine": machine(), "budget": b.__dict__, "figures": {}, "goals": GOALS}
+    fig = res["figures"]
+    world = peer_world()
+    log(f"single robot, recorded, {b.single_cycles} cycles x {b.repeats}")
+    fig["single_cycles_per_s"] = rollout_rate(world, 1, b.single_cycles, b.repeats, record=True)
+    log("single robot, unrecorded")
+    fig["single_cycles_per_s_unrecorded"] = rollout_rate(world, 1, b.single_cycles, b.repeats, record=False)
+    log(f"batch {b.batch} x {b.batch_cycles} cycles")
+    fig["batch_robot_cycles_per_s"] = rollout_rate(world, b.batch, b.batch_cycles, b.repeats, record=False)
+    log(f"batch {b.big_batch}")
+    big_cycles = max(1, b.batch_cycles * b.batch // b.big_batch)
+    fig[f"batch_{b.big_batch}_robot_cycles_per_s"] = rollout_rate(world, b.big_batch, big_cycles, b.repeats,
+                                                                  record=False)  # fmt: skip
+    big = poly_world(10_000)
+    log(f"{big.segments.shape[0]} segments")
+    fig["cycles_per_s_10000_segments"] = rollout_rate(big, 1, b.segments_cycles, b.repeats, record=True)
+    log("AutoWiSARD step")
+    aw = autowisard_step(robot_patterns(world, b.aw_patterns), b.repeats)
+    fig["autowisard_step_us"] = aw.pop("compiled")
+    res["autowisard"] = aw
+    if starts:
+        log("wisardq run process: cold and warm numba cache")
+        try:
+            fig["cold_start_s"], fig["warm_start_s"] = run_process_time(b.start_repeats)
+        except ProcessFailed as e:
+            res["start_error"] = str(e)
+    res["machine"].update(machine())  # the threading layer is known once a parallel kernel ran
+    res["segments_10000_world"] = int(big.segments.shape[0])
+    res["machine"]["loadavg_1min_after_ours"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
+    res["peers"] = {}
+    bench_dir = find_benchmarks_dir()
+    if peers and bench_dir is None:
+        res["peers"] = {p: {"skipped": "benchmarks/peers not found (run from the repository)"} for p in PEERS}
+    elif peers and bench_dir is not None:
+        sim_args = ["--steps", str(b.peer_steps), "--repeats", str(max(1, min(b.repeats, 3)))]
+        log("peer ir-sim")
+        res["peers"]["ir-sim"] = run_peer(bench_dir, "ir-sim", [*sim_args, "--no-batch"])
+        log("peer irsim-x")
+        bx = ["--batch-sizes", f"{b.batch},{b.big_batch}", "--batch-steps", str(max(10, b.batch_cycles // 10)),
+              "--batch-repeats", str(b.repeats)]  # fmt: skip
+        res["peers"]["irsim-x"] = run_peer(bench_dir, "irsim-x", [*sim_args, *bx])
+        log("peer wisardpkg")
+        wp_args = ["--only", "cluswisard_online"] + (["--quick"] if b.repeats == 1 else [])
+        res["peers"]["wisardpkg"] = run_peer(bench_dir, "wisardpkg", wp_args)
+    res["machine"]["loadavg_1min_end"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
+    for k, v in list(fig.items()):
+        fig[k] = v.to_dict()
+    for k in GOALS:
+        if k in fig:
+            res[k] = fig[k]["median"]
+    res["ratios"] = ratios(res)
+    return res
+
+
+def _peer_value(res: dict[str, Any], peer: str, *path: str) -> float | None:
+    v: Any = res.get("peers", {}).get(peer, {})
+    for p in path:
+        if not isinstance(v, dict) or p not in v:
+            return None
+        v = v[p]
+    return float(v) if isinstance(v, int | float) else None
+
+
+def ratios(res: dict[str, Any]) -> dict[str, float]:
+    """Ours over the peer's (throughput) or the peer's over ours (latency): > 1 means we are faster."""
+    fig = res["figures"]
+    b = res["budget"]
+    out: dict[str, float] = {}
+
+    def put(name: str, ours: float | None, peer: float | None, invert: bool = False) -> None:
+        if ours and peer:
+            out[name] = peer / ours if invert else ours / peer
+
+    single = fig["single_cycles_per_s"]["median"]
+    put("single_vs_irsim", single, _peer_value(res, "ir-sim", "steps_per_s"))
+    put("single_vs_irsimx", single, _peer_value(res, "irsim-x", "steps_per_s"))
+    batch = fig["batch_robot_cycles_per_s"]["median"]
+    put(f"batch{b['batch']}_vs_irsimx_batch{b['batch']}", batch,
+        _peer_value(res, "irsim-x", "batch", str(b["batch"]), "batch_robot_steps_per_s"))  # fmt: skip
+    bigk = f"batch_{b['big_batch']}_robot_cycles_per_s"
+    put(f"batch{b['big_batch']}_vs_irsimx_batch{b['big_batch']}", fig[bigk]["median"],
+        _peer_value(res, "irsim-x", "batch", str(b["big_batch"]), "batch_robot_steps_per_s"))  # fmt: skip
+    put(
+        "autowisard_step_vs_cluswisard_step",
+        fig["autowisard_step_us"]["median"],
+        _peer_value(res, "wisardpkg", "cluswisard_online", "step_us_median"),
+        invert=True,
+    )
+    put(
+        "autowisard_step_vs_cluswisard_train_one",
+        fig["autowisard_step_us"]["median"],
+        _peer_value(res, "wisardpkg", "cluswisard_online", "train_one_us_median"),
+        invert=True,
+    )
+    return out
