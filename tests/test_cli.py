@@ -128,3 +128,11 @@ def test_reproduce_writes_a_report(tmp_path):
         if line.startswith("!["):
             assert (out / line[line.index("(") + 1 : -1]).exists()
     assert len(list((out / "knowledge").glob("env1-seed*.json"))) == 3
+
+
+def test_a_world_the_robot_cannot_fit_in(tmp_path):
+    tiny = tmp_path / "tiny.yaml"
+    tiny.write_text("name: tiny\nsize: [0.25, 0.25]\n")  # no start: a free pose must be drawn
+    p = wisardq("run", "--world", str(tiny), "--out", str(tmp_path / "out"))
+    assert p.returncode == 2 and "cannot fit" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "out").exists()

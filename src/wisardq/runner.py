@@ -85,6 +85,8 @@ def make_robot(world: World, robot_kind: str, seed: int, robot_params: dict[str,
     """The simulated robot of a run with this seed (its start pose draws from stream 3)."""
     try:
         return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **(robot_params or {}))
+    except WorldError:
+        raise  # e.g. the robot cannot fit anywhere: the world's own message says so
     except (ValueError, TypeError) as e:
         raise UsageError(f"robot parameters: {e}") from None
 
