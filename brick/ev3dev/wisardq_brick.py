@@ -11,13 +11,17 @@ knowledge file as wisardq.knowledge, so knowledge moves from the simulator to th
     python3 wisardq_brick.py --knowledge-in k.json --cycles 250 --knowledge-out k2.json
     python3 wisardq_brick.py --sim 127.0.0.1:8765 --preset paper-ev3 --cycles 250 --seed 7 \
         --knowledge-out k.json          # drive a robot served by `wisardq serve` instead
+    WISARDQ_TOKEN=... python3 wisardq_brick.py --sim 192.168.0.10:8765 ...   # a server with a token
 
 Python 3.5 syntax, stdlib only; python-ev3dev2 is imported by the hardware adapter alone, so the
 learners run (and are tested) anywhere. Integers are Python ints masked to 64 bits; every float
 operation is written in the specification's order.
 
-Exit codes: 0 done, 2 bad input (arguments, knowledge file, simulator address), 1 a hardware or
-protocol failure, 130 interrupted (the knowledge learned so far is still written).
+Exit codes: 0 done, 2 bad input (arguments, knowledge file, simulator address or token), 1 a
+hardware or protocol failure (a sensor or motor unplugged mid-run, the simulator gone), 130
+interrupted. On 1 and 130 the motors are stopped and the knowledge of the last whole cycle is
+still written (atomically) - unless the failure came before the first reading, when nothing was
+learned and nothing is written.
 """
 
 import argparse
@@ -780,6 +784,12 @@ class EV3Robot(object):
     is a press right after the move (Table 5: "move forward and hit an obstacle").
     Call :meth:`stop` (or use ``with``) to stop the motors; :func:`run_loop` does so on every exit.
 
+    A device unplugged mid-run is a :class:`RobotError` naming it: ev3dev removes its sysfs folder
+    (and reads on the library's open attribute files fail with ENODEV), so :meth:`sense` and
+    :meth:`act` check that every device's folder still exists, and a touch sensor's during the
+    polling of a move. Sensor glitches are left to the encoder (:func:`ev3_obstacle`): an
+    ultrasonic distance that is NaN, negative, the 255 cm no-echo or beyond is "no obstacle".
+
     :param speed: wheel speed, percent of the motors' max_speed.
     :param forward_s, spin_s: how long one forward move / one spin runs.
     :param poll_s: touch polling interval during a move.
@@ -807,9 +817,23 @@ class EV3Robot(object):
         except DeviceNotFound as e:
             self.stop()
             raise RobotError("%s (wiring: touch S1 front-left, S2 front-right, ultrasonic S4, motors A and D)" % e)
+        self._touches = ((self.touch_left, "the front-left touch sensor on S1"),
+                         (self.touch_right, "the front-right touch sensor on S2"))
+        self._devices = self._touches + ((self.sonar, "the ultrasonic sensor on S4"),
+                                         (self.tank.left_motor, "the left motor on A"),
+                                         (self.tank.right_motor, "the right motor on D"))
+
+    @staticmethod
+    def _check(devices):
+        """RobotError when a device's sysfs folder is gone (python-ev3dev2 keeps its files open)."""
+        for device, what in devices:
+            path = getattr(device, "_path", None)  # ev3dev2.Device's folder; no public name for it
+            if path is not None and not os.path.isdir(path):
+                raise RobotError("%s is disconnected (%s is gone)" % (what, path))
 
     def sense(self):
         """(distance_cm, touch_left, touch_right)."""
+        self._check(self._devices)
         try:
             return (float(self.sonar.distance_centimeters), bool(self.touch_left.is_pressed),
                     bool(self.touch_right.is_pressed))
@@ -817,6 +841,7 @@ class EV3Robot(object):
             raise RobotError("reading the sensors failed: %s" % e)
 
     def _pressed(self):
+        self._check(self._touches)
         return bool(self.touch_left.is_pressed) or bool(self.touch_right.is_pressed)
 
     def act(self, action):
@@ -838,6 +863,7 @@ class EV3Robot(object):
             left, right, seconds = s, -s, self.spin_s
         else:
             raise ValueError("action must be 0, 1 or 2, got %r" % (action,))
+        self._check(self._devices)
         self.tank.on_for_seconds(left, right, seconds, brake=True, block=False)
         deadline = time.monotonic() + seconds  # not time.time(): NTP may step the clock
         hit = False
@@ -854,11 +880,17 @@ class EV3Robot(object):
         return hit, 0.0
 
     def stop(self):
-        """Stop both wheels now (stop_action brake, command stop). Safe to call any time, twice."""
+        """Stop both wheels now (stop_action brake, command stop). Safe to call any time, twice.
+
+        Never raises: a motor that cannot be stopped (unplugged) must not keep the other running.
+        """
         if self.tank is None:
             return
         for motor in self.tank.motors.values():
-            motor.stop(stop_action="brake")
+            try:
+                motor.stop(stop_action="brake")
+            except Exception:
+                pass
 
     close = stop
 
@@ -889,7 +921,7 @@ def _parse_reading(rd):
 class SimRobot(object):
     """A robot served over TCP by ``wisardq serve`` (docs/bridge.md): JSON lines, one reply per request."""
 
-    def __init__(self, host, port, kind, timeout=30.0):
+    def __init__(self, host, port, kind, timeout=30.0, token=None):
         self.interrupted = False
         self.kind = kind  # the agent's robot: the served robot must be the same kind
         try:
@@ -897,6 +929,13 @@ class SimRobot(object):
         except (OSError, socket.error) as e:
             raise UsageError("--sim %s:%s: cannot connect (%s); is `wisardq serve` running?" % (host, port, e))
         self.f = self.sock.makefile("rwb")
+        if token is not None:
+            # the server's first request must be the hello; a wrong token closes the connection
+            try:
+                self.request({"op": "hello", "token": token})
+            except RobotError as e:
+                self._hang_up()
+                raise UsageError("--sim %s:%s: the server refused the token (%s)" % (host, port, e))
 
     def request(self, msg):
         try:
@@ -946,6 +985,9 @@ class SimRobot(object):
             self.request({"op": "close"})
         except RobotError:
             pass
+        self._hang_up()
+
+    def _hang_up(self):
         try:
             self.f.close()
             self.sock.close()
@@ -963,6 +1005,8 @@ def run_loop(agent, robot, cycles, on_cycle=None):
 
     Returns the number of cycles completed; stops early (after a whole cycle) when
     ``robot.interrupted`` is set. The motors are stopped however this returns or raises.
+    When the body fails mid-cycle (:class:`RobotError`), the agent is left as the last whole cycle
+    left it (the exploration draw of the unfinished cycle is taken back), so it can be saved.
     """
     done = 0
     try:
@@ -972,9 +1016,15 @@ def run_loop(agent, robot, cycles, on_cycle=None):
             if robot.interrupted:
                 break
             s = agent.state
-            a = agent.act()
-            hit, _moved = robot.act(a)
-            r, s_next, event = agent.feedback(a, hit, agent.encode(robot.sense()))
+            q_rng = agent.q.rng.state
+            a = agent.act()  # draws from the Q-learner's generator: the only change before feedback
+            try:
+                hit, _moved = robot.act(a)
+                bits = agent.encode(robot.sense())
+            except RobotError:
+                agent.q.rng.state = q_rng
+                raise
+            r, s_next, event = agent.feedback(a, hit, bits)
             done = i + 1
             if on_cycle is not None:
                 on_cycle(i, s, a, hit, r, s_next, event)
@@ -1024,6 +1074,9 @@ def _hostport(text):
     return host.strip("[]"), int(port)
 
 
+TOKEN_ENV = "WISARDQ_TOKEN"
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         raise UsageError(message)
@@ -1037,6 +1090,8 @@ def build_parser():
                    help="drive a robot served by `wisardq serve` instead of the EV3 hardware")
     p.add_argument("--sim-reset", action="store_true",
                    help="with --sim: reset the served robot with --seed before the run")
+    p.add_argument("--token", help="with --sim: the server's shared token, sent in a first hello "
+                                   "(default: $%s)" % TOKEN_ENV)
     p.add_argument("--preset", choices=sorted(PRESETS),
                    help="configuration of a fresh run (default paper-ev3); not needed with --knowledge-in")
     p.add_argument("--cycles", type=_cycles, default=250, help="cycles to run (default 250)")
@@ -1072,6 +1127,18 @@ def _out_dir_ok(path):
         raise UsageError("--knowledge-out %s: is a directory" % path)
 
 
+def _save_after_failure(args, agent):
+    """Write what was learned before the body failed; the tail of the one-line message."""
+    if agent.state < 0:
+        return "nothing learned, %s not written" % args.knowledge_out
+    n = sum(agent.events.values()) - 1  # one learn per reading: the first reading, then one per cycle
+    try:
+        save(args.knowledge_out, agent)
+    except (IOError, OSError) as e:
+        return "cannot write %s: %s" % (args.knowledge_out, e)
+    return "knowledge after %d cycles -> %s" % (n, args.knowledge_out)
+
+
 def main(argv=None):
     try:
         return _main(argv)
@@ -1088,8 +1155,11 @@ def _main(argv):
         _out_dir_ok(args.knowledge_out)
         agent = make_agent(args)
         kind = agent.config["robot"]
+        token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)
+        if args.token is not None and args.sim is None:
+            raise UsageError("--token is for a served robot (--sim HOST:PORT)")
         if args.sim is not None:
-            robot = SimRobot(args.sim[0], args.sim[1], kind)
+            robot = SimRobot(args.sim[0], args.sim[1], kind, token=token)
             if args.sim_reset:
                 if args.seed is None:
                     raise UsageError("--sim-reset needs --seed")
@@ -1136,7 +1206,9 @@ def _main(argv):
         sys.stderr.write("wisardq_brick: interrupted; %s not written\n" % args.knowledge_out)
         return 130
     except RobotError as e:
-        sys.stderr.write("wisardq_brick: error: %s\n" % e)
+        # run_loop stopped the motors and left the agent as its last whole cycle did
+        robot.stop()
+        sys.stderr.write("wisardq_brick: error: %s; motors stopped; %s\n" % (e, _save_after_failure(args, agent)))
         return 1
     except (IOError, OSError) as e:
         sys.stderr.write("wisardq_brick: error: cannot write %s: %s\n" % (args.knowledge_out, e))
