@@ -9,23 +9,34 @@ drive a simulated robot through four requests, one JSON object per line, one rep
     {"op": "act", "action": 0|1|2} -> {"ok": true, "hit": false, "moved_m": 0.03}
     {"op": "reset", "seed": S}     -> {"ok": true}       (a fresh robot from the server's factory)
     {"op": "close"}                -> {"ok": true}       then the server closes this connection
+    {"op": "hello", "token": T}    -> {"ok": true}       (the first request, on a server with a token)
 
 Anything wrong gets ``{"ok": false, "error": "..."}`` and the connection stays usable: a line that
 is not JSON, an unknown op, a bad action, and a line longer than :data:`MAX_LINE` bytes (refused
 unread; the server skips to the next newline). Non-finite numbers are sent as ``null`` (JSON has
 no NaN or Infinity): a sonar range or ultrasonic distance of ``null`` means "no echo".
 
-The server listens on 127.0.0.1 unless told otherwise, runs one thread per connection and
-serialises requests on the one robot it serves with a lock.
+Faults that end a connection (``{"ok": false, "error": ...}`` first, then the server hangs up):
+no complete request within ``timeout`` seconds of the previous reply (a stalled or trickling
+client cannot hold its thread), more than ``max_clients`` connections at once (the extra one is
+told the server is busy), and, on a server with a token, a first request that is not a ``hello``
+with the right token. A client that vanishes, even mid-line, only ends its own connection.
+
+The server listens on loopback unless told otherwise; anything else needs ``allow_remote=True``
+and a token (:func:`check_bind`). One thread per connection; requests on the one robot are
+serialised with a lock.
 """
 
 from __future__ import annotations
 
+import hmac
+import ipaddress
 import json
 import math
 import socket
 import socketserver
 import threading
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -33,12 +44,66 @@ from wisardq.robot import ACTIONS, EV3Reading, Outcome, Reading, Robot, SonarRea
 
 MAX_LINE = 64 * 1024  # bytes per request line, newline included
 DEFAULT_HOST = "127.0.0.1"
+DEFAULT_TIMEOUT_S = 60.0  # a whole request line must arrive within this of the previous reply
+DEFAULT_MAX_CLIENTS = 8
+MIN_TOKEN_CHARS = 16
+TOKEN_ENV = "WISARDQ_TOKEN"
+_REFUSE_LINGER_S = 1.0  # how long a refused connection is drained so its client reads the reason
 
 RobotFactory = Callable[[int], Robot]
+Log = Callable[[str], None]
 
 
 class ProtocolError(ValueError):
     """A request the server refuses; the message becomes the ``error`` of the reply."""
+
+
+class BindError(ValueError):
+    """A listening address or token the server refuses to start with (``wisardq serve`` exits 2)."""
+
+
+def is_loopback(host: str) -> bool:
+    """True when every address ``host`` names is a loopback one (127.0.0.0/8, ::1).
+
+    ``""`` and ``0.0.0.0`` (all interfaces) are not; a name is resolved (``localhost`` is).
+    """
+    if host in ("", "0.0.0.0", "::"):
+        return False
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        pass
+    try:
+        infos = socket.getaddrinfo(host, None, proto=socket.IPPROTO_TCP)
+    except OSError:
+        return False
+    addresses = {str(info[4][0]) for info in infos}
+    return bool(addresses) and all(ipaddress.ip_address(a.split("%")[0]).is_loopback for a in addresses)
+
+
+def check_token(token: str) -> str:
+    """A shared token as the server accepts it: at least :data:`MIN_TOKEN_CHARS` printable ASCII, no spaces."""
+    if len(token) < MIN_TOKEN_CHARS:
+        raise BindError(f"the token must have at least {MIN_TOKEN_CHARS} characters, got {len(token)} "
+                        "(make one with: python -c 'import secrets; print(secrets.token_urlsafe())')")  # fmt: skip
+    if not all(33 <= ord(ch) <= 126 for ch in token):
+        raise BindError("the token must be printable ASCII without spaces")
+    return token
+
+
+def check_bind(host: str, token: str | None, allow_remote: bool) -> None:
+    """Refuse (:class:`BindError`) to listen beyond loopback without ``allow_remote`` and a token."""
+    if token is not None:
+        check_token(token)
+    if is_loopback(host):
+        return
+    shown = host or "(all interfaces)"
+    if not allow_remote:
+        raise BindError(f"--host {shown} is not a loopback address; serving beyond this machine needs "
+                        f"--allow-remote and a shared token (--token or {TOKEN_ENV})")  # fmt: skip
+    if token is None:
+        raise BindError(f"--host {shown} with --allow-remote needs a shared token (--token or {TOKEN_ENV}); "
+                        "clients send it in a first {\"op\": \"hello\", \"token\": ...} request")  # fmt: skip
 
 
 def _number(v: float) -> float | None:
@@ -115,18 +180,96 @@ class RobotService:
         return {"ok": True}  # close: the connection handler hangs up after replying
 
 
-class _Handler(socketserver.StreamRequestHandler):
+class _Timeout(Exception):
+    """No complete line before the deadline."""
+
+
+class _TooLong:
+    """The marker :meth:`_LineReader.readline` returns for a line over the limit."""
+
+
+TOO_LONG = _TooLong()
+
+
+class _LineReader:
+    """Lines from a socket, each bounded in bytes and in time (``socket.makefile`` bounds neither well).
+
+    A line longer than ``limit`` (newline included) is reported as :data:`TOO_LONG` as soon as the
+    limit is passed; its remainder, up to the next newline, is discarded by the following reads.
+    """
+
+    def __init__(self, sock: socket.socket, limit: int = MAX_LINE) -> None:
+        self.sock = sock
+        self.limit = limit
+        self.buf = bytearray()
+        self.skipping = False  # inside the rest of a line already reported TOO_LONG
+
+    def readline(self, deadline: float) -> bytes | _TooLong | None:
+        """The next line (with its newline), TOO_LONG, or None at end of stream (a partial line is dropped).
+
+        :raises _Timeout: no complete line by ``deadline`` (``time.monotonic()``).
+        :raises OSError: the connection failed (reset by the peer, ...).
+        """
+        while True:
+            i = self.buf.find(b"\n")
+            if self.skipping:
+                if i < 0:
+                    self.buf.clear()
+                else:
+                    del self.buf[: i + 1]
+                    self.skipping = False
+                    continue
+            elif i >= 0:
+                if i + 1 > self.limit:
+                    del self.buf[: i + 1]
+                    return TOO_LONG
+                line = bytes(self.buf[: i + 1])
+                del self.buf[: i + 1]
+                return line
+            elif len(self.buf) >= self.limit:  # no newline in limit bytes: the line is longer than that
+                self.buf.clear()
+                self.skipping = True
+                return TOO_LONG
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise _Timeout
+            self.sock.settimeout(remaining)
+            try:
+                chunk = self.sock.recv(65536)
+            except TimeoutError:  # socket.timeout
+                raise _Timeout from None
+            if not chunk:
+                return None
+            self.buf += chunk
+
+
+def _encode(reply: dict[str, Any]) -> bytes:
+    return json.dumps(reply, allow_nan=False).encode("utf-8") + b"\n"
+
+
+class _Handler(socketserver.BaseRequestHandler):
     server: _TCPServer
+    request: socket.socket
 
     def handle(self) -> None:
-        service = self.server.service
+        srv = self.server
+        reader = _LineReader(self.request)
+        authenticated = srv.token is None
         while True:
-            line = self.rfile.readline(MAX_LINE + 1)
-            if not line:
+            try:
+                line = reader.readline(time.monotonic() + srv.line_timeout)
+            except _Timeout:
+                srv.note(self.client_address, f"closed: no complete request within {srv.line_timeout:g} s")
+                self._send({"ok": False, "error": f"no complete request within {srv.line_timeout:g} s; "
+                                                  "closing the connection"})  # fmt: skip
                 return
-            if len(line) > MAX_LINE:
-                self._send({"ok": False, "error": f"request longer than {MAX_LINE} bytes refused"})
-                if not line.endswith(b"\n") and not self._skip_line():
+            except OSError as e:  # reset by the peer, ...
+                srv.note(self.client_address, f"connection lost: {e}")
+                return
+            if line is None:
+                return  # the client hung up (if mid-line, the partial request is dropped)
+            if isinstance(line, _TooLong):
+                if not self._send({"ok": False, "error": f"request longer than {MAX_LINE} bytes refused"}):
                     return
                 continue
             text = line.strip()
@@ -135,28 +278,53 @@ class _Handler(socketserver.StreamRequestHandler):
             try:
                 request = json.loads(text.decode("utf-8"), parse_constant=_reject_constant)
             except (UnicodeDecodeError, ValueError, RecursionError) as e:
-                self._send({"ok": False, "error": f"not a JSON request: {e}"})
+                if not authenticated:
+                    return self._refuse_unauthenticated()
+                if not self._send({"ok": False, "error": f"not a JSON request: {e}"}):
+                    return
                 continue
-            reply = service.handle(request)
+            if isinstance(request, dict) and request.get("op") == "hello":
+                reply, ok = self._hello(request)
+                if not self._send(reply):
+                    return
+                if srv.token is not None and not ok:
+                    srv.note(self.client_address, f"closed: {reply['error']}")
+                    return
+                authenticated = authenticated or ok
+                continue
+            if not authenticated:
+                return self._refuse_unauthenticated()
+            reply = srv.service.handle(request)
             if not self._send(reply):
                 return
             if reply.get("ok") and isinstance(request, dict) and request.get("op") == "close":
                 return
 
-    def _skip_line(self) -> bool:
-        """Discard the rest of an oversize line; False when the peer closed meanwhile."""
-        while True:
-            chunk = self.rfile.readline(MAX_LINE)
-            if not chunk:
-                return False
-            if chunk.endswith(b"\n"):
-                return True
+    def _hello(self, req: dict[str, Any]) -> tuple[dict[str, Any], bool]:
+        token = self.server.token
+        keys = set(req)
+        if keys not in ({"op"}, {"op", "token"}) or not isinstance(req.get("token", ""), str):
+            return {"ok": False, "error": "hello takes the keys op and token (a string)"}, False
+        if token is None:
+            return {"ok": True}, True  # a server without a token accepts any hello
+        given = req.get("token")
+        if given is None:
+            return {"ok": False, "error": "this server needs a token: hello takes the key token"}, False
+        if not hmac.compare_digest(given.encode("utf-8"), token.encode("utf-8")):
+            return {"ok": False, "error": "wrong token"}, False
+        return {"ok": True}, True
+
+    def _refuse_unauthenticated(self) -> None:
+        self.server.note(self.client_address, "closed: a request before hello")
+        self._send({"ok": False, "error": 'this server needs a token: send {"op": "hello", "token": ...} '
+                                          "as the first request"})  # fmt: skip
 
     def _send(self, reply: dict[str, Any]) -> bool:
+        """Send one reply; False when the client is gone or does not read it within the timeout."""
         try:
-            self.wfile.write(json.dumps(reply, allow_nan=False).encode("utf-8") + b"\n")
-            self.wfile.flush()
-        except OSError:
+            self.request.settimeout(self.server.line_timeout)
+            self.request.sendall(_encode(reply))
+        except OSError:  # includes the timeout
             return False
         return True
 
@@ -168,10 +336,83 @@ def _reject_constant(name: str) -> float:
 class _TCPServer(socketserver.ThreadingTCPServer):
     daemon_threads = True
     allow_reuse_address = True
+    request_queue_size = 16
 
-    def __init__(self, address: tuple[str, int], service: RobotService) -> None:
+    def __init__(self, address: tuple[str, int], service: RobotService, token: str | None, timeout: float,
+                 max_clients: int, log: Log | None) -> None:  # fmt: skip
         self.service = service
+        self.token = token
+        self.line_timeout = timeout
+        self.max_clients = max_clients
+        self.log = log
+        self.active = 0
+        self.refusing = 0
+        self.counter_lock = threading.Lock()
         super().__init__(address, _Handler)
+
+    def note(self, client: Any, message: str) -> None:
+        if self.log is not None:
+            host, port = client[:2]
+            self.log(f"{host}:{port}: {message}")
+
+    def process_request(self, request: Any, client_address: Any) -> None:
+        with self.counter_lock:
+            admit = self.active < self.max_clients
+            if admit:
+                self.active += 1
+            drain = not admit and self.refusing < self.max_clients
+            if drain:
+                self.refusing += 1
+        if admit:
+            try:
+                super().process_request(request, client_address)  # starts the connection's thread
+            except BaseException:
+                self._leave()
+                raise
+            return
+        self.note(client_address, f"refused: {self.max_clients} clients already connected")
+        if drain:  # tell it why in a short-lived thread, so this one goes back to accepting
+            threading.Thread(target=self._refuse, args=(request,), daemon=True, name="wisardq-busy").start()
+        else:  # a flood: hang up at once
+            self.shutdown_request(request)
+
+    def _refuse(self, request: socket.socket) -> None:
+        try:
+            reply = {"ok": False, "error": f"server busy: {self.max_clients} clients already connected; "
+                                           "try again later"}  # fmt: skip
+            request.settimeout(_REFUSE_LINGER_S)
+            request.sendall(_encode(reply))
+            request.shutdown(socket.SHUT_WR)
+            # read what the client sent meanwhile: closing with unread data would reset the connection
+            # and could discard the reply before the client reads it
+            deadline = time.monotonic() + _REFUSE_LINGER_S
+            while time.monotonic() < deadline and request.recv(4096):
+                pass
+        except OSError:
+            pass
+        finally:
+            request.close()
+            with self.counter_lock:
+                self.refusing -= 1
+
+    def process_request_thread(self, request: Any, client_address: Any) -> None:
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self._leave()
+
+    def _leave(self) -> None:
+        with self.counter_lock:
+            self.active -= 1
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        import sys
+        import traceback
+
+        exc = sys.exc_info()[1]
+        self.note(client_address, f"connection failed: {type(exc).__name__}: {exc}")
+        if self.log is None:
+            traceback.print_exc()
 
 
 class RobotServer:
@@ -182,21 +423,41 @@ class RobotServer:
     ('127.0.0.1', 40123)
 
     :param robot: the robot to serve.
-    :param host: interface to listen on; loopback by default (the protocol has no authentication).
+    :param host: interface to listen on; loopback by default. Any other needs ``allow_remote`` and
+        ``token`` (:class:`BindError` otherwise).
     :param port: TCP port; 0 picks a free one (read it from :attr:`address`).
     :param factory: ``factory(seed) -> Robot`` used by the ``reset`` op.
+    :param token: a shared secret; when given, each connection must open with
+        ``{"op": "hello", "token": ...}`` (compared with :func:`hmac.compare_digest`).
+    :param allow_remote: permit a non-loopback ``host`` (with a token).
+    :param timeout: seconds a client has to deliver each complete request line (and to read a reply).
+    :param max_clients: connections served at once; more are told the server is busy and closed.
+    :param log: called with one line per connection fault (timeouts, refusals, bad tokens).
     """
 
     def __init__(self, robot: Robot, host: str = DEFAULT_HOST, port: int = 0,
-                 factory: RobotFactory | None = None) -> None:  # fmt: skip
+                 factory: RobotFactory | None = None, *, token: str | None = None, allow_remote: bool = False,
+                 timeout: float = DEFAULT_TIMEOUT_S, max_clients: int = DEFAULT_MAX_CLIENTS,
+                 log: Log | None = None) -> None:  # fmt: skip
+        check_bind(host, token, allow_remote)
+        if not (timeout > 0 and math.isfinite(timeout)):
+            raise BindError(f"timeout must be a positive number of seconds, got {timeout!r}")
+        if max_clients < 1:
+            raise BindError(f"max_clients must be at least 1, got {max_clients!r}")
         self.service = RobotService(robot, factory)
-        self._server = _TCPServer((host, port), self.service)
+        self._server = _TCPServer((host, port), self.service, token, float(timeout), int(max_clients), log)
         self._thread: threading.Thread | None = None
 
     @property
     def address(self) -> tuple[str, int]:
         host, port = self._server.server_address[:2]
         return str(host), int(port)
+
+    @property
+    def active_clients(self) -> int:
+        """Connections being served right now."""
+        with self._server.counter_lock:
+            return self._server.active
 
     def start(self) -> RobotServer:
         """Serve in a background thread; returns self."""
@@ -232,7 +493,14 @@ def request(sock_file: Any, message: dict[str, Any]) -> dict[str, Any]:
     return reply
 
 
-def connect(host: str, port: int, timeout: float = 10.0) -> tuple[socket.socket, Any]:
-    """A client connection: (socket, its 'rwb' file)."""
+def connect(host: str, port: int, timeout: float = 10.0, token: str | None = None) -> tuple[socket.socket, Any]:
+    """A client connection: (socket, its 'rwb' file); with ``token``, the hello is sent (and must succeed)."""
     sock = socket.create_connection((host, port), timeout=timeout)
-    return sock, sock.makefile("rwb")
+    f = sock.makefile("rwb")
+    if token is not None:
+        reply = request(f, {"op": "hello", "token": token})
+        if reply.get("ok") is not True:
+            f.close()
+            sock.close()
+            raise ProtocolError(f"the server refused the hello: {reply.get('error')}")
+    return sock, f

@@ -29,11 +29,22 @@ def brick() -> ModuleType:
     return load_brick()
 
 
-def run_brick_cli(*args: str, timeout: float = 300) -> tuple[int, str, str]:
-    """Run the controller as a program, the way the brick does: (exit code, stdout, stderr)."""
+def run_brick_cli(*args: str, timeout: float = 300, env: dict[str, str] | None = None) -> tuple[int, str, str]:
+    """Run the controller as a program, the way the brick does: (exit code, stdout, stderr).
+
+    :param env: extra environment variables (added to this process's environment).
+    """
+    import os
     import subprocess
 
+    full_env = None if env is None else {**os.environ, **env}
     p = subprocess.run(
-        [sys.executable, str(BRICK), *args], capture_output=True, text=True, timeout=timeout, cwd=ROOT
+        [sys.executable, str(BRICK), *args], capture_output=True, text=True, timeout=timeout, cwd=ROOT, env=full_env
     )
     return p.returncode, p.stdout, p.stderr
+
+
+@pytest.fixture(autouse=True)
+def _no_token_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A WISARDQ_TOKEN in the developer's shell must not change what the tests see (servers and bricks read it)."""
+    monkeypatch.delenv("WISARDQ_TOKEN", raising=False)

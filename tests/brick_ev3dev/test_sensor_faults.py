@@ -38,6 +38,7 @@ def ev3(brick: ModuleType, fake: FakeSysfs):
     yield r
     r.stop()
 
+
 WHAT = {"in1": "front-left touch sensor on S1", "in2": "front-right touch sensor on S2",
         "in4": "ultrasonic sensor on S4", "outA": "left motor on A", "outD": "right motor on D"}  # fmt: skip
 

@@ -5,6 +5,11 @@
     wisardq serve --robot ev3 --world ev3-arena --seed 7 --port 0
     listening on 127.0.0.1:40123
 
+Loopback only unless ``--allow-remote`` and a shared token (``--token`` or the WISARDQ_TOKEN
+environment variable) are both given; with a token, every connection must open with
+``{"op": "hello", "token": ...}``. A client has ``--timeout`` seconds to deliver each request;
+at most ``--max-clients`` are served at once (docs/bridge.md).
+
 The robot is the one ``wisardq run --robot R --world W --seed S`` drives (same start pose: the
 simulator draws from sub-stream 3 of the seed), so a controller that connects and runs the same
 agent learns exactly what ``wisardq run`` learns. ``reset`` with a seed rebuilds it as
@@ -14,9 +19,19 @@ agent learns exactly what ``wisardq run`` learns. ``reset`` with a seed rebuilds
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
 
-from wisardq.bridge import DEFAULT_HOST, RobotServer
+from wisardq.bridge import (
+    DEFAULT_HOST,
+    DEFAULT_MAX_CLIENTS,
+    DEFAULT_TIMEOUT_S,
+    TOKEN_ENV,
+    BindError,
+    RobotServer,
+    check_bind,
+)
 from wisardq.errors import UsageError
 from wisardq.presets import ROBOTS
 from wisardq.rng import derive_seed
@@ -45,6 +60,26 @@ def _port(text: str) -> int:
     return v
 
 
+def _seconds(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (math.isfinite(v) and 0 < v <= 86400):
+        raise argparse.ArgumentTypeError(f"expected seconds in (0, 86400], got {text}")
+    return v
+
+
+def _clients(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of clients, got {text!r}") from None
+    if not 1 <= v <= 1024:
+        raise argparse.ArgumentTypeError(f"expected 1 to 1024 clients, got {v}")
+    return v
+
+
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "serve",
@@ -55,9 +90,30 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--robot", choices=ROBOTS, default="ev3", help="robot to serve (default ev3)")
     p.add_argument("--world", help="built-in world name or YAML path (default: ev3-arena for ev3, env1 for sonar13)")
     p.add_argument("--seed", type=_seed, default=0, help="seed of the start pose, as for wisardq run (default 0)")
-    p.add_argument("--host", default=DEFAULT_HOST, help=f"interface to listen on (default {DEFAULT_HOST})")
+    p.add_argument(
+        "--host",
+        default=DEFAULT_HOST,
+        help=f"interface to listen on (default {DEFAULT_HOST}); not loopback needs --allow-remote and a token",
+    )
     p.add_argument(
         "--port", type=_port, default=DEFAULT_PORT, help=f"TCP port; 0 picks a free one (default {DEFAULT_PORT})"
+    )
+    p.add_argument("--allow-remote", action="store_true", help="permit a --host other than loopback (needs a token)")
+    p.add_argument(
+        "--token",
+        help=f"shared secret clients send in a first hello (default: ${TOKEN_ENV}); at least 16 characters",
+    )
+    p.add_argument(
+        "--timeout",
+        type=_seconds,
+        default=DEFAULT_TIMEOUT_S,
+        help=f"seconds a client has for each complete request; then it is disconnected (default {DEFAULT_TIMEOUT_S:g})",
+    )
+    p.add_argument(
+        "--max-clients",
+        type=_clients,
+        default=DEFAULT_MAX_CLIENTS,
+        help=f"connections served at once; more are told the server is busy (default {DEFAULT_MAX_CLIENTS})",
     )
     p.set_defaults(func=run)
 
@@ -65,6 +121,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from wisardq.runner import SIM_STREAM, resolve_world
     from wisardq.sim.robot import SimRobot
+
+    token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)
+    try:
+        check_bind(args.host, token, args.allow_remote)
+    except BindError as e:
+        raise UsageError(f"refusing to start: {e}") from None
 
     world = resolve_world(args.world or DEFAULT_WORLD[args.robot])
     kind = args.robot
@@ -77,14 +139,17 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as e:
         raise UsageError(f"--world {world.name}: {e}") from None
     try:
-        server = RobotServer(robot, host=args.host, port=args.port, factory=factory)
+        server = RobotServer(robot, host=args.host, port=args.port, factory=factory, token=token,
+                             allow_remote=args.allow_remote, timeout=args.timeout, max_clients=args.max_clients,
+                             log=_log)  # fmt: skip
+    except BindError as e:
+        raise UsageError(f"refusing to start: {e}") from None
     except OSError as e:
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {e.strerror or e}") from None
     host, port = server.address
     print(f"listening on {host}:{port}", flush=True)
-    if host not in ("127.0.0.1", "::1", "localhost"):
-        print(f"wisardq serve: warning: {host} is not loopback and the protocol has no authentication",
-              file=sys.stderr)  # fmt: skip
+    if token is not None:
+        print('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
     try:
         server.serve_forever()
     except KeyboardInterrupt:
@@ -92,3 +157,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         server.close()
     return 0
+
+
+def _log(message: str) -> None:
+    print(f"wisardq serve: {message}", file=sys.stderr, flush=True)
