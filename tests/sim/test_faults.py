@@ -12,7 +12,6 @@ from wisardq.robot import FORWARD, EV3Reading, SonarReading
 from wisardq.sim.faults import FaultySensors
 from wisardq.sim.robot import SimRobot
 
-
 WORLDS = [("env1", "sonar13", "paper-sim"), ("ev3-arena", "ev3", "paper-ev3")]
 
 

@@ -8,8 +8,8 @@ sonar13 (paper §IV, Figure 8): a round robot of 0.30 m diameter, the size of a 
 in a 6 x 4 m room (Figure 10). It moves 5 cm per forward cycle (a third of its radius, so a hit
 stops it close to the obstacle) and spins 30°, twice the spacing of its 13 sonars, so one spin
 shifts the pattern by two sensors (docs/calibration.md: 15° spins gave 10.4 % hits in env1's first
-500 cycles, 30° gave 6.4 %, with the same state counts). Sonars read up to 1.5 m from the body surface: far enough to see the next
-wall of a room, short enough that open space reads "far".
+500 cycles, 30° gave 6.4 %, with the same state counts). Sonars read up to 1.5 m from the body
+surface: far enough to see the next wall of a room, short enough that open space reads "far".
 
 ev3 (paper §V, Figures 14-16): a LEGO EV3 two-wheel robot, about 0.17 m wide -> radius 0.085 m.
 3 cm per forward cycle (a short motor burst on a table-sized arena) and 45° spins: with only the
