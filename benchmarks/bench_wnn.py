@@ -298,7 +298,7 @@ def table(res: dict[str, Any]) -> str:
     for k, c in clus.items():
         peer_runs = res.get("cluswisard_by_count", {}).get(k, [])
         best_peer = max((r["purity"] for r in peer_runs), default=None)
-        settings = sorted({r["setting"] for r in peer_runs})
+        settings = sorted({tuple(r["setting"]) for r in peer_runs})
         if c.get("candidates"):
             b = c["best"]
             ours = (

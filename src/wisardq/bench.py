@@ -174,6 +174,7 @@ def autowisard_step(patterns: np.ndarray, repeats: int) -> dict[str, Any]:
         t0 = time.perf_counter()
         _, events = aw.learn_many(patterns)
         per_step.append((time.perf_counter() - t0) / len(patterns) * 1e6)
+    classes = aw.n_classes
     aw = AutoWiSARD.from_config(cfg)
     n = min(len(patterns), 5000)
     lat = np.empty(n)
@@ -188,7 +189,7 @@ def autowisard_step(patterns: np.ndarray, repeats: int) -> dict[str, Any]:
         "python_call_us_median": float(np.median(lat)),
         "python_call_us_p90": float(np.percentile(lat, 90)),
         "patterns": len(patterns),
-        "classes": int(aw.n_classes),
+        "classes": int(classes),
         "events": {name: int((events == code).sum()) for code, name in enumerate(EVENT_NAMES)},
     }
 
