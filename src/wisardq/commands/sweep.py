@@ -42,7 +42,7 @@ def add_parser(sub: Any) -> None:
     g.add_argument(
         "--address",
         metavar="auto|HOST:PORT",
-        help="Ray cluster to join (default: one started on this machine with ray start, else a new local one)",
+        help="Ray cluster to join: auto (started here by ray start) or HOST:PORT (default: a new local Ray)",
     )
     g.add_argument("--chunk", type=positive_int, help="runs per batched call / Ray task (default: automatic)")
     g.add_argument("--overwrite", action="store_true", help="discard an existing table instead of resuming it")

@@ -6,7 +6,8 @@ the table is the same whichever backend ran it (row order aside).
 - ``local``: jobs one after the other in this process; each job is one batched kernel call whose
   robots run in numba's parallel threads, one per core.
 - ``ray``: one Ray task per job (1 CPU each; numba in the task uses the CPUs Ray assigned it). With
-  ``address=None`` a Ray already initialised in this process is used, else a local one is started;
+  ``address=None`` a Ray already initialised in this process is used, else a new local one is started
+  for the sweep (``address="local"``: never a stale cluster address that Ray remembers in /tmp/ray);
   ``auto`` joins the cluster this machine belongs to (``ray start``), ``HOST:PORT`` a head node's GCS
   and ``ray://HOST:10001`` goes through Ray Client. Workers need wisardq installed (same version).
 """
@@ -60,7 +61,7 @@ class RayBackend:
         self.started = False
         if not self.ray.is_initialized():
             try:
-                self.ray.init(address=address, include_dashboard=False, log_to_driver=False,
+                self.ray.init(address=address or "local", include_dashboard=False, log_to_driver=False,
                               configure_logging=False)  # fmt: skip
             except (ConnectionError, RuntimeError, ValueError) as e:
                 raise UsageError(
