@@ -14,8 +14,20 @@ from collections.abc import Sequence
 
 from wisardq import __version__
 
-# Subcommand modules, in the order ``wisardq --help`` lists them.
-COMMANDS = ("run", "view", "reproduce", "worlds", "bench", "sweep", "serve", "export", "gym", "compare")
+# Subcommands in the order ``wisardq --help`` lists them, with their one-line help. Only the module of
+# the command being run is imported, so ``wisardq run`` does not pay for Gymnasium, Ray or torch.
+COMMANDS = {
+    "run": "run the self-learning robot in a world and write its figures (the main job)",
+    "view": "live pygame window of a learning run",
+    "reproduce": "run every paper experiment over many seeds and write REPORT.md",
+    "worlds": "list the built-in worlds (or describe world files)",
+    "bench": "benchmark the simulator, the learners and the peers; print a table",
+    "sweep": "sweep parameters over seeds and worlds (locally or on Ray); report a sweep table",
+    "serve": "serve a simulated robot over TCP (JSON lines) for brick controllers",
+    "export": "write a brick controller and a knowledge file to copy to an EV3",
+    "gym": "train and evaluate the AutoWiSARD + Q-learning agent on a Gymnasium env",
+    "compare": "compare the agent with baselines on the paper's tasks (COMPARISON.md)",
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -25,18 +37,17 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
+    """The parser; the full subparser is built only for the command named in ``argv``."""
+    chosen = next((a for a in argv if not a.startswith("-")), None)
     parser = _Parser(prog="wisardq", description="Self-learning robot navigation with AutoWiSARD and Q-learning.")
     parser.add_argument("--version", action="version", version=f"wisardq {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"wisardq.commands.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"wisardq.commands.{name}":
-                continue  # a command not built yet in this checkout
-            raise
-        module.add_parser(sub)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+    for name, help_text in COMMANDS.items():
+        if name == chosen:
+            importlib.import_module(f"wisardq.commands.{name}").add_parser(sub)
+        else:
+            sub.add_parser(name, help=help_text)
     return parser
 
 
@@ -45,7 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from wisardq.knowledge import KnowledgeError
     from wisardq.sim.world import WorldError
 
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
