@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import pytest
 
@@ -139,3 +140,11 @@ def test_cli_reports_spec_errors_with_exit_2(write_spec, capsys):
     assert "--target is for 'wisardq sweep report'" in capsys.readouterr().err
     assert main(["sweep", "report"]) == 2
     assert "report needs the sweep table" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["bench-env1-1000", "study-window-env1", "study-window-ev3"])
+def test_the_example_specs_of_docs_sweeps_md_load(name):
+    spec = load_spec(Path(__file__).parents[2] / "src/wisardq/sweep/examples" / f"{name}.yaml")
+    runs = spec.runs()
+    assert len(runs) == {"bench-env1-1000": 1000, "study-window-env1": 4860, "study-window-ev3": 4860}[name]
+    assert len(spec.seeds) == 20 and len({r.run_id for r in runs}) == len(runs)
