@@ -324,7 +324,10 @@ class _Handler(socketserver.BaseRequestHandler):
         try:
             self.request.settimeout(self.server.line_timeout)
             self.request.sendall(_encode(reply))
-        except OSError:  # includes the timeout
+        except TimeoutError:
+            self.server.note(self.client_address, f"closed: a reply not taken within {self.server.line_timeout:g} s")
+            return False
+        except OSError:  # the client is gone
             return False
         return True
 

@@ -9,6 +9,7 @@ no test asserts how long anything took.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import socket
@@ -161,10 +162,18 @@ def test_the_deadline_is_per_request_not_per_connection(log: Log):
         assert n > 1 and not log.has("closed")
 
 
-def test_a_client_that_never_reads_its_replies_is_dropped(fast: RobotServer):
-    """Requests piped in without reading a reply: once the socket buffers fill, the send times out."""
+def test_a_client_that_never_reads_its_replies_is_dropped(fast: RobotServer, log: Log):
+    """Requests piped in without reading a reply: once the socket buffers fill, the connection is dropped.
+
+    Usually the server's send of a reply times out ("a reply not taken"); sometimes TCP flow control
+    stalls the client's own sends first, and the server sees no complete request in time instead.
+    Either way the connection ends within the timeout and the server goes on.
+    """
     s = raw_connect(fast)
     s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+    s.sendall(b'{"op": "sense"}\n')
+    assert read_reply(s)["ok"] is True  # admitted: its handler runs
+    assert fast.active_clients == 1
     stop = threading.Event()
     sent = [0]
 
@@ -180,9 +189,13 @@ def test_a_client_that_never_reads_its_replies_is_dropped(fast: RobotServer):
     t.start()
     wait_until(lambda: fast.active_clients == 0, "dropped")
     stop.set()
+    with contextlib.suppress(OSError):
+        s.shutdown(socket.SHUT_RDWR)  # wakes the flood thread if it is blocked in sendall
     s.close()
     t.join(SAFETY_S)
+    assert not t.is_alive()
     assert sent[0] > 0
+    assert log.has("closed: a reply not taken within 0.5 s") or log.has("closed: no complete request"), log.lines
     c = Client(fast.address)
     assert c(op="sense")["ok"] is True
     c.close()
