@@ -1,9 +1,9 @@
 """Compiled steps of the robot environments: one robot (:func:`step_one`) and a batch in parallel.
 
-Both compose the simulator's kernels in the order of the paper's loop (Figure 7, one cycle):
-``move_kernel`` (the action; a blocked forward move is a hit), the reward of Table 2 / Table 5 with
-the last-spin rule, then the sensor kernel and the Table 1 / Table 4 encoder through
-:func:`wisardq.sim.rollout.sense_encode`. The single environment and the vector environment call
+Both run :func:`wisardq.sim.rollout.body_cycle`, the body's part of the paper's loop that the
+fused rollout runs too (Figure 7, one cycle): ``move_kernel`` (a blocked forward move is a hit),
+the reward of Table 2 / Table 5 with the last-spin rule, then the sensor kernel and the Table 1 /
+Table 4 encoder. The single environment and the vector environment call
 the same :func:`step_one`, so a vector of N equals N single environments bit for bit (tested).
 
 ``par`` is a float row in the column layout of :mod:`wisardq.sim.rollout` (``P_STEP`` ...
@@ -15,10 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from wisardq.rl.rewards import next_last_spin, reward
-from wisardq.robot import FORWARD
-from wisardq.sim.robot import move_kernel
-from wisardq.sim.rollout import P_RADIUS, P_SPIN, P_STEP, sense_encode
+from wisardq.sim.rollout import body_cycle, sense_encode
 
 
 @njit(cache=True)
@@ -38,12 +35,9 @@ def step_one(
     bits: np.ndarray,
 ) -> tuple[float, bool]:
     """One cycle: act, reward (Tables 2/5), sense and encode (Tables 1/4). Returns (reward, hit)."""
-    hit = move_kernel(
-        segments, circles, meta, cell_start, cell_items, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS]
+    r, hit, last_spin[0] = body_cycle(
+        segments, circles, meta, cell_start, cell_items, kind, pose, action, last_spin[0], par, rewards, sensors, bits
     )
-    r = reward(rewards, action, last_spin[0], hit and action == FORWARD)
-    last_spin[0] = next_last_spin(action, last_spin[0])
-    sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensors, bits)
     return r, hit
 
 

@@ -68,6 +68,35 @@ def sense_encode(
 
 
 @njit(cache=True)
+def body_cycle(
+    segments: np.ndarray,
+    circles: np.ndarray,
+    meta: np.ndarray,
+    cell_start: np.ndarray,
+    cell_items: np.ndarray,
+    kind: int,
+    pose: np.ndarray,
+    action: int,
+    last_spin: int,
+    par: np.ndarray,
+    rewards: np.ndarray,
+    sensor_buf: np.ndarray,
+    bits: np.ndarray,
+) -> tuple[float, bool, int]:
+    """What the body does in a cycle: act, reward (Tables 2/5), sense and encode the new reading.
+
+    Returns (reward, hit, the remembered spin direction). Shared by the fused rollout and the
+    Gymnasium environments (wisardq.envs.kernels).
+    """
+    hit = move_kernel(
+        segments, circles, meta, cell_start, cell_items, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS]
+    )
+    r = reward(rewards, action, last_spin, hit and action == FORWARD)
+    sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensor_buf, bits)
+    return r, hit, next_last_spin(action, last_spin)
+
+
+@njit(cache=True)
 def learn_state(
     rams: np.ndarray,
     counts: np.ndarray,
@@ -145,12 +174,11 @@ def rollout_kernel(
     for i in range(cycles):
         s = ipar[I_STATE]
         a = Q.act(table, s, par[P_EPS], q_rng)
-        hit = move_kernel(
-            segments, circles, meta, cell_start, cell_items, pose, a, par[P_STEP], par[P_SPIN], par[P_RADIUS]
-        )
-        r = reward(rewards, a, ipar[I_LAST_SPIN], hit and a == FORWARD)
-        ipar[I_LAST_SPIN] = next_last_spin(a, ipar[I_LAST_SPIN])
-        sense_encode(segments, circles, meta, cell_start, cell_items, kind, pose, par, sensor_buf, bits)
+        r, hit, last_spin = body_cycle(
+            segments, circles, meta, cell_start, cell_items, kind, pose, a, ipar[I_LAST_SPIN], par, rewards,
+            sensor_buf, bits,
+        )  # fmt: skip
+        ipar[I_LAST_SPIN] = last_spin
         s1, e = learn_state(rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr, scratch)
         Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
         if record:
