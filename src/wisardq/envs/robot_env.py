@@ -45,6 +45,23 @@ def draw_free_pose(world: World, radius: float, rng: np.random.Generator) -> tup
     raise WorldError(f"{world.name}: no free pose for a robot of radius {radius} m after {FREE_POSE_TRIES} tries")
 
 
+def body_params(
+    kind: str,
+    step_m: float | None,
+    spin_deg: float | None,
+    radius_m: float | None,
+    max_range_m: float | None,
+    touch_reach_m: float | None,
+) -> dict[str, Any]:
+    """The SimRobot keyword arguments of an environment's body options (None: the default)."""
+    params: dict[str, Any] = {"step_m": step_m, "spin_deg": spin_deg, "radius_m": radius_m, "max_range_m": max_range_m}
+    if kind == "ev3":
+        params["touch_reach_m"] = touch_reach_m
+    elif touch_reach_m is not None:
+        raise ValueError("touch_reach_m is an EV3 option")
+    return params
+
+
 class RobotConfig:
     """What an environment and its vector version share: world, body, encoder, reward table.
 
@@ -134,11 +151,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        params = {"step_m": step_m, "spin_deg": spin_deg, "radius_m": radius_m, "max_range_m": max_range_m}
-        if self.KIND == "ev3":
-            params["touch_reach_m"] = touch_reach_m
-        elif touch_reach_m is not None:
-            raise ValueError("touch_reach_m is an EV3 option")
+        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m)
         self.cfg = RobotConfig(
             self.KIND, world if world is not None else self.DEFAULT_WORLD, observation, threshold, rewards,
             random_start, params,

@@ -21,7 +21,7 @@ from wisardq.rl.rewards import NO_SPIN, RewardTable
 from wisardq.sim.world import World
 
 from .kernels import step_batch
-from .robot_env import RobotConfig
+from .robot_env import RobotConfig, body_params
 
 
 class _RobotVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
@@ -51,11 +51,7 @@ class _RobotVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"the vector environment renders only 'rgb_array', got {render_mode!r}")
-        params = {"step_m": step_m, "spin_deg": spin_deg, "radius_m": radius_m, "max_range_m": max_range_m}
-        if self.KIND == "ev3":
-            params["touch_reach_m"] = touch_reach_m
-        elif touch_reach_m is not None:
-            raise ValueError("touch_reach_m is an EV3 option")
+        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m)
         self.cfg = RobotConfig(
             self.KIND, world if world is not None else self.DEFAULT_WORLD, observation, threshold, rewards,
             random_start, params,
