@@ -19,7 +19,6 @@ agent learns exactly what ``wisardq run`` learns. ``reset`` with a seed rebuilds
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 
@@ -32,52 +31,12 @@ from wisardq.bridge import (
     RobotServer,
     check_bind,
 )
+from wisardq.cliargs import int_in, seconds, seed
 from wisardq.errors import UsageError
 from wisardq.presets import ROBOTS
-from wisardq.rng import derive_seed
 
 DEFAULT_WORLD = {"ev3": "ev3-arena", "sonar13": "env1"}
 DEFAULT_PORT = 8765
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text, 0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2**64), got {text!r}") from None
-    if not 0 <= v < 2**64:
-        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2**64), got {text}")
-    return v
-
-
-def _port(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a TCP port number, got {text!r}") from None
-    if not 0 <= v <= 65535:
-        raise argparse.ArgumentTypeError(f"expected a port in [0, 65535] (0 = any free port), got {v}")
-    return v
-
-
-def _seconds(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not (math.isfinite(v) and 0 < v <= 86400):
-        raise argparse.ArgumentTypeError(f"expected seconds in (0, 86400], got {text}")
-    return v
-
-
-def _clients(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of clients, got {text!r}") from None
-    if not 1 <= v <= 1024:
-        raise argparse.ArgumentTypeError(f"expected 1 to 1024 clients, got {v}")
-    return v
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -89,14 +48,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--robot", choices=ROBOTS, default="ev3", help="robot to serve (default ev3)")
     p.add_argument("--world", help="built-in world name or YAML path (default: ev3-arena for ev3, env1 for sonar13)")
-    p.add_argument("--seed", type=_seed, default=0, help="seed of the start pose, as for wisardq run (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of the start pose, as for wisardq run (default 0)")
     p.add_argument(
         "--host",
         default=DEFAULT_HOST,
         help=f"interface to listen on (default {DEFAULT_HOST}); not loopback needs --allow-remote and a token",
     )
     p.add_argument(
-        "--port", type=_port, default=DEFAULT_PORT, help=f"TCP port; 0 picks a free one (default {DEFAULT_PORT})"
+        "--port",
+        type=int_in(0, 65535, "a TCP port (0 = any free port)"),
+        default=DEFAULT_PORT,
+        help=f"TCP port; 0 picks a free one (default {DEFAULT_PORT})",
     )
     p.add_argument("--allow-remote", action="store_true", help="permit a --host other than loopback (needs a token)")
     p.add_argument(
@@ -105,13 +67,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--timeout",
-        type=_seconds,
+        type=seconds,
         default=DEFAULT_TIMEOUT_S,
         help=f"seconds a client has for each complete request; then it is disconnected (default {DEFAULT_TIMEOUT_S:g})",
     )
     p.add_argument(
         "--max-clients",
-        type=_clients,
+        type=int_in(1, 1024, "a number of clients"),
         default=DEFAULT_MAX_CLIENTS,
         help=f"connections served at once; more are told the server is busy (default {DEFAULT_MAX_CLIENTS})",
     )
@@ -119,7 +81,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq.runner import SIM_STREAM, resolve_world
+    from wisardq.runner import make_robot, resolve_world
     from wisardq.sim.robot import SimRobot
 
     token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)
@@ -132,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     kind = args.robot
 
     def factory(seed: int) -> SimRobot:
-        return SimRobot(world, kind, seed=derive_seed(seed, SIM_STREAM))
+        return make_robot(world, kind, seed)  # the robot of `wisardq run` with this seed
 
     try:
         robot = factory(args.seed)
