@@ -5,6 +5,7 @@ import java.io.PrintStream;
 import java.nio.file.Files;
 import java.nio.file.Path;
 import java.nio.file.Paths;
+import java.util.Map;
 import java.util.concurrent.CountDownLatch;
 import java.util.concurrent.TimeUnit;
 
@@ -14,12 +15,12 @@ import org.wisardq.brick.ev3.EV3Hardware;
  * The leJOS EV3 controller: AutoWiSARD + Q-learning on the brick (or on a robot served by
  * {@code wisardq serve} with --sim), saving what it learned as a wisardq knowledge file.
  *
- * <p>Exit codes: 0 done, 1 the robot failed, 2 bad input, 130 stopped by the user (ESCAPE, Ctrl-C,
- * SIGTERM); in cases 1 and 130 the knowledge learned so far is still saved.
+ * <p>Exit codes: 0 done, 1 the robot failed, 2 bad input (including a token the --sim server
+ * refuses), 130 stopped by the user (ESCAPE, Ctrl-C, SIGTERM); in cases 1 and 130 the knowledge learned so far is still saved.
  */
 public final class Main {
     static final String PROG = "wisardq-brick";
-    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset]] [--preset paper-ev3]\n"
+    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset] [--token T]] [--preset paper-ev3]\n"
             + "       [--cycles 250] (--seed S | --knowledge-in K.json) --knowledge-out K.json [--quiet]\n"
             + "       [--step-cm 3] [--spin-deg 45] [--wheel-mm 56] [--track-mm 120] [--speed 360] [--reverse-motors]\n"
             + "       [--timeout-ms 30000]";
@@ -33,9 +34,14 @@ public final class Main {
         }
     }
 
+    /** The environment variable --token falls back to (as for wisardq serve and the ev3dev controller). */
+    static final String TOKEN_ENV = "WISARDQ_TOKEN";
+
     static final class Options {
         String sim;
         boolean simReset;
+        /** --token as given (null when absent); see {@link #token(Options, Map)} for the one used. */
+        String token;
         String preset;
         int cycles = 250;
         Long seed;
@@ -122,6 +128,9 @@ public final class Main {
                     SimRobot.parseAddress(value);
                     o.sim = value;
                     break;
+                case "--token":
+                    o.token = value;
+                    break;
                 case "--preset":
                     o.preset = value;
                     break;
@@ -164,6 +173,9 @@ public final class Main {
         }
         if (o.knowledgeOut == null) {
             throw new UsageException("--knowledge-out K.json is required (where the learned knowledge is saved)");
+        }
+        if (o.token != null && o.sim == null) {
+            throw new UsageException("--token is for a served robot (--sim HOST:PORT)");
         }
         if (o.simReset && (o.sim == null || o.seed == null)) {
             throw new UsageException("--sim-reset needs --sim and --seed");
@@ -275,8 +287,25 @@ public final class Main {
         }
     }
 
+    /**
+     * The token to send in the hello: --token, else $WISARDQ_TOKEN (an empty variable counts as
+     * unset), else null (no hello: a server without a token needs none).
+     */
+    static String token(Options o, Map<String, String> env) {
+        if (o.token != null) {
+            return o.token;
+        }
+        String t = env.get(TOKEN_ENV);
+        return t == null || t.isEmpty() ? null : t;
+    }
+
     /** Runs the controller; returns the exit code. */
     static int run(String[] args, final PrintStream out, PrintStream err, boolean installHook) {
+        return run(args, System.getenv(), out, err, installHook);
+    }
+
+    /** Runs the controller with {@code env} as its environment (for $WISARDQ_TOKEN); returns the exit code. */
+    static int run(String[] args, Map<String, String> env, final PrintStream out, PrintStream err, boolean installHook) {
         Options o;
         Agent agent;
         try {
@@ -299,7 +328,7 @@ public final class Main {
         try {
             if (o.sim != null) {
                 Object[] hp = SimRobot.parseAddress(o.sim);
-                SimRobot sim = new SimRobot((String) hp[0], (Integer) hp[1], o.timeoutMs);
+                SimRobot sim = new SimRobot((String) hp[0], (Integer) hp[1], o.timeoutMs, token(o, env));
                 if (o.simReset) {
                     try {
                         sim.reset(o.seed);
@@ -312,6 +341,9 @@ public final class Main {
             } else {
                 robot = EV3Hardware.open(o.geometry);
             }
+        } catch (SimRobot.TokenRefused e) {
+            err.println(PROG + ": error: " + e.getMessage()); // a wrong or missing token: bad input
+            return 2;
         } catch (IOException | RuntimeException | LinkageError e) {
             String why = e instanceof NoClassDefFoundError
                     ? "the leJOS classes are missing (run this on the brick with jrun, or use --sim HOST:PORT): " + e.getMessage()

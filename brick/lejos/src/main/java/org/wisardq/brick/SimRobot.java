@@ -20,8 +20,14 @@ import java.util.Map;
  * {"op": "act", "action": 0}    -> {"ok": true, "hit": false, "moved_m": 0.03}
  * {"op": "reset", "seed": S}   -> {"ok": true}     (--sim-reset: the served robot restarts as for seed S)
  * {"op": "close"}               -> {"ok": true}
+ * {"op": "hello", "token": T}  -> {"ok": true}     (--token: sent first, before anything else)
  * any failure                   -> {"ok": false, "error": "..."}
  * </pre>
+ *
+ * <p>With a token, the hello is the connection's first request (a server started with a token
+ * answers anything else, or a wrong token, with an error and hangs up); a server without a token
+ * accepts any hello. A refused hello is a {@link TokenRefused}. The token never appears in a
+ * message.
  *
  * A distance of null reads as "no echo" (NaN, which Table 4 encodes as far). Every problem (refused
  * connection, timeout, a reply that is not the expected JSON, an error reply) is an IOException
@@ -37,7 +43,24 @@ public final class SimRobot implements Robot {
     private final String where;
     private boolean closed;
 
+    /** The server answered the hello with {"ok": false}: a wrong or missing token (bad input, exit 2). */
+    public static final class TokenRefused extends IOException {
+        private static final long serialVersionUID = 1L;
+
+        TokenRefused(String message) {
+            super(message);
+        }
+    }
+
     public SimRobot(String host, int port, int timeoutMs) throws IOException {
+        this(host, port, timeoutMs, null);
+    }
+
+    /**
+     * Connects; with a non-null {@code token}, sends {"op": "hello", "token": token} first and
+     * requires {"ok": true} ({@link TokenRefused} when the server says no, the socket closed).
+     */
+    public SimRobot(String host, int port, int timeoutMs, String token) throws IOException {
         this.where = host + ":" + port;
         Socket s = new Socket();
         try {
@@ -51,6 +74,38 @@ public final class SimRobot implements Robot {
         this.socket = s;
         this.in = new BufferedReader(new InputStreamReader(s.getInputStream(), StandardCharsets.UTF_8));
         this.out = s.getOutputStream();
+        if (token != null) {
+            hello(token);
+        }
+    }
+
+    private void hello(String token) throws IOException {
+        Map<String, Object> req = new LinkedHashMap<String, Object>();
+        req.put("op", "hello");
+        req.put("token", token);
+        try {
+            call(req, "{\"op\": \"hello\", \"token\": ...}");
+        } catch (Refused e) {
+            closed = true;
+            socket.close(); // the server hangs up after a refused hello
+            throw new TokenRefused("--sim " + where + ": the server refused the token ("
+                    + e.reason.replace('\r', ' ').replace('\n', ' ') + ")");
+        } catch (IOException e) {
+            closed = true;
+            socket.close();
+            throw e;
+        }
+    }
+
+    /** An {"ok": false} reply. */
+    private static final class Refused extends IOException {
+        private static final long serialVersionUID = 1L;
+        final String reason;
+
+        Refused(String message, String reason) {
+            super(message);
+            this.reason = reason;
+        }
     }
 
     /** "HOST:PORT" (IPv6 as [::1]:PORT) to host and port; IllegalArgumentException otherwise. */
@@ -76,11 +131,17 @@ public final class SimRobot implements Robot {
     }
 
     private Map<String, Object> call(Map<String, Object> request) throws IOException {
+        return call(request, null);
+    }
+
+    /** One request and its reply; {@code shown} (if not null) stands for the request in messages. */
+    private Map<String, Object> call(Map<String, Object> request, String shown) throws IOException {
         if (closed) {
             throw new IOException("the connection to " + where + " is closed");
         }
-        String line = Json.write(request);
-        out.write((line + "\n").getBytes(StandardCharsets.UTF_8));
+        String sent = Json.write(request);
+        String line = shown == null ? sent : shown;
+        out.write((sent + "\n").getBytes(StandardCharsets.UTF_8));
         out.flush();
         String reply;
         try {
@@ -105,7 +166,8 @@ public final class SimRobot implements Robot {
         Object ok = m.get("ok");
         if (Boolean.FALSE.equals(ok)) {
             Object err = m.get("error");
-            throw new IOException("the robot server refused " + line + ": " + (err instanceof String ? err : clip(reply)));
+            String reason = err instanceof String ? (String) err : clip(reply);
+            throw new Refused("the robot server refused " + line + ": " + reason, reason);
         }
         if (!Boolean.TRUE.equals(ok)) {
             throw new IOException("the reply of " + where + " to " + line + " has no \"ok\": true/false: " + clip(reply));

@@ -50,6 +50,11 @@ class ClosedLoopTest {
     }
 
     private void closedLoop(String bin, long seed, long serveSeed, boolean reset) throws Exception {
+        closedLoop(bin, seed, serveSeed, reset, null);
+    }
+
+    /** With a token: the server is started with $WISARDQ_TOKEN and the controller given --token. */
+    private void closedLoop(String bin, long seed, long serveSeed, boolean reset, String token) throws Exception {
         Path ref = tmp.resolve("run-" + seed);
         Process run = new ProcessBuilder(bin, "run", "--robot", "ev3", "--world", "ev3-arena", "--preset", "paper-ev3",
                 "--cycles", "250", "--seed", Long.toUnsignedString(seed), "--out", ref.toString(), "--quiet")
@@ -57,8 +62,13 @@ class ClosedLoopTest {
         assertTrue(run.waitFor(300, TimeUnit.SECONDS), "wisardq run finished");
         assertEquals(0, run.exitValue(), new String(Files.readAllBytes(tmp.resolve("run-" + seed + ".log")), StandardCharsets.UTF_8));
 
-        Process serve = new ProcessBuilder(bin, "serve", "--robot", "ev3", "--world", "ev3-arena", "--seed",
-                Long.toUnsignedString(serveSeed), "--port", "0").redirectErrorStream(true).start();
+        ProcessBuilder pb = new ProcessBuilder(bin, "serve", "--robot", "ev3", "--world", "ev3-arena", "--seed",
+                Long.toUnsignedString(serveSeed), "--port", "0").redirectErrorStream(true);
+        pb.environment().remove(Main.TOKEN_ENV); // a token in this test's environment must not reach the server
+        if (token != null) {
+            pb.environment().put(Main.TOKEN_ENV, token);
+        }
+        Process serve = pb.start();
         final Process server = serve;
         Thread reaper = new Thread(server::destroyForcibly); // a test stopped by its timeout leaves no server behind
         Runtime.getRuntime().addShutdownHook(reaper);
@@ -82,6 +92,19 @@ class ClosedLoopTest {
             if (reset) {
                 args.add("--sim-reset");
             }
+            if (token != null) {
+                // first, clients that do not know the token: refused before the robot moves
+                MainTest.Run wrong = MainTest.main("--sim", m.group(1), "--seed", "1", "--cycles", "5", "--token",
+                        "not-the-right-token-0000", "--knowledge-out", tmp.resolve("wrong.json").toString());
+                assertEquals(2, wrong.code, wrong.err);
+                assertTrue(wrong.err.contains("refused the token (wrong token)") && !wrong.err.contains(token), wrong.err);
+                MainTest.Run none = MainTest.main("--sim", m.group(1), "--seed", "1", "--cycles", "5", "--quiet",
+                        "--knowledge-out", tmp.resolve("none.json").toString());
+                assertEquals(1, none.code, none.err);
+                assertTrue(none.err.contains("needs a token"), none.err);
+                args.add("--token");
+                args.add(token);
+            }
             MainTest.Run r = MainTest.main(args.toArray(new String[0]));
             assertEquals(0, r.code, r.err);
             Vectors.assertSame(sections(ref.resolve("knowledge.json")), sections(mine), "seed " + seed);
@@ -98,6 +121,11 @@ class ClosedLoopTest {
         for (long seed : new long[] {0, 7, 12345}) {
             closedLoop(bin, seed, seed, false);
         }
+    }
+
+    @Test
+    void aServerWithATokenTakesTheHelloAndRefusesTheOthers() throws Exception {
+        closedLoop(wisardq(), 7, 7, false, "closed-loop-token-" + System.nanoTime());
     }
 
     @Test

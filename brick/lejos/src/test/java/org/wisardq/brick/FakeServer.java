@@ -16,7 +16,8 @@ import java.util.Map;
 /**
  * A tiny stand-in for {@code wisardq serve} on 127.0.0.1 (one connection, JSON lines), so the
  * sim client is tested without the Python server. The handler turns each request into a reply
- * line (null = hang up).
+ * line (null = hang up); after an {"ok": false} reply to a hello it hangs up, as a server with a
+ * token does.
  */
 final class FakeServer implements AutoCloseable {
     interface Handler {
@@ -52,6 +53,9 @@ final class FakeServer implements AutoCloseable {
                         out.flush();
                         if ("close".equals(req.get("op"))) {
                             return;
+                        }
+                        if ("hello".equals(req.get("op")) && Boolean.FALSE.equals(Vectors.obj(Json.parse(reply)).get("ok"))) {
+                            return; // like wisardq serve: a refused hello ends the connection
                         }
                     }
                 } catch (Throwable t) {
@@ -98,7 +102,7 @@ final class FakeServer implements AutoCloseable {
                     }
                     return "{\"ok\": true, \"hit\": " + hit + ", \"moved_m\": " + (forward && !hit ? "0.03" : "0.0") + "}";
                 }
-                if ("close".equals(op)) {
+                if ("close".equals(op) || "hello".equals(op)) {
                     return "{\"ok\": true}";
                 }
                 return "{\"ok\": false, \"error\": \"unknown op\"}";

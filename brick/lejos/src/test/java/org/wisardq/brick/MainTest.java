@@ -15,7 +15,9 @@ import java.nio.file.Path;
 import java.nio.file.Paths;
 import java.util.ArrayList;
 import java.util.Arrays;
+import java.util.Collections;
 import java.util.List;
+import java.util.Map;
 import java.util.concurrent.TimeUnit;
 
 import org.junit.jupiter.api.Test;
@@ -33,9 +35,13 @@ class MainTest {
     }
 
     static Run main(String... args) {
+        return mainWithEnv(Collections.<String, String>emptyMap(), args);
+    }
+
+    static Run mainWithEnv(Map<String, String> env, String... args) {
         ByteArrayOutputStream o = new ByteArrayOutputStream(), e = new ByteArrayOutputStream();
         Run r = new Run();
-        r.code = Main.run(args, new PrintStream(o, true), new PrintStream(e, true), false);
+        r.code = Main.run(args, env, new PrintStream(o, true), new PrintStream(e, true), false);
         r.out = new String(o.toByteArray(), StandardCharsets.UTF_8);
         r.err = new String(e.toByteArray(), StandardCharsets.UTF_8);
         return r;
@@ -124,6 +130,8 @@ class MainTest {
             {"--seed", "1", "--knowledge-out", tmp.resolve("no/such/dir/k.json").toString()}, {"does not exist"},
             {"--seed", "1", "--knowledge-out", tmp.toString()}, {"folder"},
             {"--seed", "1", "--sim-reset", "--knowledge-out", o}, {"--sim-reset"},
+            {"--seed", "1", "--token", "s3cret-token-0123456789", "--knowledge-out", o}, {"--token is for a served robot", "--sim"},
+            {"--seed", "1", "--sim", "127.0.0.1:9", "--token"}, {"--token needs a value"},
             {"--seed", "1", "--wheel-mm", "0", "--knowledge-out", o}, {"--wheel-mm"},
             {"--seed", "1", "extra", "--knowledge-out", o}, {"unexpected argument"},
         };
@@ -172,6 +180,77 @@ class MainTest {
         assertTrue(run.err.contains("robot fell off the table") && run.err.contains("stopped after 5 cycles"), run.err);
         assertTrue(Files.exists(out));
         assertEquals(1, Knowledge.load(out).autowisard().classes());
+    }
+
+    @Test
+    void aTokenIsSentInAHelloFirstFromTheOptionOrTheEnvironment() throws Exception {
+        String token = SimRobotTest.TOKEN;
+        Map<String, String> otherEnv = Collections.singletonMap(Main.TOKEN_ENV, "the-environment-token-0123");
+        for (int k = 0; k < 3; k++) {
+            Path out = tmp.resolve("k" + k + ".json");
+            Run run;
+            FakeServer server = new FakeServer(SimRobotTest.withToken(k == 2 ? "the-environment-token-0123" : token));
+            try {
+                String[] base = {"--sim", server.address(), "--seed", "5", "--cycles", "3", "--knowledge-out", out.toString(),
+                    "--quiet", "--sim-reset"};
+                List<String> args = new ArrayList<String>(Arrays.asList(base));
+                if (k < 2) {
+                    args.add(k == 0 ? "--token" : "--token=" + token);
+                    if (k == 0) {
+                        args.add(token);
+                    }
+                }
+                // --token wins over the environment; without it, $WISARDQ_TOKEN is used
+                run = mainWithEnv(k == 1 ? otherEnv : k == 2 ? otherEnv : Collections.<String, String>emptyMap(),
+                        args.toArray(new String[0]));
+                server.close();
+            } finally {
+                server.close();
+            }
+            assertEquals(0, run.code, run.err);
+            String sent = k == 2 ? "the-environment-token-0123" : token;
+            assertEquals("{\"op\": \"hello\", \"token\": \"" + sent + "\"}", server.requests.get(0));
+            assertEquals("{\"op\": \"reset\", \"seed\": 5}", server.requests.get(1));
+            assertTrue(Files.exists(out));
+            assertFalse(run.out.contains(sent) || run.err.contains(sent), "the token is never printed");
+        }
+    }
+
+    @Test
+    void aRefusedTokenIsBadInputOnOneLineAndNothingIsWritten() throws Exception {
+        Path out = tmp.resolve("k.json");
+        Run run;
+        FakeServer server = new FakeServer(SimRobotTest.withToken(SimRobotTest.TOKEN));
+        try {
+            run = mainWithEnv(Collections.singletonMap(Main.TOKEN_ENV, "wrong-token-from-the-env"), "--sim", server.address(),
+                    "--seed", "5", "--cycles", "3", "--knowledge-out", out.toString());
+            server.close();
+        } finally {
+            server.close();
+        }
+        assertEquals(2, run.code, run.err);
+        assertTrue(run.err.startsWith("wisardq-brick: error: --sim " + server.address() + ": the server refused the token (wrong token)")
+                && run.err.indexOf('\n') == run.err.length() - 1, run.err);
+        assertFalse(run.err.contains("wrong-token-from-the-env"), run.err);
+        assertEquals(1, server.requests.size(), "only the hello: " + server.requests);
+        assertFalse(Files.exists(out), "nothing written on a refused token");
+    }
+
+    @Test
+    void withoutATokenNoHelloIsSentAndAnEmptyVariableCountsAsUnset() throws Exception {
+        Replay r = new Replay("agent-paper-ev3-readings.json");
+        Path out = tmp.resolve("k.json");
+        Run run;
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            run = mainWithEnv(Collections.singletonMap(Main.TOKEN_ENV, ""), simArgs(r, server, out));
+            server.close();
+            assertEquals(0, run.code, run.err);
+            for (String req : server.requests) {
+                assertFalse(req.contains("hello"), req);
+            }
+            assertEquals("{\"op\": \"sense\"}", server.requests.get(0));
+        }
+        Vectors.assertSame(r.expected().get("knowledge"), Replay.sections(Knowledge.load(out)), "knowledge written by --sim");
     }
 
     @Test

@@ -108,6 +108,78 @@ class SimRobotTest {
         assertTrue(e.getMessage().contains("cannot connect") && e.getMessage().contains("127.0.0.1:" + closedPort), e.getMessage());
     }
 
+    static final String TOKEN = "s3cret-token-0123456789";
+
+    /** A server with a token, as wisardq serve answers: hello with TOKEN first, or an error and a hang-up. */
+    static FakeServer.Handler withToken(final String token) {
+        return (req, i) -> {
+            if ("hello".equals(req.get("op"))) {
+                return token.equals(req.get("token")) ? "{\"ok\": true}" : "{\"ok\": false, \"error\": \"wrong token\"}";
+            }
+            if (i == 0) {
+                return "{\"ok\": false, \"error\": \"this server needs a token: send {\\\"op\\\": \\\"hello\\\", "
+                        + "\\\"token\\\": ...} as the first request\"}";
+            }
+            if ("sense".equals(req.get("op"))) {
+                return "{\"ok\": true, \"reading\": {\"distance_cm\": 40.0, \"touch_left\": false, \"touch_right\": false}}";
+            }
+            if ("act".equals(req.get("op"))) {
+                return "{\"ok\": true, \"hit\": false, \"moved_m\": 0.03}";
+            }
+            return "{\"ok\": true}";
+        };
+    }
+
+    @Test
+    void withATokenTheHelloIsTheFirstRequest() throws Exception {
+        try (FakeServer server = new FakeServer(withToken(TOKEN))) {
+            SimRobot r = new SimRobot("127.0.0.1", server.port(), 5000, TOKEN);
+            assertEquals(40.0, r.sense().distanceCm);
+            r.reset(3);
+            r.close();
+            server.close();
+            assertEquals(Arrays.asList("{\"op\": \"hello\", \"token\": \"" + TOKEN + "\"}", "{\"op\": \"sense\"}",
+                    "{\"op\": \"reset\", \"seed\": 3}", "{\"op\": \"close\"}"), server.requests);
+            assertTrue(server.failure == null, String.valueOf(server.failure));
+        }
+    }
+
+    @Test
+    void aRefusedTokenIsATokenRefusedThatDoesNotShowTheToken() throws Exception {
+        try (FakeServer server = new FakeServer(withToken(TOKEN))) {
+            SimRobot.TokenRefused e = assertThrows(SimRobot.TokenRefused.class,
+                    () -> new SimRobot("127.0.0.1", server.port(), 5000, "not-the-token-at-all"));
+            assertTrue(e.getMessage().contains("refused the token") && e.getMessage().contains("wrong token")
+                    && e.getMessage().contains(server.address()), e.getMessage());
+            assertFalse(e.getMessage().contains("not-the-token-at-all"), "the token is not shown: " + e.getMessage());
+            server.close();
+            assertEquals(Arrays.asList("{\"op\": \"hello\", \"token\": \"not-the-token-at-all\"}"), server.requests,
+                    "nothing after the refused hello (not even a close)");
+        }
+    }
+
+    @Test
+    void withoutATokenNoHelloIsSent() throws Exception {
+        try (FakeServer server = new FakeServer(withToken(TOKEN))) {
+            SimRobot r = new SimRobot("127.0.0.1", server.port(), 5000, null);
+            IOException e = assertThrows(IOException.class, r::sense);
+            assertFalse(e instanceof SimRobot.TokenRefused);
+            assertTrue(e.getMessage().contains("needs a token"), e.getMessage());
+            r.close();
+            server.close();
+            assertEquals("{\"op\": \"sense\"}", server.requests.get(0), "the first request is not a hello");
+        }
+    }
+
+    @Test
+    void aHelloThatIsNotAnsweredIsAConnectionFailureNotABadToken() throws Exception {
+        try (FakeServer server = new FakeServer((req, i) -> null)) {
+            IOException e = assertThrows(IOException.class, () -> new SimRobot("127.0.0.1", server.port(), 5000, TOKEN));
+            assertFalse(e instanceof SimRobot.TokenRefused, e.getMessage());
+            assertTrue(e.getMessage().contains("closed the connection") && !e.getMessage().contains(TOKEN), e.getMessage());
+        }
+    }
+
     @Test
     void addressesAreParsedOrRefused() {
         assertEquals(Arrays.asList("127.0.0.1", 8765), Arrays.asList(SimRobot.parseAddress("127.0.0.1:8765")));
