@@ -14,7 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.patches import Circle, Polygon
+from matplotlib.colors import LinearSegmentedColormap
+from matplotlib.patches import Circle, Polygon, Rectangle
 
 from wisardq.encoding import COLS, ROWS
 from wisardq.sim.world import World
@@ -78,21 +79,45 @@ def curves(
     plt.close(fig)
 
 
-def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
-    """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set."""
+def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
+    """All 6x5 images side by side in one array, NaN in the gaps (drawn as background)."""
     n = max(1, len(images))
-    cols = min(10, n)
+    cols = min(cols, n)
     rows = -(-n // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(1.1 * cols + 0.4, 1.35 * rows + 0.6), dpi=DPI, squeeze=False)
-    for k, ax in enumerate(axes.ravel()):
-        ax.set_xticks([])
-        ax.set_yticks([])
-        if k < len(images):
-            ax.imshow(np.asarray(images[k]).reshape(ROWS, COLS), cmap="Greys", vmin=0, vmax=1)
-            ax.set_title(f"state {k}", fontsize=8)
-        else:
-            ax.axis("off")
-    fig.suptitle(title, fontsize=10)
+    out = np.full((rows * (ROWS + gap) - gap, cols * (COLS + gap) - gap), np.nan)
+    for k, image in enumerate(images):
+        r, c = divmod(k, cols)
+        out[r * (ROWS + gap) : r * (ROWS + gap) + ROWS, c * (COLS + gap) : c * (COLS + gap) + COLS] = np.asarray(
+            image, dtype=float
+        ).reshape(ROWS, COLS)
+    return out
+
+
+def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
+    """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set.
+
+    One image of all states (a mosaic), labelled with state numbers: one axes instead of one per
+    state keeps the figure quick to draw when a robot has invented a hundred states.
+    """
+    cols = min(10, max(1, len(images)))
+    mosaic = pattern_mosaic(images, cols)
+    fig, ax = plt.subplots(figsize=(1.1 * cols + 0.4, 1.35 * (mosaic.shape[0] + 1) / (ROWS + 1) + 0.6), dpi=DPI)
+    # cells never set are light grey, the gaps between states white, so each 6x5 grid stands out
+    cmap = LinearSegmentedColormap.from_list("cells", ["#e8e8e8", "black"]).with_extremes(bad="white")
+    ax.imshow(np.ma.masked_invalid(mosaic), cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
+    for k in range(len(images)):
+        r, c = divmod(k, cols)
+        ax.add_patch(Rectangle((c * (COLS + 1) - 0.5, r * (ROWS + 1) - 0.5), COLS, ROWS, fill=False, lw=0.6,
+                               edgecolor="0.4"))  # fmt: skip
+        ax.text(
+            c * (COLS + 1) + (COLS - 1) / 2, r * (ROWS + 1) - 0.7, f"state {k}", ha="center", va="bottom", fontsize=7
+        )
+    ax.set_xticks([])
+    ax.set_yticks([])
+    for spine in ax.spines.values():
+        spine.set_visible(False)
+    ax.set_ylim(mosaic.shape[0] - 0.5, -1.6)
+    ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, format="png")
     plt.close(fig)
