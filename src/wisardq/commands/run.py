@@ -157,7 +157,9 @@ def resume(args: argparse.Namespace) -> int:
 
 
 def progress_bar(args: argparse.Namespace, cycles: int) -> tqdm:
-    return tqdm(total=cycles, unit="cycle", disable=args.quiet or args.json, file=sys.stderr, leave=False)
+    # disable=None: tqdm shows the bar only on a terminal, so logs and pipes stay clean
+    return tqdm(total=cycles, unit="cycle", disable=True if args.quiet or args.json else None, file=sys.stderr,
+                leave=False)  # fmt: skip
 
 
 def report(args: argparse.Namespace, m: dict[str, Any], out: Path) -> int:
