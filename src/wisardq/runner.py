@@ -25,6 +25,7 @@ from wisardq.sim.world import World, WorldError, load_world
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
 DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250}  # the paper's run lengths (§IV-B, §VI)
+DEFAULT_WORLD = {"sonar13": "env1", "ev3": "ev3-arena"}  # the paper's first room; the EV3's table arena
 
 
 @dataclass

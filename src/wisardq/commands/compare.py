@@ -23,11 +23,13 @@ def add_parser(sub: Any) -> None:
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
     p.add_argument("--seeds", type=positive_int, default=10, help="seeds per method and task (default 10)")
     p.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
-    p.add_argument("--out", default="docs/COMPARISON.md", metavar="MD",
-                   help="Markdown file (default docs/COMPARISON.md)")
+    p.add_argument(
+        "--out", default="docs/COMPARISON.md", metavar="MD", help="Markdown file (default docs/COMPARISON.md)"
+    )
     p.add_argument("--plot", metavar="PNG", help="plot file (default: next to --out, comparison.png)")
-    p.add_argument("--methods", default=None,
-                   help="comma-separated subset of: autowisard-q, tabular-q, reactive, random, dqn")
+    p.add_argument(
+        "--methods", default=None, help="comma-separated subset of: autowisard-q, tabular-q, reactive, random, dqn"
+    )
     p.add_argument("--worlds", default=None, help="comma-separated subset of: env1, env2, ev3-arena")
     p.add_argument("--no-dqn", action="store_true", help="skip DQN even if Stable-Baselines3 is installed")
     p.add_argument("--json", action="store_true", help="print the per-run figures as JSON")

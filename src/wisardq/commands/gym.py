@@ -32,16 +32,27 @@ CURVE_WINDOW = 100  # training returns are averaged over this many episodes for 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("gym", help="train and evaluate the AutoWiSARD + Q-learning agent on a Gymnasium env",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
-    p.add_argument("env_id", metavar="ENV_ID",
-                   help="a Gymnasium id, e.g. FrozenLake-v1, CartPole-v1, wisardq/SonarRobot-v0")
+    p.add_argument(
+        "env_id", metavar="ENV_ID", help="a Gymnasium id, e.g. FrozenLake-v1, CartPole-v1, wisardq/SonarRobot-v0"
+    )
     p.add_argument("--episodes", type=positive_int, help="training episodes (default: the preset's)")
     p.add_argument("--eval-episodes", type=positive_int, help="greedy evaluation episodes (default: the preset's)")
     p.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
     p.add_argument("--seeds", type=positive_int, default=1, help="how many seeds from --seed on (default 1)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a HybridConfig field (JSON value), e.g. --set gamma=0.95 --set resolution=[0,0,8,8]")
-    p.add_argument("--env-arg", action="append", default=[], metavar="KEY=VALUE",
-                   help="keyword for gymnasium.make (JSON value), e.g. --env-arg is_slippery=false")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a HybridConfig field (JSON value), e.g. --set gamma=0.95 --set resolution=[0,0,8,8]",
+    )
+    p.add_argument(
+        "--env-arg",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="keyword for gymnasium.make (JSON value), e.g. --env-arg is_slippery=false",
+    )
     p.add_argument("--plot", metavar="PNG", help="write the learning curves (training returns) to this file")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.set_defaults(func=run)

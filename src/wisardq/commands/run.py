@@ -22,7 +22,7 @@ from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.presets import PRESETS, ROBOTS
 from wisardq.runfolder import check_target, run_folder
-from wisardq.runner import DEFAULT_CYCLES, Run, Session, resolve_world
+from wisardq.runner import DEFAULT_CYCLES, DEFAULT_WORLD, Run, Session, resolve_world
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
 
@@ -34,7 +34,7 @@ def add_parser(sub: Any) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--world", default="env1", help="built-in world name or YAML path (default env1)")
+    p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
     p.add_argument("--robot", choices=ROBOTS, default="sonar13", help="robot body and sensors (default sonar13)")
     p.add_argument("--preset", choices=sorted(PRESETS), help="learning preset (default: the robot's paper preset)")
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
@@ -94,13 +94,14 @@ def summary(m: dict[str, Any], out: Path) -> str:
 def run(args: argparse.Namespace) -> int:
     if args.resume:
         return resume(args)
-    world = resolve_world(args.world)
+    world_name = args.world or DEFAULT_WORLD[args.robot]
+    world = resolve_world(world_name)
     cycles = args.cycles or DEFAULT_CYCLES[args.robot]
     out = Path(args.out or f"runs/{world.name}-{args.robot}-seed{args.seed}")
     check_target(out, args.overwrite)  # fail before the work, not after
     session = Session.start(world, args.robot, cycles, [args.seed], preset_name=args.preset,
                             knowledge_in=[args.knowledge])  # fmt: skip
-    saved = {"world": args.world, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
+    saved = {"world": world_name, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
              "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every}  # fmt: skip
     if args.checkpoint_every:
         return run_checkpointed(args, session, out, saved, fresh=True)
@@ -111,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     r = session.finish()[0]
     elapsed = time.perf_counter() - start
     bar.close()
-    m = metrics.compute(r, world_name=args.world, elapsed_s=elapsed)
+    m = metrics.compute(r, world_name=world_name, elapsed_s=elapsed)
     with run_folder(out, args.overwrite) as folder:
         write_run_folder(folder, r, m)
     return report(args, m, out)

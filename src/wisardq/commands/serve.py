@@ -35,7 +35,6 @@ from wisardq.cliargs import int_in, seconds, seed
 from wisardq.errors import UsageError
 from wisardq.presets import ROBOTS
 
-DEFAULT_WORLD = {"ev3": "ev3-arena", "sonar13": "env1"}
 DEFAULT_PORT = 8765
 
 
@@ -81,7 +80,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq.runner import make_robot, resolve_world
+    from wisardq.runner import DEFAULT_WORLD, make_robot, resolve_world
     from wisardq.sim.robot import SimRobot
 
     token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)

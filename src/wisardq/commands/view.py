@@ -14,13 +14,13 @@ from typing import Any
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.presets import PRESETS, ROBOTS
-from wisardq.runner import resolve_world
+from wisardq.runner import DEFAULT_WORLD, resolve_world
 
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("view", help="live pygame window of a learning run", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
-    p.add_argument("--world", default="env1", help="built-in world name or YAML path (default env1)")
+    p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
     p.add_argument("--robot", choices=ROBOTS, default="sonar13")
     p.add_argument("--preset", choices=sorted(PRESETS))
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from wisardq.live import LiveRun
     from wisardq.sim.render import Viewer, render_rgb
 
-    world = resolve_world(args.world)
+    world = resolve_world(args.world or DEFAULT_WORLD[args.robot])
     live = LiveRun(world, args.robot, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
                    cycles=args.cycles)  # fmt: skip
     if args.screenshot:
