@@ -11,6 +11,7 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import TextIO
 
 from wisardq import __version__
 
@@ -28,6 +29,11 @@ COMMANDS = {
     "gym": "train and evaluate the AutoWiSARD + Q-learning agent on a Gymnasium env",
     "compare": "compare the agent with baselines on the paper's tasks (COMPARISON.md)",
 }
+
+
+def echo(*values: object, file: TextIO | None = None, flush: bool = False) -> None:
+    """The one place the commands write to the console (stdout, or ``file`` such as stderr)."""
+    print(*values, file=file if file is not None else sys.stdout, flush=flush)
 
 
 class _Parser(argparse.ArgumentParser):

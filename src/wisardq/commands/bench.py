@@ -15,6 +15,7 @@ import shlex
 import sys
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int
 
 
@@ -135,12 +136,12 @@ def run(args: argparse.Namespace) -> int:
 
     def log(msg: str) -> None:
         if not args.json:
-            print(f"[bench] {msg}", file=sys.stderr, flush=True)
+            echo(f"[bench] {msg}", file=sys.stderr, flush=True)
 
     res = bench.run_all(budget, peers=not args.no_peers, starts=not args.no_start, log=log)
     res["command"] = command_line(args)
     if args.json:
-        print(json.dumps(res, indent=1))
+        echo(json.dumps(res, indent=1))
     else:
-        print(table(res))
+        echo(table(res))
     return 0

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 
@@ -66,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         methods = tuple(m for m in methods if m != "dqn")
     seeds = list(range(args.seed, args.seed + args.seeds))
     verbose = not args.json
-    rows = C.run_all(seeds, tasks, methods, (lambda m: print(f"running {m} ...", file=sys.stderr)) if verbose else None)
+    rows = C.run_all(seeds, tasks, methods, (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)
     summary = C.summarise(rows)
     out = Path(args.out)
     plot = Path(args.plot) if args.plot else out.with_name("comparison.png")
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(C.markdown(summary, seeds, command.strip(), notes, rel))
     if args.json:
-        print(json.dumps({"out": str(out), "plot": str(plot), "runs": C.as_dicts(rows), "summary": summary}, indent=1))
+        echo(json.dumps({"out": str(out), "plot": str(plot), "runs": C.as_dicts(rows), "summary": summary}, indent=1))
     else:
-        print(f"wrote {out} and {plot}")
+        echo(f"wrote {out} and {plot}")
     return 0

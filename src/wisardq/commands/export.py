@@ -18,6 +18,7 @@ from typing import Any
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.cli import echo
 from wisardq.cliargs import seed
 from wisardq.errors import UsageError
 from wisardq.presets import preset
@@ -96,5 +97,5 @@ def run(args: argparse.Namespace) -> int:
     tmp.write_bytes(controller)
     tmp.chmod(0o755)
     tmp.replace(target)
-    print(f"wrote {', '.join(str(out / n) for n in names)}")
+    echo(f"wrote {', '.join(str(out / n) for n in names)}")
     return 0

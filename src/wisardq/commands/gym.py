@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 
@@ -153,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
     for k in range(args.seeds):
         s = args.seed + k
         if not args.json:
-            print(f"seed {s}: training {episodes} episodes ...", file=sys.stderr, flush=True)
+            echo(f"seed {s}: training {episodes} episodes ...", file=sys.stderr, flush=True)
         results.append(train_and_evaluate(args.env_id, cfg, s, episodes, eval_episodes, env_args))
     solved = [r["solved"] for r in results if r["solved"] is not None]
     summary = {
@@ -167,22 +168,22 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         _plot(Path(args.plot), args.env_id, results)
     if args.json:
-        print(json.dumps(summary, indent=1))
+        echo(json.dumps(summary, indent=1))
         return 0
     figure = results[0]["eval_figure"]
-    print(f"{args.env_id}: {episodes} training episodes, {eval_episodes} greedy evaluation episodes per seed")
+    echo(f"{args.env_id}: {episodes} training episodes, {eval_episodes} greedy evaluation episodes per seed")
     success = figure == "success_rate"
-    print(f"{'seed':>6} {'states':>6} {'bytes':>7} {'train s':>8} {'needed':>7} {'eval mean':>10} {'std':>8}"
+    echo(f"{'seed':>6} {'states':>6} {'bytes':>7} {'train s':>8} {'needed':>7} {'eval mean':>10} {'std':>8}"
           + (f" {'success':>8}" if success else ""))  # fmt: skip
     for r in results:
         needed = "-" if r["episodes_needed"] is None else str(r["episodes_needed"])
-        print(f"{r['seed']:>6} {r['states']:>6} {r['model_bytes']:>7} {r['train_wall_s']:>8.1f} {needed:>7} "
+        echo(f"{r['seed']:>6} {r['states']:>6} {r['model_bytes']:>7} {r['train_wall_s']:>8.1f} {needed:>7} "
               f"{r['eval_mean_return']:>10.3f} {r['eval_std_return']:>8.3f}"
               + (f" {r['eval_success_rate']:>8.3f}" if success else ""))  # fmt: skip
     if cfg.target is not None:
-        print(f"solved ({figure} >= {cfg.target}): {summary['seeds_solved']} of {len(results)} seeds")
+        echo(f"solved ({figure} >= {cfg.target}): {summary['seeds_solved']} of {len(results)} seeds")
     if args.plot:
-        print(f"learning curves: {args.plot}")
+        echo(f"learning curves: {args.plot}")
     return 0
 
 

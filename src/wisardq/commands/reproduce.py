@@ -15,6 +15,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int
 from wisardq.experiments.reproduce import report, run_all
 from wisardq.runfolder import run_folder
@@ -38,17 +39,17 @@ def run(args: argparse.Namespace) -> int:
     verbose = not (args.quiet or args.json)
     with run_folder(out, args.overwrite) as folder:
         results = run_all(folder, args.seeds, max(0, args.learning_seeds),
-                          (lambda m: print(f"running {m} ...", file=sys.stderr)) if verbose else None)  # fmt: skip
+                          (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)  # fmt: skip
         command = (
             "wisardq reproduce " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["reproduce"] else "wisardq reproduce"
         )
         (folder / "REPORT.md").write_text(report(results, command.strip(), time.perf_counter() - start))
     rows = [asdict(row) for r in results for row in r.rows]
     if args.json:
-        print(json.dumps({"out": str(out), "rows": rows}, indent=1))
+        echo(json.dumps({"out": str(out), "rows": rows}, indent=1))
     elif not args.quiet:
         for row in rows:
-            print(f"{'ok ' if row['ok'] else 'NO '} {row['experiment']}: {row['quantity']}: ours {row['ours']} "
+            echo(f"{'ok ' if row['ok'] else 'NO '} {row['experiment']}: {row['quantity']}: ours {row['ours']} "
                   f"(paper {row['paper']})")  # fmt: skip
-        print(f"report: {out}/REPORT.md")
+        echo(f"report: {out}/REPORT.md")
     return 0

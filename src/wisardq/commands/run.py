@@ -18,6 +18,7 @@ from typing import Any
 from tqdm import tqdm
 
 from wisardq import atomic, checkpoint, knowledge, metrics, plots
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.presets import PRESETS, ROBOTS
@@ -165,8 +166,8 @@ def progress_bar(args: argparse.Namespace, cycles: int) -> tqdm:
 
 def report(args: argparse.Namespace, m: dict[str, Any], out: Path) -> int:
     if args.json:
-        print(json.dumps(m, indent=1))
+        echo(json.dumps(m, indent=1))
     elif not args.quiet:
-        print(summary(m, out))
-        print(f"figures: {out}/trace.png, states.png, hits.png, patterns.png")
+        echo(summary(m, out))
+        echo(f"figures: {out}/trace.png, states.png, hits.png, patterns.png")
     return 0

@@ -31,6 +31,7 @@ from wisardq.bridge import (
     RobotServer,
     check_bind,
 )
+from wisardq.cli import echo
 from wisardq.cliargs import int_in, seconds, seed
 from wisardq.errors import UsageError
 from wisardq.presets import ROBOTS
@@ -108,9 +109,9 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {e.strerror or e}") from None
     host, port = server.address
-    print(f"listening on {host}:{port}", flush=True)
+    echo(f"listening on {host}:{port}", flush=True)
     if token is not None:
-        print('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
+        echo('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
     try:
         server.serve_forever()
     except KeyboardInterrupt:
@@ -121,4 +122,4 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _log(message: str) -> None:
-    print(f"wisardq serve: {message}", file=sys.stderr, flush=True)
+    echo(f"wisardq serve: {message}", file=sys.stderr, flush=True)

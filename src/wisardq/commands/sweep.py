@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int
 from wisardq.errors import UsageError
 
@@ -89,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--tolerance must be >= 0, got {tol}")
         md = report(table, out, x=args.x, y=args.y, targets=_targets(args.target), tolerance=tol)
         if not args.quiet:
-            print(f"report: {md} and heat maps in {out}")
+            echo(f"report: {md} and heat maps in {out}")
         return 0
 
     _misplaced(args, REPORT_ONLY, "'wisardq sweep report'")
@@ -101,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     spec = load_spec(args.spec)
     fmt = args.format or ("csv" if args.out and args.out.endswith(".csv") else "parquet")
     if not args.quiet and spec.skipped:
-        print(f"sweep: {len(spec.skipped)} settings refused and skipped (invalid: skip), e.g. "
+        echo(f"sweep: {len(spec.skipped)} settings refused and skipped (invalid: skip), e.g. "
               f"{spec.skipped[0][0]}: {spec.skipped[0][1]}", file=sys.stderr)  # fmt: skip
     res = run_sweep(
         spec,
@@ -116,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         resumed = f", {res.already} already in the table" if res.already else ""
         rate = f" ({res.ran / res.wall_s:.0f} runs/s)" if res.ran and res.wall_s > 0 else ""
-        print(f"{res.total} runs ({len(spec.settings)} settings x {len(spec.worlds)} worlds x {len(spec.seeds)} seeds)"
+        echo(f"{res.total} runs ({len(spec.settings)} settings x {len(spec.worlds)} worlds x {len(spec.seeds)} seeds)"
               f"{resumed}; ran {res.ran} in {res.wall_s:.1f} s{rate} on the {res.backend} backend")  # fmt: skip
-        print(f"table: {res.table}   report: wisardq sweep report {res.table}")
+        echo(f"table: {res.table}   report: wisardq sweep report {res.table}")
     return 0

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.presets import PRESETS, ROBOTS
@@ -52,10 +53,10 @@ def run(args: argparse.Namespace) -> int:
             pygame.image.save(pygame.surfarray.make_surface(rgb.swapaxes(0, 1)), args.screenshot)
         except pygame.error as e:
             raise UsageError(f"--screenshot {args.screenshot}: {e}") from None
-        print(f"cycles {live.done}, states {live.agent.n_states}, hits {live.hits}; frame: {args.screenshot}")
+        echo(f"cycles {live.done}, states {live.agent.n_states}, hits {live.hits}; frame: {args.screenshot}")
         return 0
     viewer = Viewer(world, live.step, size_px=args.size, fps=args.fps, cycles_per_frame=args.speed,
                     title=f"wisardq view - {world.name}, {args.robot}, seed {args.seed}")  # fmt: skip
     cycles = viewer.run()
-    print(f"cycles {cycles}, states {live.agent.n_states}, hits {live.hits}")
+    echo(f"cycles {cycles}, states {live.agent.n_states}, hits {live.hits}")
     return 0

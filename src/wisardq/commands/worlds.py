@@ -6,6 +6,7 @@ import argparse
 import json
 from typing import Any
 
+from wisardq.cli import echo
 from wisardq.runner import resolve_world
 from wisardq.sim.world import builtin_worlds
 
@@ -30,10 +31,10 @@ def run(args: argparse.Namespace) -> int:
             "source": str(w.source) if w.source else None,
         })  # fmt: skip
     if args.json:
-        print(json.dumps(rows, indent=1))
+        echo(json.dumps(rows, indent=1))
         return 0
     for r in rows:
         start = "random free pose" if r["start"] is None else "start ({:.2f}, {:.2f}, {:.0f} deg)".format(*r["start"])
         size = "{:g} x {:g} m".format(*r["size_m"])
-        print(f"{r['name']:<12} {size:<12} {r['segments']:>4} segments {r['circles']:>3} circles  {start}")
+        echo(f"{r['name']:<12} {size:<12} {r['segments']:>4} segments {r['circles']:>3} circles  {start}")
     return 0
