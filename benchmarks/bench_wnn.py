@@ -338,7 +338,7 @@ def main() -> None:
     x30, y30 = random30(n)
     res["random30"] = supervised(x30, y30, x30, y30, 3, reps)
     x, y, tr, te = digits()
-    res["digits"] = [supervised(x[tr], y[tr], x[te], y[te], ts, reps) for ts in (2, 4, 8, 16)]
+    res["digits"] = [supervised(x[tr], y[tr], x[te], y[te], ts, reps) for ts in (2, 4, 8, 16, 32)]
     stream = online30(1000 + (500 if args.quick else 100_000))
     from wisardq.bench import peer_world, robot_patterns
 

@@ -75,7 +75,9 @@ def test_smoke_bench_wnn_script():
     )  # fmt: skip
     res = json.loads(p.stdout)
     assert res["random30"]["train_patterns_per_s"]["median"] > 0
-    assert all(d["accuracy"] > 0.5 for d in res["digits"])
+    # tuple 32 gives 2 RAMs that mostly memorise (about 0.5 on digits, for wisardpkg too)
+    assert all(d["accuracy"] > 0.5 for d in res["digits"] if d["tuple_size"] <= 16)
+    assert [d["tuple_size"] for d in res["digits"]] == [2, 4, 8, 16, 32]
     assert all(o["compiled_us"]["median"] > 0 for o in res["online"].values())
     assert res["clusterer"]["settings_tried"] > 0
 

@@ -50,8 +50,8 @@ def to_dict(agent: SelfLearningAgent) -> dict[str, Any]:
     k = aw.n_classes
     classes = []
     for c in range(k):
-        ram, addr = np.nonzero(aw.rams[c])
-        classes.append([[int(j), int(a), int(aw.rams[c, j, a])] for j, a in zip(ram, addr, strict=True)])
+        ram, addr = np.nonzero(aw.rams[:, :, c])
+        classes.append([[int(j), int(a), int(aw.rams[j, a, c])] for j, a in zip(ram, addr, strict=True)])
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -223,7 +223,7 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
             ck.list_(cell, f"{key}[{i}]", 3)
             j = ck.int_(cell[0], f"{key}[{i}][0] (ram)", 0, awc.rams - 1)
             a = ck.int_(cell[1], f"{key}[{i}][1] (address)", 0, cells - 1)
-            aw.rams[c, j, a] = ck.int_(cell[2], f"{key}[{i}][2] (value)", 1, MAX_COUNTER)
+            aw.rams[j, a, c] = ck.int_(cell[2], f"{key}[{i}][2] (value)", 1, MAX_COUNTER)
         aw.counts[c] = ck.int_(counts[c], f"autowisard.counts[{c}]", 1, 2**62)
     aw.meta[0] = len(classes)
     aw.meta[1] = ck.int_(awd["cap_events"], "autowisard.cap_events", 0, 2**62)

@@ -156,7 +156,7 @@ def rollout_kernel(
     kind = ipar[I_KIND]
     n = mapping.shape[0]
     addr = np.empty(n, dtype=np.int64)
-    scratch = np.empty(n, dtype=np.int64)
+    scratch = AW.new_scratch(rams)
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     if ipar[I_STATE] < 0:
@@ -238,7 +238,7 @@ class AgentArrays:
     poses: np.ndarray  # (B, 3)
     par: np.ndarray  # (B, 10) float64, columns P_*
     ipar: np.ndarray  # (B, 7) int64, columns I_*
-    rams: np.ndarray  # (B, K, N, 2**n) uint32
+    rams: np.ndarray  # (B, N, 2**n, K) uint32
     counts: np.ndarray  # (B, K)
     awmeta: np.ndarray  # (B, 2)
     mappings: np.ndarray  # (B, N, n)

@@ -138,11 +138,11 @@ class AutoWiSARD:
         self.rng = SplitMix64(derive_seed(seed, AUTOWISARD_STREAM))
         self.mapping = make_mapping(input_bits, tuple_size, self.rng)
         n = self.config.rams
-        self.rams = np.zeros((max_classes, n, 1 << tuple_size), dtype=np.uint32)
+        self.rams = np.zeros((n, 1 << tuple_size, max_classes), dtype=np.uint32)  # class-last: kernels docstring
         self.counts = np.zeros(max_classes, dtype=np.int64)
         self.meta = np.zeros(2, dtype=np.int64)
         self._addr = np.empty(n, dtype=np.int64)
-        self._scratch = np.empty(n, dtype=np.int64)
+        self._scratch = K.new_scratch(self.rams)
 
     @classmethod
     def from_config(cls, config: AutoWiSARDConfig) -> AutoWiSARD:
@@ -188,7 +188,11 @@ class AutoWiSARD:
 
     def classify(self, bits: np.ndarray | list[int]) -> int:
         """The best class without learning (read only); -1 before any class exists."""
-        return int(K.classify(self.rams, self.meta, self.mapping, as_bits(bits, self.config.input_bits), self._addr))
+        return int(
+            K.classify(
+                self.rams, self.meta, self.mapping, as_bits(bits, self.config.input_bits), self._addr, self._scratch
+            )
+        )
 
     def classify_many(self, patterns: np.ndarray) -> np.ndarray:
         x = as_bit_matrix(patterns, self.config.input_bits)
@@ -216,7 +220,7 @@ class AutoWiSARD:
     def memory_bytes(self) -> int:
         """Bytes held by the used part of the model (RAMs, counts, mapping)."""
         used = self.n_classes
-        return int(self.rams[:used].nbytes + self.counts[:used].nbytes + self.mapping.nbytes)
+        return int(self.rams[:, :, :used].nbytes + self.counts[:used].nbytes + self.mapping.nbytes)
 
     def _check_state(self, state: int) -> None:
         if not 0 <= state < self.n_classes:

@@ -2,7 +2,9 @@
 
 The state of one AutoWiSARD is:
 
-* ``rams``    (K_max, N, 2**n) uint32 - one discriminator per class, counter cells;
+* ``rams``    (N, 2**n, K_max) uint32 - counter cells; ``rams[j, a, c]`` is class c's cell a of RAM j.
+  Class-last, so one RAM cell of all classes is one contiguous row: a step adds N rows into the
+  class responses with vector instructions instead of gathering N cells per class;
 * ``counts``  (K_max,) int64         - patterns each class has absorbed (created = 1);
 * ``meta``    (2,) int64             - [number of classes K, cap events];
 * ``mapping`` (N, n) int64           - the shared tuple mapping;
@@ -31,30 +33,35 @@ META_CAP_EVENTS = 1
 
 
 @njit(cache=True)
-def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarray) -> None:
-    """out[c] = number of RAMs of class c whose addressed cell is set (cell > 0)."""
-    for c in range(n_classes):
-        r = 0
-        for j in range(addr.shape[0]):
-            if rams[c, j, addr[j]] > 0:
-                r += 1
-        out[c] = r
+def new_scratch(rams: np.ndarray) -> np.ndarray:
+    """Scratch for one step: class responses (K_max) and, later, the idle RAMs of partial training (N)."""
+    return np.empty(max(rams.shape[0], rams.shape[2]), dtype=np.int64)
 
 
 @njit(cache=True)
-def best_class(rams: np.ndarray, n_classes: int, addr: np.ndarray) -> tuple[int, int]:
-    """(class, response) of the best discriminator; ties go to the lowest index (autowisard.md #4)."""
-    best = -1
-    best_r = -1
-    for c in range(n_classes):
-        r = 0
-        for j in range(addr.shape[0]):
-            if rams[c, j, addr[j]] > 0:
-                r += 1
-        if r > best_r:
-            best_r = r
+def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarray) -> None:
+    """out[c] = number of RAMs of class c whose addressed cell is set (cell > 0), c < n_classes."""
+    out[:n_classes] = 0
+    for j in range(addr.shape[0]):
+        row = rams[j, addr[j]]
+        for c in range(n_classes):  # contiguous: vectorised
+            out[c] += row[c] > 0
+
+
+@njit(cache=True)
+def best_class(rams: np.ndarray, n_classes: int, addr: np.ndarray, acc: np.ndarray) -> tuple[int, int]:
+    """(class, response) of the best discriminator; ties go to the lowest index (autowisard.md #4).
+
+    ``acc`` is scratch for the responses, at least ``n_classes`` long.
+    """
+    responses(rams, n_classes, addr, acc)
+    best = 0
+    best_r = acc[0]
+    for c in range(1, n_classes):
+        if acc[c] > best_r:
+            best_r = acc[c]
             best = c
-    return best, best_r
+    return best, int(best_r)
 
 
 @njit(cache=True)
@@ -75,7 +82,7 @@ def create_class(rams: np.ndarray, counts: np.ndarray, meta: np.ndarray, addr: n
     """Write every addressed cell of a fresh discriminator; return its id."""
     k = meta[META_CLASSES]
     for j in range(addr.shape[0]):
-        rams[k, j, addr[j]] += 1
+        rams[j, addr[j], k] += 1
     counts[k] = 1
     meta[META_CLASSES] = k + 1
     return k
@@ -101,12 +108,12 @@ def train_class(
     """
     if not partial:
         for j in range(addr.shape[0]):
-            rams[c, j, addr[j]] += 1
+            rams[j, addr[j], c] += 1
     else:
         m = 0
         r = 0
         for j in range(addr.shape[0]):
-            if rams[c, j, addr[j]] > 0:
+            if rams[j, addr[j], c] > 0:
                 r += 1
             else:
                 scratch[m] = j
@@ -120,7 +127,7 @@ def train_class(
             scratch[i] = scratch[pick]
             scratch[pick] = tmp
             j = scratch[i]
-            rams[c, j, addr[j]] += 1
+            rams[j, addr[j], c] += 1
     counts[c] += 1
 
 
@@ -151,13 +158,13 @@ def learn(
     k = meta[META_CLASSES]
     if k == 0:
         return create_class(rams, counts, meta, addr), CREATED
-    b, r = best_class(rams, k, addr)
+    b, r = best_class(rams, k, addr, scratch)
     if r >= w_max:
         return b, RECOGNIZED
     n = addr.shape[0]
     create = r <= w_min or r < needed_response(w_min, n, counts[b], theta)
     if create:
-        if k < rams.shape[0]:
+        if k < rams.shape[2]:
             return create_class(rams, counts, meta, addr), CREATED
         meta[META_CAP_EVENTS] += 1
     train_class(rams, counts, b, addr, w_max, partial, rng, scratch)
@@ -165,13 +172,15 @@ def learn(
 
 
 @njit(cache=True)
-def classify(rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, bits: np.ndarray, addr: np.ndarray) -> int:
+def classify(
+    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, bits: np.ndarray, addr: np.ndarray, scratch: np.ndarray
+) -> int:
     """The best class for a pattern without learning (-1 when there are no classes)."""
     addresses(mapping, bits, addr)
     k = meta[META_CLASSES]
     if k == 0:
         return -1
-    b, _ = best_class(rams, k, addr)
+    b, _ = best_class(rams, k, addr, scratch)
     return b
 
 
@@ -192,7 +201,7 @@ def learn_many(
 ) -> None:
     """learn() over the rows of ``patterns`` in order, inside one compiled call."""
     addr = np.empty(mapping.shape[0], dtype=np.int64)
-    scratch = np.empty(mapping.shape[0], dtype=np.int64)
+    scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
         s, e = learn(rams, counts, meta, mapping, w_min, w_max, theta, partial, patterns[p], rng, addr, scratch)
         states_out[p] = s
@@ -204,8 +213,9 @@ def classify_many(
     rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, patterns: np.ndarray, out: np.ndarray
 ) -> None:
     addr = np.empty(mapping.shape[0], dtype=np.int64)
+    scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
-        out[p] = classify(rams, meta, mapping, patterns[p], addr)
+        out[p] = classify(rams, meta, mapping, patterns[p], addr, scratch)
 
 
 @njit(cache=True)
@@ -218,8 +228,8 @@ def mental_image(rams: np.ndarray, c: int, mapping: np.ndarray, input_bits: int)
     total = np.zeros(input_bits, dtype=np.float64)
     n = mapping.shape[1]
     for j in range(mapping.shape[0]):
-        for a in range(rams.shape[2]):
-            v = rams[c, j, a]
+        for a in range(rams.shape[1]):
+            v = rams[j, a, c]
             if v == 0:
                 continue
             for k in range(n):

@@ -13,8 +13,9 @@ from numba import njit
 
 from wisardq.rng import SplitMix64
 
-# Dense RAMs hold 2**n counters; past this tuple size a dense RAM is too large for a brick
+# AutoWiSARD's RAMs are dense (2**n counters); past this tuple size they are too large for a brick
 # (and for a laptop once there are many classes), so we refuse rather than silently hash.
+# The supervised WiSARD stores large tuples sparsely and passes its own limit (cell_table.py).
 MAX_TUPLE_SIZE = 16
 
 
@@ -22,22 +23,16 @@ def n_rams(input_bits: int, tuple_size: int) -> int:
     return -(-input_bits // tuple_size)
 
 
-def check_shape(input_bits: int, tuple_size: int) -> None:
+def check_shape(input_bits: int, tuple_size: int, max_tuple: int = MAX_TUPLE_SIZE) -> None:
     if isinstance(input_bits, bool) or not isinstance(input_bits, int | np.integer) or input_bits < 1:
         raise ValueError(f"input_bits must be a positive integer, got {input_bits!r}")
-    if (
-        isinstance(tuple_size, bool)
-        or not isinstance(tuple_size, int | np.integer)
-        or not 1 <= tuple_size <= MAX_TUPLE_SIZE
-    ):
-        raise ValueError(
-            f"tuple_size must be an integer in [1, {MAX_TUPLE_SIZE}] (dense 2**n RAMs), got {tuple_size!r}"
-        )
+    if isinstance(tuple_size, bool) or not isinstance(tuple_size, int | np.integer) or not 1 <= tuple_size <= max_tuple:
+        raise ValueError(f"tuple_size must be an integer in [1, {max_tuple}], got {tuple_size!r}")
 
 
-def make_mapping(input_bits: int, tuple_size: int, rng: SplitMix64) -> np.ndarray:
+def make_mapping(input_bits: int, tuple_size: int, rng: SplitMix64, max_tuple: int = MAX_TUPLE_SIZE) -> np.ndarray:
     """The (N, n) array of input positions: a permutation of range(L), padded by ``below(L)`` draws."""
-    check_shape(input_bits, tuple_size)
+    check_shape(input_bits, tuple_size, max_tuple)
     n = n_rams(input_bits, tuple_size)
     flat = np.empty(n * tuple_size, dtype=np.int64)
     flat[:input_bits] = rng.permutation(input_bits)

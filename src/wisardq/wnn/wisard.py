@@ -2,9 +2,9 @@
 
 One discriminator per class, each N RAMs of 2**n counter cells, all sharing one seeded tuple
 mapping. The response of a class is the number of RAMs whose addressed cell exceeds the bleaching
-threshold b (b = 0 without bleaching). Cells are dense uint32 counters, which suits tuple sizes up
-to 16 (2**16 cells per RAM); larger tuples are refused rather than silently hashed, because a
-hashed RAM changes what the network can tell apart (docs/autowisard.md, "Large tuples").
+threshold b (b = 0 without bleaching). Cells are uint32 counters in a ``CellTable``: dense for
+small tuples, sorted sparse rows for large ones (up to 62 bits), never hashed
+(docs/autowisard.md, "Large tuples").
 """
 
 from __future__ import annotations
@@ -13,50 +13,44 @@ import numpy as np
 from numba import njit, prange
 
 from wisardq.rng import SplitMix64, check_seed, derive_seed
-from wisardq.wnn.mapping import addresses, as_bit_matrix, check_shape, make_mapping, n_rams
+from wisardq.wnn.cell_table import DENSE_MAX_TUPLE, SPARSE_MAX_TUPLE, CellTable, gather
+from wisardq.wnn.mapping import MAX_TUPLE_SIZE, addresses, as_bit_matrix, make_mapping, n_rams
 
 WISARD_STREAM = 4
 
 
-@njit(cache=True)
-def train_kernel(rams: np.ndarray, mapping: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
-    addr = np.empty(mapping.shape[0], dtype=np.int64)
-    for p in range(x.shape[0]):
-        addresses(mapping, x[p], addr)
-        c = y[p]
-        for j in range(addr.shape[0]):
-            rams[c, j, addr[j]] += 1
-
-
 @njit(cache=True, parallel=True)
-def response_kernel(rams: np.ndarray, mapping: np.ndarray, x: np.ndarray, threshold: int, out: np.ndarray) -> None:
-    """out[p, c] = #{j : rams[c, j, addr_j(x_p)] > threshold}."""
+def response_kernel(cells: np.ndarray, dense: bool, tuple_size: int, keys: np.ndarray, offsets: np.ndarray,
+                    mapping: np.ndarray, x: np.ndarray, threshold: int, out: np.ndarray) -> None:  # fmt: skip
+    """out[p, c] = #{j : counter of class c in RAM j at addr_j(x_p) > threshold}."""
+    n_cls = cells.shape[1]
     for p in prange(x.shape[0]):
         addr = np.empty(mapping.shape[0], dtype=np.int64)
         addresses(mapping, x[p], addr)
-        for c in range(rams.shape[0]):
+        vals = np.empty((n_cls, addr.shape[0]), dtype=np.uint32)
+        gather(cells, dense, tuple_size, keys, offsets, addr, vals)
+        for c in range(n_cls):
             r = 0
             for j in range(addr.shape[0]):
-                if rams[c, j, addr[j]] > threshold:
+                if vals[c, j] > threshold:
                     r += 1
             out[p, c] = r
 
 
 @njit(cache=True, parallel=True)
-def predict_kernel(rams: np.ndarray, mapping: np.ndarray, x: np.ndarray, bleaching: bool, out: np.ndarray) -> None:
+def predict_kernel(cells: np.ndarray, dense: bool, tuple_size: int, keys: np.ndarray, offsets: np.ndarray,
+                   mapping: np.ndarray, x: np.ndarray, bleaching: bool, out: np.ndarray) -> None:  # fmt: skip
     """Best class per pattern; ties go to the lowest index.
 
     Bleaching: raise the threshold b = 0, 1, 2, ... while the best response is tied and still
     positive; keep the last threshold that had a positive best response.
     """
-    n_cls = rams.shape[0]
+    n_cls = cells.shape[1]
     for p in prange(x.shape[0]):
         addr = np.empty(mapping.shape[0], dtype=np.int64)
         addresses(mapping, x[p], addr)
         vals = np.empty((n_cls, addr.shape[0]), dtype=np.uint32)
-        for c in range(n_cls):
-            for j in range(addr.shape[0]):
-                vals[c, j] = rams[c, j, addr[j]]
+        gather(cells, dense, tuple_size, keys, offsets, addr, vals)
         b = 0
         winner = 0
         while True:
@@ -86,20 +80,29 @@ class WiSARD:
     """Supervised WiSARD classifier.
 
     :param input_bits: pattern length L.
-    :param tuple_size: n bits per RAM address (1..16; dense RAMs).
+    :param tuple_size: n bits per RAM address (1..62).
     :param bleaching: resolve ties by raising the cell threshold (Grieco et al. 2010).
+    :param storage: ``"dense"`` (2**n cells per RAM), ``"sparse"`` (only written cells) or
+        ``"auto"`` (dense up to n = 12). Results are identical; only speed and memory differ.
     :param seed: seed of the shared input mapping (sub-stream 4).
     """
 
-    def __init__(self, input_bits: int, tuple_size: int, *, bleaching: bool = False, seed: int = 0) -> None:
-        check_shape(input_bits, tuple_size)
+    def __init__(
+        self, input_bits: int, tuple_size: int, *, bleaching: bool = False, storage: str = "auto", seed: int = 0
+    ) -> None:
+        if storage not in ("auto", "dense", "sparse"):
+            raise ValueError(f"storage must be 'auto', 'dense' or 'sparse', got {storage!r}")
+        self.seed = check_seed(seed)
+        self.mapping = make_mapping(
+            input_bits, tuple_size, SplitMix64(derive_seed(self.seed, WISARD_STREAM)),
+            max_tuple=MAX_TUPLE_SIZE if storage == "dense" else SPARSE_MAX_TUPLE,
+        )  # fmt: skip
+        dense = tuple_size <= DENSE_MAX_TUPLE if storage == "auto" else storage == "dense"
         self.input_bits = input_bits
         self.tuple_size = tuple_size
         self.bleaching = bleaching
-        self.seed = check_seed(seed)
-        self.mapping = make_mapping(input_bits, tuple_size, SplitMix64(derive_seed(seed, WISARD_STREAM)))
         self.classes_: np.ndarray = np.empty(0)
-        self.rams = np.zeros((0, n_rams(input_bits, tuple_size), 1 << tuple_size), dtype=np.uint32)
+        self.table = CellTable(n_rams(input_bits, tuple_size), tuple_size, dense=dense)
 
     def fit(self, x: np.ndarray, y: np.ndarray) -> WiSARD:
         """Train on patterns (P, L) of 0/1 with labels (P,); may be called again to add data."""
@@ -109,25 +112,22 @@ class WiSARD:
             raise ValueError(f"y must have shape ({bits.shape[0]},), got {labels.shape}")
         classes = np.union1d(self.classes_, labels) if self.classes_.size else np.unique(labels)
         if classes.size != self.classes_.size:
-            grown = np.zeros((classes.size, *self.rams.shape[1:]), dtype=np.uint32)
-            for i, c in enumerate(self.classes_):
-                grown[np.searchsorted(classes, c)] = self.rams[i]
-            self.rams, self.classes_ = grown, classes
-        idx = np.searchsorted(self.classes_, labels).astype(np.int64)
-        train_kernel(self.rams, self.mapping, bits, idx)
+            self.table.widen(classes.size, np.searchsorted(classes, self.classes_))
+            self.classes_ = classes
+        self.table.add(self.mapping, bits, np.searchsorted(self.classes_, labels).astype(np.int64))
         return self
 
     def response(self, x: np.ndarray, threshold: int = 0) -> np.ndarray:
         """Responses (P, n_classes): RAMs whose addressed cell exceeds ``threshold``."""
         bits = self._check_fitted(x)
         out = np.empty((bits.shape[0], self.classes_.size), dtype=np.int64)
-        response_kernel(self.rams, self.mapping, bits, threshold, out)
+        response_kernel(*self.table.lookup, self.mapping, bits, threshold, out)
         return out
 
     def predict(self, x: np.ndarray) -> np.ndarray:
         bits = self._check_fitted(x)
         out = np.empty(bits.shape[0], dtype=np.int64)
-        predict_kernel(self.rams, self.mapping, bits, self.bleaching, out)
+        predict_kernel(*self.table.lookup, self.mapping, bits, self.bleaching, out)
         return self.classes_[out]
 
     def _check_fitted(self, x: np.ndarray) -> np.ndarray:
