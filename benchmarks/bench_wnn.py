@@ -19,11 +19,12 @@ Figures and how they compare:
   the latency of one ``learn(bits)`` call from Python, against wisardpkg's ClusWisard online step
   (``train([x], [y])`` + ``classify([x])`` from Python; wisardpkg has no compiled loop to call).
 * AutoWiSARD as a clusterer on load_digits against ClusWisard at matched cluster counts: the peer's
-  settings give 10 and 30 clusters; for each count we search a grid of AutoWiSARD settings
-  (tuple size, w_min, w_max, theta, partial, class cap), keep those that end with exactly that many
-  classes, and report the best purity (selected on purity, i.e. with the labels: as the ClusWisard
-  settings were) and the median over the candidates. ClusWisard has no seed, so its purity moves
-  from run to run; ``--clus-runs`` runs it several times.
+  settings give 10 and 30 clusters; for each count we search grids of AutoWiSARD settings
+  (tuple size, w_min, w_max, theta, partial, score) that end with exactly that many classes,
+  either through the window alone or through the class cap (as ClusWisard's discriminatorsLimit),
+  and report the best purity on seed 0 (selected on purity, i.e. with the labels: as the
+  ClusWisard settings were), that setting over seeds 0-4, and one fixed setting over seeds 0-4.
+  ClusWisard has no seed, so its purity moves from run to run; ``--clus-runs`` runs it several times.
 """
 
 from __future__ import annotations
@@ -173,46 +174,99 @@ def purity(assign: np.ndarray, truth: np.ndarray) -> float:
     return sum(c.most_common(1)[0][1] for c in by.values()) / len(truth)
 
 
-CLUS_GRID = {  # around the settings a wider search (tuple 2-16, windows 0.05-1.0) found best
+CLUS_GRID = {  # K reached through the window, cap 4K never hit (around a wider search's best)
     "tuple_size": (2, 3, 4, 5),
     "w_min": (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35),
     "w_max": (0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65),
     "theta": (None, 2.0, 5.0, 10.0, 20.0),
     "partial": (True, False),
+    "score": ("fired", "relative"),
 }
+CAP_GRID = {  # K reached through the class cap, as ClusWisard's discriminatorsLimit does
+    "tuple_size": (2, 3, 4),
+    "w_min": (0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.85, 0.9),
+    "w_max": (0.9, 1.0),
+    "theta": (None, 10.0, 100.0),
+    "partial": (False,),
+    "score": ("fired", "relative"),
+}
+# One setting for every K (docs/autowisard.md #7), reported over seeds 0-4 without any search.
+CLUSTERER = {"tuple_size": 2, "w_min": 0.8, "w_max": 1.0, "theta": None, "partial": False, "score": "relative"}
+ROBUST_SEEDS = range(5)
 
 
-def clusterer(x: np.ndarray, y: np.ndarray, counts: list[int], grid: dict[str, tuple[Any, ...]]) -> dict[str, Any]:
-    """For each target count K: AutoWiSARD settings that end with exactly K classes (class cap 4K, never
-    reached: no cap events), trained online on the digits in dataset order, then classify (read only)."""
-    keys = list(grid)
+def cluster_once(
+    x: np.ndarray, y: np.ndarray, max_classes: int, seed: int, cfg: dict[str, Any]
+) -> dict[str, Any] | None:
+    """Learn the digits online in dataset order, then classify them (read only); None if the config is invalid."""
+    try:
+        aw = AutoWiSARD(x.shape[1], max_classes=max_classes, seed=seed, **cfg)
+    except ValueError:
+        return None
+    aw.learn_many(x)
+    a = aw.classify_many(x)
+    return {"classes": aw.n_classes, "cap_events": aw.cap_events, "purity": purity(a, y),
+            "clusters_used": len(set(a.tolist()))}  # fmt: skip
+
+
+def over_seeds(x: np.ndarray, y: np.ndarray, max_classes: int, cfg: dict[str, Any]) -> dict[str, Any]:
+    runs = [cluster_once(x, y, max_classes, s, cfg) for s in ROBUST_SEEDS]
+    ps = [r["purity"] for r in runs if r]
+    return {"seeds": list(ROBUST_SEEDS), "purity": ps, "mean": statistics.mean(ps), "min": min(ps),
+            "classes": [r["classes"] for r in runs if r]}  # fmt: skip
+
+
+def clusterer(
+    x: np.ndarray, y: np.ndarray, counts: list[int], grids: dict[str, dict[str, tuple[Any, ...]]]
+) -> dict[str, Any]:
+    """For each target count K, AutoWiSARD settings that end with exactly K classes, in two ways:
+
+    * ``window``: class cap 4K never reached (no cap events): the window alone made K classes;
+    * ``cap``: class cap K (ClusWisard's ``discriminatorsLimit``), reached.
+
+    Seed 0 selects the best setting (on purity, with the labels, as the ClusWisard settings were);
+    that setting is then rerun on seeds 0-4, and so is the one fixed CLUSTERER setting."""
     found: dict[int, list[dict[str, Any]]] = {k: [] for k in counts}
     tried = 0
     t0 = time.perf_counter()
-    for values in itertools.product(*(grid[k] for k in keys)):
-        cfg = dict(zip(keys, values, strict=True))
-        if cfg["w_max"] <= cfg["w_min"]:
-            continue
-        try:
-            aw = AutoWiSARD(x.shape[1], max_classes=4 * max(counts), seed=SEED, **cfg)
-        except ValueError:
-            continue
-        tried += 1
-        aw.learn_many(x)
-        k = aw.n_classes
-        if k in found and aw.cap_events == 0:
-            a = aw.classify_many(x)
-            found[k].append({**cfg, "purity": purity(a, y), "clusters_used": len(set(a.tolist()))})
-    out: dict[str, Any] = {"grid": {k: list(v) for k, v in grid.items()}, "settings_tried": tried,
-                           "search_s": time.perf_counter() - t0, "by_count": {}}  # fmt: skip
+    for mode, grid in grids.items():
+        keys = list(grid)
+        for values in itertools.product(*(grid[k] for k in keys)):
+            cfg = dict(zip(keys, values, strict=True))
+            if cfg["w_max"] <= cfg["w_min"]:
+                continue
+            for k in counts if mode == "cap" else [None]:
+                r = cluster_once(x, y, k if k else 4 * max(counts), SEED, cfg)
+                if r is None:
+                    continue
+                tried += 1
+                if r["classes"] in found and (r["cap_events"] == 0) == (mode == "window"):
+                    found[r["classes"]].append({**cfg, "mode": mode, **r})
+    out: dict[str, Any] = {"grids": {m: {k: list(v) for k, v in g.items()} for m, g in grids.items()},
+                           "settings_tried": tried, "search_s": time.perf_counter() - t0, "by_count": {}}  # fmt: skip
     for k, rows in found.items():
-        if not rows:
-            out["by_count"][str(k)] = {"candidates": 0}
-            continue
-        rows.sort(key=lambda r: -r["purity"])
-        out["by_count"][str(k)] = {"candidates": len(rows), "best": rows[0],
-                                   "median_purity": statistics.median(r["purity"] for r in rows)}  # fmt: skip
+        entry: dict[str, Any] = {"candidates": len(rows), "fixed_setting": CLUSTERER,
+                                 "fixed_over_seeds": over_seeds(x, y, k, CLUSTERER)}  # fmt: skip
+        if rows:
+            rows.sort(key=lambda r: -r["purity"])
+            best = rows[0]
+            cfg = {key: best[key] for key in CLUS_GRID}
+            entry.update(
+                best=best,
+                median_purity=statistics.median(r["purity"] for r in rows),
+                best_over_seeds=over_seeds(x, y, k if best["mode"] == "cap" else 4 * max(counts), cfg),
+            )
+            for score in ("fired", "relative"):
+                mine = [r for r in rows if r["score"] == score]
+                entry[f"best_{score}"] = mine[0] if mine else None
+        out["by_count"][str(k)] = entry
     return out
+
+
+def describe(cfg: dict[str, Any]) -> str:
+    mode = f", {cfg['mode']}" if "mode" in cfg else ""
+    return (f"t={cfg['tuple_size']} w={cfg['w_min']}/{cfg['w_max']} theta={cfg['theta']} partial={cfg['partial']} "
+            f"score={cfg['score']}{mode}")  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------------- peer
@@ -294,26 +348,45 @@ def table(res: dict[str, Any]) -> str:
              fmt(co.get("step_us_median")) + " (train+classify)",
              ratio(o["python_call_us_median"], co.get("step_us_median"), invert=True)),
         ]  # fmt: skip
-    clus = res["clusterer"]["by_count"]
-    for k, c in clus.items():
+    notes: list[str] = []
+    for k, c in res["clusterer"]["by_count"].items():
         peer_runs = res.get("cluswisard_by_count", {}).get(k, [])
+        by_setting: dict[tuple[Any, ...], list[float]] = {}
+        for r in peer_runs:
+            by_setting.setdefault(tuple(r["setting"]), []).append(r["purity"])
         best_peer = max((r["purity"] for r in peer_runs), default=None)
-        settings = sorted({tuple(r["setting"]) for r in peer_runs})
-        if c.get("candidates"):
-            b = c["best"]
-            ours = (
-                f"{b['purity']:.4f} best of {c['candidates']} (median {c['median_purity']:.4f}); "
-                f"t={b['tuple_size']} w={b['w_min']}/{b['w_max']} theta={b['theta']} partial={b['partial']}"
-            )
-        else:
-            ours = "no setting of the grid gave this count"
-        rows.append((f"digits clustering purity, {k} clusters", ours,
-                     f"{fmt(best_peer)} best of {len(peer_runs)} runs {settings}" if best_peer else "-",
-                     ratio(c["best"]["purity"], best_peer) if c.get("candidates") else "-"))  # fmt: skip
+        peer_mean, peer_setting = max(((statistics.mean(v), k2) for k2, v in by_setting.items()), default=(None, None))
+        f = c["fixed_over_seeds"]
+        fixed_row = (f"  fixed setting, cap {k}, seeds 0-4: mean (min)", f"{f['mean']:.4f} ({f['min']:.4f})",
+                     f"{fmt(peer_mean)} (best setting's mean)", ratio(f["mean"], peer_mean))  # fmt: skip
+        if not c.get("best"):
+            rows += [(f"digits purity, {k} clusters", "no setting of the grid gave this count", fmt(best_peer), "-"),
+                     fixed_row]  # fmt: skip
+            continue
+        b, rb = c["best"], c["best_over_seeds"]
+        rows += [
+            (f"digits purity, {k} clusters: best setting, seed 0 / best run",
+             f"{b['purity']:.4f} (of {c['candidates']}, median {c['median_purity']:.4f})",
+             f"{fmt(best_peer)} (of {len(peer_runs)} runs)", ratio(b["purity"], best_peer)),
+            ("  best setting, seeds 0-4 / best setting's runs: mean (min)", f"{rb['mean']:.4f} ({rb['min']:.4f})",
+             f"{fmt(peer_mean)} ({fmt(min(by_setting[peer_setting]))})" if peer_setting else "-",
+             ratio(rb["mean"], peer_mean)),
+            fixed_row,
+        ]  # fmt: skip
+        notes.append(f"{k} clusters: best {describe(b)}; peer best setting {peer_setting} (addressSize, minScore, "
+                     f"threshold, limit) of {sorted(by_setting)}")  # fmt: skip
+        for score in ("fired", "relative"):
+            bs = c.get(f"best_{score}")
+            rows.append((f"  best with score={score}, seed 0", f"{bs['purity']:.4f}" if bs else "none", "",
+                         ratio(bs["purity"], best_peer) if bs else "-"))  # fmt: skip
+            if bs:
+                notes.append(f"{k} clusters, best score={score}: {describe(bs)}")
+    notes.append(f"fixed setting: {describe(CLUSTERER)}")
     widths = [max(len(r[i]) for r in rows) for i in range(4)]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
     m = res["machine"]
+    lines += ["", *notes]
     lines += [
         "",
         f"machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, numba {m['numba']} "
@@ -348,8 +421,10 @@ def main() -> None:
         "peer stream, paper-sim": online_step(stream, reps),
         "peer stream, t=3 cap 20": online_step(stream, reps, tuple_size=3, max_classes=20),
     }
-    grid = {k: v[::2] for k, v in CLUS_GRID.items()} if args.quick else CLUS_GRID
-    res["clusterer"] = clusterer(x, y, [10, 30], grid)
+    grids = {"window": CLUS_GRID, "cap": CAP_GRID}
+    if args.quick:
+        grids = {m: {k: v[::2] if len(v) > 2 else v for k, v in g.items()} for m, g in grids.items()}
+    res["clusterer"] = clusterer(x, y, [10, 20, 30], grids)
     res["peer"] = {"skipped": "--no-peer"} if args.no_peer else run_peer(["--quick"] if args.quick else [])
     by_count: dict[str, list[dict[str, Any]]] = {}
     runs = [res["peer"]] if "cluswisard_digits" in res["peer"] else []

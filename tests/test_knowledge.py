@@ -3,6 +3,7 @@
 import contextlib
 import json
 import os
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -45,6 +46,20 @@ def test_round_trip_continues_exactly(tmp_path, trained):
     loaded.state = trained.state  # the loop's current state is not knowledge; carry it over
     assert drive(loaded, 200, 2) == drive(trained, 200, 2)
     assert knowledge.to_dict(loaded) == knowledge.to_dict(trained)
+
+
+def test_relative_score_round_trips_and_the_paper_rule_writes_no_score_key(tmp_path):
+    cfg = preset("paper-sim").with_seed(2)
+    rel = SelfLearningAgent(replace(cfg, autowisard=replace(cfg.autowisard, score="relative")))
+    rel.start(np.zeros(30, dtype=np.uint8))
+    drive(rel, 300, 1)
+    knowledge.save(tmp_path / "rel.json", rel)
+    loaded = knowledge.load(tmp_path / "rel.json")
+    assert loaded.config.autowisard.score == "relative"
+    loaded.state = rel.state
+    assert drive(loaded, 200, 2) == drive(rel, 200, 2)
+    plain = SelfLearningAgent(cfg)
+    assert "score" not in knowledge.to_dict(plain)["autowisard"]["config"]  # brick controllers read it
 
 
 def test_file_is_plain_json_with_the_documented_keys(tmp_path, trained):
@@ -90,6 +105,7 @@ CASES = [
     (("rng", "qlearning"), "0x12", "rng.qlearning"),
     (("qlearning", "extra"), 1, "unknown: extra"),
     (("autowisard", "counts"), KeyError, "counts"),
+    (("autowisard", "config", "score"), "loudest", "autowisard.config.score"),
 ]
 
 

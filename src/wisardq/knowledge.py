@@ -32,7 +32,7 @@ from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import NO_SPIN, RewardTable
 from wisardq.rng import state_from_hex, state_to_hex
 from wisardq.robot import ACTIONS
-from wisardq.wnn.autowisard import AutoWiSARDConfig
+from wisardq.wnn.autowisard import SCORES, AutoWiSARDConfig
 
 FORMAT = "wisardq-knowledge"
 VERSION = 1
@@ -249,11 +249,14 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
 
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
     keys = {"input_bits", "tuple_size", "w_min", "w_max", "theta", "partial", "max_classes", "seed",
-            "rams", "w_min_count", "w_max_count"}  # fmt: skip
-    c = ck.obj(d, "autowisard.config", keys)
+            "rams", "w_min_count", "w_max_count", "score"}  # fmt: skip
+    c = ck.obj(d, "autowisard.config", keys, optional=frozenset({"score"}))  # absent = the paper's "fired"
     theta = c["theta"]
     if not isinstance(c["partial"], bool):
         raise ck.fail("autowisard.config.partial", "true or false", c["partial"])
+    score = c.get("score", "fired")
+    if score not in SCORES:
+        raise ck.fail("autowisard.config.score", " or ".join(f'"{s}"' for s in SCORES), score)
     fields: dict[str, Any] = {
         "input_bits": ck.int_(c["input_bits"], "autowisard.config.input_bits", 1, 1 << 20),
         "tuple_size": ck.int_(c["tuple_size"], "autowisard.config.tuple_size", 1, 16),
@@ -263,6 +266,7 @@ def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
         "partial": c["partial"],
         "max_classes": ck.int_(c["max_classes"], "autowisard.config.max_classes", 1, 1 << 16),
         "seed": ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
+        "score": score,
     }
     try:
         cfg = AutoWiSARDConfig(**fields)

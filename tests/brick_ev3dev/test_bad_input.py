@@ -105,9 +105,11 @@ CASES = [
     ("rng-type", _set("rng.autowisard", 5), ["rng.autowisard"]),
     ("top-list", lambda d: d.clear() or None, ["the key(s)"]),
 ]
-# only the brick refuses these; wisardq takes the last of two identical cells (harmless there)
-BRICK_ONLY = {"dup-cell"}
+# only the brick refuses these; wisardq takes the last of two identical cells (harmless there), and
+# the relative score is a wisardq option (docs/autowisard.md #7) that the brick does not implement
+BRICK_ONLY = {"dup-cell", "relative-score"}
 CASES.append(("dup-cell", _dup_cell, ["once"]))
+CASES.append(("relative-score", _set("autowisard.config.score", "relative"), ["unknown: score"]))
 
 
 def _bad_file(tmp_path: Path, good: dict[str, Any], edit: Callable[[dict[str, Any]], None]) -> Path:

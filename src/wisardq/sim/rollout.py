@@ -39,7 +39,7 @@ KIND_CODES = {"sonar13": 0, "ev3": 1}
 # Columns of the per-robot float parameter row (body, sensors, learners).
 P_STEP, P_SPIN, P_RADIUS, P_RANGE, P_REACH, P_THRESHOLD, P_THETA, P_ALPHA, P_GAMMA, P_EPS = range(10)
 # Columns of the per-robot integer state row.
-I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE = range(7)
+I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE, I_RELATIVE = range(8)
 
 
 @njit(cache=True)
@@ -112,7 +112,7 @@ def learn_state(
     """AutoWiSARD.learn, then grow the Q-table to the state (SelfLearningAgent._learn)."""
     s, e = AW.learn(
         rams, counts, awmeta, mapping, ipar[I_WMIN], ipar[I_WMAX], par[P_THETA], ipar[I_PARTIAL] != 0,
-        bits, aw_rng, addr, scratch,
+        ipar[I_RELATIVE] != 0, bits, aw_rng, addr, scratch,
     )  # fmt: skip
     if s + 1 > ipar[I_QSTATES]:
         ipar[I_QSTATES] = s + 1
@@ -260,14 +260,15 @@ class AgentArrays:
         if len(shapes) != 1:
             raise ValueError("agents in one batch must share tuple size, class cap and input length")
         par = np.zeros((len(agents), 10))
-        ipar = np.zeros((len(agents), 7), dtype=np.int64)
+        ipar = np.zeros((len(agents), 8), dtype=np.int64)
         for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
             cfg = ag.config
             par[b] = [rb.step_m, rb.spin_deg, rb.radius_m, rb.max_range_m, rb.touch_reach_m,
                       cfg.encoder.threshold, cfg.autowisard.theta_value, cfg.qlearning.alpha,
                       cfg.qlearning.gamma, cfg.qlearning.epsilon]  # fmt: skip
             ipar[b] = [KIND_CODES[rb.kind], cfg.autowisard.w_min_count, cfg.autowisard.w_max_count,
-                       int(cfg.autowisard.partial), ag.q.n_states, ag.last_spin, ag.state]  # fmt: skip
+                       int(cfg.autowisard.partial), ag.q.n_states, ag.last_spin, ag.state,
+                       int(cfg.autowisard.score == "relative")]  # fmt: skip
         return cls(
             poses=np.stack([rb.pose_array for rb in robots]).copy(),
             par=par,

@@ -19,6 +19,8 @@ from wisardq.wnn.mapping import addresses, as_bit_matrix, as_bits, check_shape, 
 
 # Sub-stream of the user's seed used by an AutoWiSARD (wisardq.rng.derive_seed).
 AUTOWISARD_STREAM = 1
+# How a class answers a pattern (AutoWiSARDConfig.score).
+SCORES = ("fired", "relative")
 
 
 def window_count(fraction: float, rams: int) -> int:
@@ -38,6 +40,9 @@ class AutoWiSARDConfig:
     :param partial: partial learning (lift the response to W_max) instead of full training.
     :param max_classes: K_max, preallocated classes; past it "create" becomes "train the best".
     :param seed: seed of the mapping and partial-training choices.
+    :param score: how a class answers a pattern: ``"fired"`` (the paper: RAMs whose addressed cell
+        is set) or ``"relative"`` (ClusWiSARD's normalised score sum(v) / max(v) of the addressed
+        counters, in RAM units; docs/autowisard.md #7). Used for the best class, the window and classify.
     """
 
     input_bits: int = 30
@@ -48,6 +53,7 @@ class AutoWiSARDConfig:
     partial: bool = False
     max_classes: int = 128
     seed: int = 0
+    score: str = "fired"
 
     def __post_init__(self) -> None:
         check_shape(self.input_bits, self.tuple_size)
@@ -70,6 +76,8 @@ class AutoWiSARDConfig:
             raise ValueError(f"theta must be a positive number or None (always train), got {self.theta!r}")
         if isinstance(self.max_classes, bool) or not isinstance(self.max_classes, int) or self.max_classes < 1:
             raise ValueError(f"max_classes must be a positive integer, got {self.max_classes!r}")
+        if self.score not in SCORES:
+            raise ValueError(f"score must be one of {', '.join(map(repr, SCORES))}, got {self.score!r}")
 
     @property
     def rams(self) -> int:
@@ -89,6 +97,8 @@ class AutoWiSARDConfig:
 
     def to_dict(self) -> dict[str, object]:
         d: dict[str, object] = asdict(self)
+        if self.score == "fired":
+            del d["score"]  # the paper's rule: knowledge files stay readable by the brick controllers
         d["rams"] = self.rams
         d["w_min_count"] = self.w_min_count
         d["w_max_count"] = self.w_max_count
@@ -111,6 +121,7 @@ class AutoWiSARD:
     :param partial: partial learning, or full training (default; docs/calibration.md says why).
     :param max_classes: class cap K_max (memory is preallocated for it).
     :param seed: seed for the mapping and partial-training choices (sub-stream 1 of it).
+    :param score: ``"fired"`` (the paper) or ``"relative"`` (ClusWiSARD's normalised score).
     """
 
     def __init__(
@@ -124,6 +135,7 @@ class AutoWiSARD:
         partial: bool = AutoWiSARDConfig.partial,
         max_classes: int = AutoWiSARDConfig.max_classes,
         seed: int = 0,
+        score: str = AutoWiSARDConfig.score,
     ) -> None:
         self.config = AutoWiSARDConfig(
             input_bits=input_bits,
@@ -134,6 +146,7 @@ class AutoWiSARD:
             partial=partial,
             max_classes=max_classes,
             seed=seed,
+            score=score,
         )
         self.rng = SplitMix64(derive_seed(seed, AUTOWISARD_STREAM))
         self.mapping = make_mapping(input_bits, tuple_size, self.rng)
@@ -143,6 +156,7 @@ class AutoWiSARD:
         self.meta = np.zeros(2, dtype=np.int64)
         self._addr = np.empty(n, dtype=np.int64)
         self._scratch = K.new_scratch(self.rams)
+        self._relative = score == "relative"
 
     @classmethod
     def from_config(cls, config: AutoWiSARDConfig) -> AutoWiSARD:
@@ -155,6 +169,7 @@ class AutoWiSARD:
             partial=config.partial,
             max_classes=config.max_classes,
             seed=config.seed,
+            score=config.score,
         )
 
     @property
@@ -166,10 +181,10 @@ class AutoWiSARD:
         """How often the class cap turned a "create" into a "train"."""
         return int(self.meta[K.META_CAP_EVENTS])
 
-    def _rule(self) -> tuple[int, int, float, bool]:
-        """The kernel arguments that fix the policy: W_min, W_max, theta, partial."""
+    def _rule(self) -> tuple[int, int, float, bool, bool]:
+        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score."""
         c = self.config
-        return c.w_min_count, c.w_max_count, c.theta_value, c.partial
+        return c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative
 
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
         """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""
@@ -188,16 +203,13 @@ class AutoWiSARD:
 
     def classify(self, bits: np.ndarray | list[int]) -> int:
         """The best class without learning (read only); -1 before any class exists."""
-        return int(
-            K.classify(
-                self.rams, self.meta, self.mapping, as_bits(bits, self.config.input_bits), self._addr, self._scratch
-            )
-        )
+        x = as_bits(bits, self.config.input_bits)
+        return int(K.classify(self.rams, self.meta, self.mapping, self._relative, x, self._addr, self._scratch))
 
     def classify_many(self, patterns: np.ndarray) -> np.ndarray:
         x = as_bit_matrix(patterns, self.config.input_bits)
         out = np.empty(x.shape[0], dtype=np.int64)
-        K.classify_many(self.rams, self.meta, self.mapping, x, out)
+        K.classify_many(self.rams, self.meta, self.mapping, self._relative, x, out)
         return out
 
     def response(self, bits: np.ndarray | list[int]) -> np.ndarray:
@@ -206,6 +218,17 @@ class AutoWiSARD:
         out = np.zeros(self.n_classes, dtype=np.int64)
         K.responses(self.rams, self.n_classes, self._addr, out)
         return out
+
+    def scores(self, bits: np.ndarray | list[int]) -> np.ndarray:
+        """What the create/train/recognize decision compares, per class: the response (``score="fired"``)
+        or sum(v) / max(v) of the addressed counters v (``score="relative"``), shape (n_classes,)."""
+        if not self._relative:
+            return self.response(bits).astype(np.float64)
+        addresses(self.mapping, as_bits(bits, self.config.input_bits), self._addr)
+        k = self.n_classes
+        total, peak = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
+        K.relative_sums(self.rams, k, self._addr, total, peak)
+        return np.divide(total, peak, out=np.zeros(k), where=peak > 0)
 
     def class_count(self, state: int) -> int:
         """How many patterns class ``state`` has absorbed."""

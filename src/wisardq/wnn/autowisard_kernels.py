@@ -34,8 +34,8 @@ META_CAP_EVENTS = 1
 
 @njit(cache=True)
 def new_scratch(rams: np.ndarray) -> np.ndarray:
-    """Scratch for one step: class responses (K_max) and, later, the idle RAMs of partial training (N)."""
-    return np.empty(max(rams.shape[0], rams.shape[2]), dtype=np.int64)
+    """Scratch for one step: class scores (2 K_max) and, later, the idle RAMs of partial training (N)."""
+    return np.empty(max(rams.shape[0], 2 * rams.shape[2]), dtype=np.int64)
 
 
 @njit(cache=True)
@@ -49,19 +49,46 @@ def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarra
 
 
 @njit(cache=True)
-def best_class(rams: np.ndarray, n_classes: int, addr: np.ndarray, acc: np.ndarray) -> tuple[int, int]:
-    """(class, response) of the best discriminator; ties go to the lowest index (autowisard.md #4).
+def relative_sums(rams: np.ndarray, n_classes: int, addr: np.ndarray, total: np.ndarray, peak: np.ndarray) -> None:
+    """total[c] = sum over RAMs of class c's addressed counters, peak[c] = their maximum."""
+    total[:n_classes] = 0
+    peak[:n_classes] = 0
+    for j in range(addr.shape[0]):
+        row = rams[j, addr[j]]
+        for c in range(n_classes):  # contiguous: vectorised
+            v = row[c]
+            total[c] += v
+            if v > peak[c]:
+                peak[c] = v
 
-    ``acc`` is scratch for the responses, at least ``n_classes`` long.
+
+@njit(cache=True)
+def best_class(
+    rams: np.ndarray, n_classes: int, addr: np.ndarray, scratch: np.ndarray, relative: bool
+) -> tuple[int, float]:
+    """(class, score) of the best discriminator; ties go to the lowest index (autowisard.md #4).
+
+    The score is the response (RAMs firing) or, when ``relative``, sum(v) / max(v) over the
+    addressed counters v: ClusWiSARD's normalised score in RAM units (autowisard.md #7).
+    ``scratch`` holds at least 2 * n_classes values.
     """
-    responses(rams, n_classes, addr, acc)
+    k = n_classes
+    if not relative:
+        responses(rams, k, addr, scratch)
+        best = 0
+        for c in range(1, k):
+            if scratch[c] > scratch[best]:
+                best = c
+        return best, float(scratch[best])
+    relative_sums(rams, k, addr, scratch[:k], scratch[k : 2 * k])
     best = 0
-    best_r = acc[0]
-    for c in range(1, n_classes):
-        if acc[c] > best_r:
-            best_r = acc[c]
+    best_r = -1.0
+    for c in range(k):
+        r = scratch[c] / scratch[k + c] if scratch[k + c] > 0 else 0.0
+        if r > best_r:
+            best_r = r
             best = c
-    return best, int(best_r)
+    return best, best_r
 
 
 @njit(cache=True)
@@ -141,6 +168,7 @@ def learn(
     w_max: int,
     theta: float,
     partial: bool,
+    relative: bool,
     bits: np.ndarray,
     rng: np.ndarray,
     addr: np.ndarray,
@@ -148,6 +176,7 @@ def learn(
 ) -> tuple[int, int]:
     """One online AutoWiSARD step (seed paper, Figure 6): returns (state, event code).
 
+    r_best is the best class's response, or its relative score when ``relative``:
     * r_best <= W_min                  -> create a new class;
     * W_min < r_best < W_max           -> train the best class if r_best >= need(count), else create;
     * W_max <= r_best                  -> recognized, nothing is written.
@@ -158,7 +187,7 @@ def learn(
     k = meta[META_CLASSES]
     if k == 0:
         return create_class(rams, counts, meta, addr), CREATED
-    b, r = best_class(rams, k, addr, scratch)
+    b, r = best_class(rams, k, addr, scratch, relative)
     if r >= w_max:
         return b, RECOGNIZED
     n = addr.shape[0]
@@ -173,14 +202,20 @@ def learn(
 
 @njit(cache=True)
 def classify(
-    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, bits: np.ndarray, addr: np.ndarray, scratch: np.ndarray
+    rams: np.ndarray,
+    meta: np.ndarray,
+    mapping: np.ndarray,
+    relative: bool,
+    bits: np.ndarray,
+    addr: np.ndarray,
+    scratch: np.ndarray,
 ) -> int:
     """The best class for a pattern without learning (-1 when there are no classes)."""
     addresses(mapping, bits, addr)
     k = meta[META_CLASSES]
     if k == 0:
         return -1
-    b, _ = best_class(rams, k, addr, scratch)
+    b, _ = best_class(rams, k, addr, scratch, relative)
     return b
 
 
@@ -194,6 +229,7 @@ def learn_many(
     w_max: int,
     theta: float,
     partial: bool,
+    relative: bool,
     patterns: np.ndarray,
     rng: np.ndarray,
     states_out: np.ndarray,
@@ -203,19 +239,21 @@ def learn_many(
     addr = np.empty(mapping.shape[0], dtype=np.int64)
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
-        s, e = learn(rams, counts, meta, mapping, w_min, w_max, theta, partial, patterns[p], rng, addr, scratch)
+        s, e = learn(
+            rams, counts, meta, mapping, w_min, w_max, theta, partial, relative, patterns[p], rng, addr, scratch
+        )
         states_out[p] = s
         events_out[p] = e
 
 
 @njit(cache=True)
 def classify_many(
-    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, patterns: np.ndarray, out: np.ndarray
+    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, relative: bool, patterns: np.ndarray, out: np.ndarray
 ) -> None:
     addr = np.empty(mapping.shape[0], dtype=np.int64)
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
-        out[p] = classify(rams, meta, mapping, patterns[p], addr, scratch)
+        out[p] = classify(rams, meta, mapping, relative, patterns[p], addr, scratch)
 
 
 @njit(cache=True)
