@@ -96,6 +96,14 @@ def test_unknown_keys_are_named_with_line_and_a_suggestion(write_spec):
     assert "random.sead: unknown key (did you mean 'seed'?)" in msg
 
 
+def test_the_score_is_a_choice_of_names(write_spec):
+    spec = load_spec(write_spec({**BASE, "grid": {"autowisard.score": ["fired", "relative"]}}))
+    assert [agent_config(PRESETS["paper-sim"], s).autowisard.score for s in spec.settings] == ["fired", "relative"]
+    assert "grid.autowisard.score[0]: expected one of fired, relative, got 'loud'" in error_of(
+        write_spec, {**BASE, "grid": {"autowisard.score": ["loud"]}}
+    )
+
+
 def test_bad_values_and_ranges(write_spec):
     assert "grid.autowisard.tuple_size[1]: expected an integer, got 2.5" in error_of(
         write_spec, {**BASE, "grid": {"autowisard.tuple_size": [2, 2.5]}}

@@ -47,6 +47,7 @@ from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.runner import DEFAULT_CYCLES
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
+from wisardq.wnn.autowisard import SCORES
 
 KeyPath = tuple[str | int, ...]
 
@@ -58,12 +59,14 @@ MAX_RUNS = 10_000_000
 
 @dataclass(frozen=True)
 class Param:
-    """A sweepable parameter: ``section.field`` with its value type (float, int, bool; theta may be null)."""
+    """A sweepable parameter: ``section.field`` with its value type (float, int, bool, or str from
+    ``choices``; theta may be null)."""
 
     name: str
     kind: type
     nullable: bool = False
     robots: tuple[str, ...] = ROBOTS
+    choices: tuple[str, ...] = ()
 
     @property
     def section(self) -> str:
@@ -87,6 +90,7 @@ PARAMS: dict[str, Param] = {
         Param("autowisard.w_max", float),
         Param("autowisard.theta", float, nullable=True),
         Param("autowisard.partial", bool),
+        Param("autowisard.score", str, choices=SCORES),
         Param("autowisard.max_classes", int),  # qlearning.max_states follows it
         Param("qlearning.alpha", float),
         Param("qlearning.gamma", float),
@@ -290,6 +294,10 @@ def _coerce(p: Param, v: Any) -> Any:
         if isinstance(v, bool):
             return v
         raise ValueError(f"expected true or false, got {v!r}")
+    if p.kind is str:
+        if v in p.choices:
+            return v
+        raise ValueError(f"expected one of {', '.join(p.choices)}, got {v!r}")
     if p.kind is int:
         if _is_int(v) or (isinstance(v, float) and v.is_integer()):
             return int(v)
