@@ -21,7 +21,7 @@ from numba import njit
 from wisardq.wnn.mapping import addresses
 
 # Dense past 2**12 cells per RAM costs more to allocate and zero than a small training set costs
-# to sort (measured on load_digits: docs/benchmarks.md, "Large tuples").
+# to sort: on load_digits sparse training overtook dense between 12 and 14 bits (docs/benchmarks.md).
 DENSE_MAX_TUPLE = 12
 # Addresses are int64; 62 bits keep ``1 << k`` positive.
 SPARSE_MAX_TUPLE = 62
