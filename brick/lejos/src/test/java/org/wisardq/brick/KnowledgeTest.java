@@ -162,6 +162,9 @@ class KnowledgeTest {
         refused("unknown key", k -> Vectors.obj(k.get("autowisard")).put("extra", 1), "autowisard:", "unknown: extra");
         refused("unknown config key", k -> Vectors.obj(at(k, "autowisard", "config")).put("bias", 1),
                 "autowisard.config:", "unknown: bias");
+        // wisardq's optional relative score (docs/autowisard.md #7) is not implemented here: refuse it
+        refused("relative score", k -> Vectors.obj(at(k, "autowisard", "config")).put("score", "relative"),
+                "autowisard.config:", "unknown: score");
         refused("unknown reward", k -> Vectors.obj(at(k, "qlearning", "rewards")).put("bump", 1.0), "qlearning.rewards:", "bump");
     }
 
