@@ -31,7 +31,7 @@ from numba import njit
 from wisardq.encoding import OneHotEncoder, ThermometerEncoder
 from wisardq.rl import qlearning as Q
 from wisardq.rl.qlearning import QConfig, QLearner
-from wisardq.wnn.autowisard import AutoWiSARD
+from wisardq.wnn.autowisard import SCORES, AutoWiSARD
 
 SCHEDULES = ("constant", "linear", "exponential")
 EVAL_SEED_OFFSET = 1_000_003  # evaluation episodes use other env seeds than training ones
@@ -169,6 +169,7 @@ class HybridConfig:
     :param tuple_size: AutoWiSARD tuple size n (paper default 2, docs/calibration.md).
     :param w_min, w_max: AutoWiSARD learning window as fractions of N (0.7 / 0.87 calibrated for the robot).
     :param theta: AutoWiSARD learning-control constant (None = always train inside the window).
+    :param score: AutoWiSARD's class score, ``"fired"`` (the paper) or ``"relative"`` (docs/autowisard.md #7).
     :param max_classes: class cap (= Q-table rows).
     :param alpha, gamma: Q-learning rate and discount (Table 3: 0.1, 0.9); ``alpha_end`` < alpha decays it.
     :param epsilon_start, epsilon_end, decay_episodes, schedule: exploration schedule over training
@@ -186,6 +187,7 @@ class HybridConfig:
     w_min: float = 0.7
     w_max: float = 0.87
     theta: float | None = None
+    score: str = "fired"
     max_classes: int = 256
     alpha: float = 0.1
     alpha_end: float | None = None
@@ -200,6 +202,8 @@ class HybridConfig:
     notes: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
+        if self.score not in SCORES:
+            raise ValueError(f"score must be one of {', '.join(SCORES)}, got {self.score!r}")
         if self.schedule not in SCHEDULES:
             raise ValueError(f"schedule must be one of {', '.join(SCHEDULES)}, got {self.schedule!r}")
         for name in ("epsilon_start", "epsilon_end", "alpha", "gamma"):
@@ -325,7 +329,7 @@ class AutoWiSARDQAgent:
         n_actions = int(action_space.n)
         self.autowisard = AutoWiSARD(
             self.encoder.bits, min(cfg.tuple_size, self.encoder.bits), w_min=cfg.w_min, w_max=cfg.w_max,
-            theta=cfg.theta, max_classes=cfg.max_classes, seed=seed,
+            theta=cfg.theta, max_classes=cfg.max_classes, score=cfg.score, seed=seed,
         )  # fmt: skip
         self.q = QLearner(
             QConfig(alpha=cfg.alpha, gamma=cfg.gamma, epsilon=cfg.epsilon_start, n_actions=n_actions,

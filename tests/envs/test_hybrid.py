@@ -112,10 +112,21 @@ def test_gym_command_json(capsys):
     assert 0 <= s["eval_success_rate"] <= 1 and s["states"] >= 1 and s["model_bytes"] > 0
 
 
+def test_gym_command_passes_the_score_to_autowisard(capsys):
+    rc = main(["gym", "FrozenLake-v1", "--episodes", "20", "--eval-episodes", "5", "--json",
+               "--env-arg", "is_slippery=false", "--set", "score=relative"])  # fmt: skip
+    assert rc == 0
+    assert json.loads(capsys.readouterr().out)["config"]["score"] == "relative"
+    env = gym.make("FrozenLake-v1")
+    agent = AutoWiSARDQAgent(env.observation_space, env.action_space, HybridConfig(score="relative"))
+    assert agent.autowisard.config.score == "relative"
+
+
 @pytest.mark.parametrize("argv", [
     ["gym", "NoSuchEnv-v0"], ["gym", "Pendulum-v1", "--episodes", "1"], ["gym", "CartPole-v1", "--set", "nope=1"],
     ["gym", "CartPole-v1", "--set", "schedule=cosine"], ["gym", "CartPole-v1", "--set", "resolution=8"],
     ["gym", "CartPole-v1", "--env-arg", "wind=1", "--episodes", "1"], ["gym", "CartPole-v1", "--set", "gamma"],
+    ["gym", "CartPole-v1", "--set", "score=loudest"],
 ])  # fmt: skip
 def test_gym_command_bad_input_exits_2(argv, capsys):
     assert main(argv) == 2
