@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wisardq.rng import SplitMix64
-from wisardq.sim.geometry import cast_ray, cast_ray_brute, disc_collides, disc_collides_brute
+from wisardq.sim.geometry import cast_fan_brute, cast_ray, cast_ray_brute, disc_collides, disc_collides_brute
 from wisardq.sim.grid import MAX_CELLS, build_grid, choose_cell_size
 
 # Coordinates on and off cell borders: multiples of 0.5 land exactly on borders of 0.5 / 1.0 cells.
@@ -41,6 +41,48 @@ def test_cast_ray_grid_equals_brute_force(
     index = build_grid(s, c, cell_size)
     for x, y, a, max_range in rays:
         assert cast_ray(*index, x, y, a, max_range) == cast_ray_brute(s, c, x, y, a, max_range)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    segs=st.lists(segment, min_size=0, max_size=40),
+    circs=st.lists(circle, min_size=0, max_size=8),
+    origin=st.tuples(coord, coord, st.floats(0.0, 20.0)),
+    angles=st.lists(angle, min_size=1, max_size=16),
+)
+def test_a_fan_of_rays_equals_one_ray_at_a_time(
+    segs: list[tuple[float, ...]],
+    circs: list[tuple[float, ...]],
+    origin: tuple[float, float, float],
+    angles: list[float],
+) -> None:
+    s = np.array(segs, dtype=np.float64).reshape(-1, 4)
+    c = np.array(circs, dtype=np.float64).reshape(-1, 3)
+    x, y, max_range = origin
+    dxs = np.array([math.cos(v) for v in angles])  # the directions cast_ray_brute computes
+    dys = np.array([math.sin(v) for v in angles])
+    out = np.empty(len(angles))
+    cast_fan_brute(s, c, x, y, dxs, dys, max_range, out)
+    assert out.tolist() == [cast_ray_brute(s, c, x, y, v, max_range) for v in angles]
+
+
+@pytest.mark.parametrize("world", ["env1", "env2", "ev3-arena"])
+def test_sonar13_fan_equals_the_grid_walk_in_the_built_in_worlds(world: str) -> None:
+    from wisardq.runner import resolve_world
+    from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS
+    from wisardq.sim.robot import DEG, SONAR13_FIRST_DEG, SONAR13_SPACING_DEG, sonar13_kernel
+
+    w = resolve_world(world)
+    index = w.index
+    assert len(index.segments) + len(index.circles) <= FAN_BRUTE_MAX_ITEMS  # the fan path is taken
+    rng = SplitMix64(4)
+    out = np.empty(13)
+    for _ in range(3000):
+        pose = np.array([rng.random() * w.size[0], rng.random() * w.size[1], rng.random() * 360.0])
+        sonar13_kernel(*index, pose, 0.15, 2.0, out)
+        walk = [cast_ray(*index, pose[0], pose[1], (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG,
+                         2.15) for k in range(13)]  # fmt: skip
+        assert out.tolist() == [min(max(t - 0.15, 0.0), 2.0) for t in walk]
 
 
 @settings(max_examples=150, deadline=None)

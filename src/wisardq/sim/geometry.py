@@ -116,6 +116,56 @@ def cast_ray_brute(
     return best if best < max_range else max_range
 
 
+# Worlds with at most this many items cast a fan of rays by testing every item against all rays
+# at once (vectorised) instead of walking the grid once per ray: faster up to about this size.
+FAN_BRUTE_MAX_ITEMS = 64
+
+
+@njit(cache=True, error_model="numpy")
+def cast_fan_brute(
+    segments: np.ndarray, circles: np.ndarray, x: float, y: float, dxs: np.ndarray, dys: np.ndarray,
+    max_range: float, out: np.ndarray,
+) -> None:  # fmt: skip
+    """:func:`cast_ray_brute` for R rays from one point (unit directions dxs, dys) into ``out``.
+
+    Every item is tested against all rays in one loop without early exits, so the compiler can
+    vectorise it. Each value is computed with the same expressions as :func:`ray_segment` and
+    :func:`ray_circle`, and a miss (a division by zero or a root of a negative number included,
+    hence ``error_model="numpy"``) becomes inf: the results are those of the per-ray functions,
+    to the last bit.
+    """
+    n = dxs.shape[0]
+    out[:] = INF
+    for k in range(segments.shape[0]):
+        x0 = segments[k, 0]
+        y0 = segments[k, 1]
+        ex = segments[k, 2] - x0
+        ey = segments[k, 3] - y0
+        wx = x0 - x
+        wy = y0 - y
+        for r in range(n):
+            dx = dxs[r]
+            dy = dys[r]
+            denom = dx * ey - dy * ex
+            s = (wx * dy - wy * dx) / denom
+            t = (wx * ey - wy * ex) / denom
+            hit = denom != 0.0 and s >= 0.0 and s <= 1.0 and t >= 0.0
+            out[r] = min(out[r], t if hit else INF)
+    for k in range(circles.shape[0]):
+        ox = x - circles[k, 0]
+        oy = y - circles[k, 1]
+        rr = circles[k, 2]
+        c = ox * ox + oy * oy - rr * rr
+        for r in range(n):
+            b = ox * dxs[r] + oy * dys[r]
+            disc = b * b - c
+            t = -b - math.sqrt(disc)
+            out[r] = min(out[r], 0.0 if c <= 0.0 else (INF if b > 0.0 or disc < 0.0 else t))
+    for r in range(n):
+        if not out[r] < max_range:
+            out[r] = max_range
+
+
 @njit(cache=True)
 def disc_collides_brute(segments: np.ndarray, circles: np.ndarray, x: float, y: float, radius: float) -> bool:
     """:func:`disc_collides` testing every item."""

@@ -31,7 +31,7 @@ from numba import njit
 
 from wisardq.rng import SplitMix64
 from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome, SonarReading
-from wisardq.sim.geometry import cast_ray, disc_collides, normalize_deg
+from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS, cast_fan_brute, cast_ray, disc_collides, normalize_deg
 from wisardq.sim.params import (
     EV3_RADIUS_M,
     EV3_SPIN_DEG,
@@ -122,10 +122,26 @@ def sonar13_kernel(
     max_range_m: float,
     out13: np.ndarray,
 ) -> None:
-    """Write the 13 sonar ranges (metres from the body surface) into ``out13``."""
+    """Write the 13 sonar ranges (metres from the body surface) into ``out13``.
+
+    Small worlds test every item against the 13 rays at once; large ones walk the grid per ray.
+    Both give the same ranges to the last bit (tests/sim/test_grid.py).
+    """
+    reach = max_range_m + radius_m
+    if segments.shape[0] + circles.shape[0] <= FAN_BRUTE_MAX_ITEMS:
+        dxs = np.empty(SONAR13_COUNT)
+        dys = np.empty(SONAR13_COUNT)
+        for k in range(SONAR13_COUNT):
+            a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
+            dxs[k] = math.cos(a)
+            dys[k] = math.sin(a)
+        cast_fan_brute(segments, circles, pose[0], pose[1], dxs, dys, reach, out13)
+        for k in range(SONAR13_COUNT):
+            out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
+        return
     for k in range(SONAR13_COUNT):
         a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
-        t = cast_ray(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, max_range_m + radius_m)
+        t = cast_ray(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, reach)
         out13[k] = min(max(t - radius_m, 0.0), max_range_m)
 
 

@@ -237,7 +237,7 @@ class AgentArrays:
 
     poses: np.ndarray  # (B, 3)
     par: np.ndarray  # (B, 10) float64, columns P_*
-    ipar: np.ndarray  # (B, 7) int64, columns I_*
+    ipar: np.ndarray  # (B, 8) int64, columns I_*
     rams: np.ndarray  # (B, N, 2**n, K) uint32
     counts: np.ndarray  # (B, K)
     awmeta: np.ndarray  # (B, 2)
