@@ -117,7 +117,8 @@ def cast_ray_brute(
 
 
 # Worlds with at most this many items cast a fan of rays by testing every item against all rays
-# at once (vectorised) instead of walking the grid once per ray: faster up to about this size.
+# at once (vectorised) instead of walking the grid once per ray. Measured for 13 rays in random
+# 10 x 10 m worlds: 3x faster at 20 items, 1.4x at 68, even at about 100, slower beyond.
 FAN_BRUTE_MAX_ITEMS = 64
 
 
