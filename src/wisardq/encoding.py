@@ -60,7 +60,7 @@ TABLE1_SENSOR, TABLE1_IS_LE = _table1_arrays()
 TABLE4_CODES = np.array([" LRXY0".index(ch) for row in TABLE4 for ch in row], dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def encode_sonar13_kernel(
     ranges: np.ndarray, threshold: float, sensor: np.ndarray, is_le: np.ndarray, out: np.ndarray
 ) -> None:
@@ -74,13 +74,13 @@ def encode_sonar13_kernel(
         out[i] = 1 if near == is_le[i] else 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ev3_obstacle(distance_cm: float, obstacle_cm: float) -> bool:
     """Ultrasonic says "obstacle" strictly under the threshold; NaN/negative never do."""
     return distance_cm >= 0.0 and distance_cm < obstacle_cm
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def encode_ev3_kernel(
     distance_cm: float, touch_left: bool, touch_right: bool, obstacle_cm: float, codes: np.ndarray, out: np.ndarray
 ) -> None:

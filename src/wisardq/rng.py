@@ -22,7 +22,7 @@ MASK64 = (1 << 64) - 1
 TWO_POW_63 = 1 << 63
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def mix64(z: np.uint64) -> np.uint64:
     """The SplitMix64 output function (Steele, Lea, Flood 2014)."""
     z = (z ^ (z >> np.uint64(30))) * MIX1
@@ -30,20 +30,20 @@ def mix64(z: np.uint64) -> np.uint64:
     return z ^ (z >> np.uint64(31))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def next_u64(state: np.ndarray) -> np.uint64:
     """Advance ``state[0]`` by the golden gamma and return the mixed 64-bit output."""
     state[0] = state[0] + GOLDEN
     return mix64(state[0])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def next_float(state: np.ndarray) -> float:
     """A float in [0, 1): the top 53 bits times 2**-53 (exact in IEEE double)."""
     return float(next_u64(state) >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def next_below(state: np.ndarray, k: int) -> int:
     """An unbiased integer in [0, k): rejection sampling on the top 63 bits.
 

@@ -22,7 +22,7 @@ from wisardq.robot import ACTIONS
 QLEARNING_STREAM = 2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def greedy(table: np.ndarray, s: int) -> int:
     best = 0
     for a in range(1, table.shape[1]):
@@ -31,14 +31,14 @@ def greedy(table: np.ndarray, s: int) -> int:
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def act(table: np.ndarray, s: int, epsilon: float, rng: np.ndarray) -> int:
     if next_float(rng) < epsilon:
         return next_below(rng, table.shape[1])
     return greedy(table, s)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def update(table: np.ndarray, s: int, a: int, r: float, s_next: int, alpha: float, gamma: float) -> None:
     m = table[s_next, 0]
     for b in range(1, table.shape[1]):

@@ -52,7 +52,7 @@ TABLE2_SIM = RewardTable(hit=-0.7, forward=1.0, spin_same=-0.1, spin_opposite=-0
 TABLE5_EV3 = RewardTable(hit=-3.0, forward=3.0, spin_same=0.5, spin_opposite=0.05)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
     """The reward of one cycle (Tables 2 and 5)."""
     if action == FORWARD:
@@ -62,7 +62,7 @@ def reward(table: np.ndarray, action: int, last_spin: int, hit: bool) -> float:
     return table[SPIN_OPPOSITE]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def next_last_spin(action: int, last_spin: int) -> int:
     """The spin direction remembered after ``action`` (forward moves keep the previous one)."""
     if action == SPIN_LEFT or action == SPIN_RIGHT:  # noqa: SIM109

@@ -22,7 +22,7 @@ from numba import njit
 INF = math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ray_segment(x: float, y: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float) -> float:
     """Distance along the unit ray (x, y) + t (dx, dy) to segment (x0, y0)-(x1, y1); inf on a miss."""
     ex = x1 - x0
@@ -43,7 +43,7 @@ def ray_segment(x: float, y: float, dx: float, dy: float, x0: float, y0: float, 
     return INF
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ray_circle(x: float, y: float, dx: float, dy: float, cx: float, cy: float, r: float) -> float:
     """Distance along the unit ray to the solid circle (cx, cy, r): 0 from inside, inf on a miss."""
     ox = x - cx
@@ -60,7 +60,7 @@ def ray_circle(x: float, y: float, dx: float, dy: float, cx: float, cy: float, r
     return -b - math.sqrt(disc)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def disc_hits_segment(x: float, y: float, r: float, x0: float, y0: float, x1: float, y1: float) -> bool:
     """Is the distance from (x, y) to the segment below r?"""
     ex = x1 - x0
@@ -77,7 +77,7 @@ def disc_hits_segment(x: float, y: float, r: float, x0: float, y0: float, x1: fl
     return qx * qx + qy * qy < r * r
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def disc_hits_circle(x: float, y: float, r: float, cx: float, cy: float, cr: float) -> bool:
     qx = x - cx
     qy = y - cy
@@ -85,7 +85,7 @@ def disc_hits_circle(x: float, y: float, r: float, cx: float, cy: float, cr: flo
     return qx * qx + qy * qy < rr * rr
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _item_ray(segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, dx: float, dy: float) -> float:
     m = segments.shape[0]
     if k < m:
@@ -94,7 +94,7 @@ def _item_ray(segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: fl
     return ray_circle(x, y, dx, dy, circles[k, 0], circles[k, 1], circles[k, 2])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _item_disc(segments: np.ndarray, circles: np.ndarray, k: int, x: float, y: float, r: float) -> bool:
     m = segments.shape[0]
     if k < m:
@@ -234,7 +234,7 @@ def cast_ray(
     return _walk(segments, circles, cell_start, cell_items, gx0, gy0, cell, nx, ny, x, y, dx, dy, i, j, max_range)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _exit_x(gx0: float, cell: float, i: int, x: float, dx: float) -> float:
     """Distance along the ray to the x border through which it leaves column i."""
     if dx > 0.0:
@@ -323,7 +323,7 @@ def disc_collides(
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def point_in_polygons(poly_xy: np.ndarray, poly_start: np.ndarray, x: float, y: float) -> bool:
     """Is (x, y) strictly inside one of the polygons? Even-odd rule per polygon.
 
@@ -348,7 +348,7 @@ def point_in_polygons(poly_xy: np.ndarray, poly_start: np.ndarray, x: float, y: 
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normalize_deg(deg: float) -> float:
     """An angle in degrees mapped to [0, 360): C ``fmod(deg, 360)``, plus 360 if negative, 0 if 360.
 

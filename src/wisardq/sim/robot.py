@@ -81,7 +81,7 @@ def sonar13_offsets_deg() -> np.ndarray:
     return SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * np.arange(SONAR13_COUNT, dtype=np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def move_kernel(
     segments: np.ndarray,
     circles: np.ndarray,
@@ -110,7 +110,7 @@ def move_kernel(
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sonar13_kernel(
     segments: np.ndarray,
     circles: np.ndarray,
@@ -145,7 +145,7 @@ def sonar13_kernel(
         out13[k] = min(max(t - radius_m, 0.0), max_range_m)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ev3_sense_kernel(
     segments: np.ndarray,
     circles: np.ndarray,

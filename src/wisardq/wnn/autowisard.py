@@ -155,7 +155,7 @@ class AutoWiSARD:
         self.counts = np.zeros(max_classes, dtype=np.int64)
         self.meta = np.zeros(2, dtype=np.int64)
         self._addr = np.empty(n, dtype=np.int64)
-        self._scratch = K.new_scratch(self.rams)
+        self._scratch = K.new_scratch.py_func(self.rams)  # plain Python: no compile for one allocation
         self._relative = score == "relative"
 
     @classmethod

@@ -32,13 +32,13 @@ META_CLASSES = 0
 META_CAP_EVENTS = 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def new_scratch(rams: np.ndarray) -> np.ndarray:
     """Scratch for one step: class scores (2 K_max) and, later, the idle RAMs of partial training (N)."""
     return np.empty(max(rams.shape[0], 2 * rams.shape[2]), dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarray) -> None:
     """out[c] = number of RAMs of class c whose addressed cell is set (cell > 0), c < n_classes."""
     out[:n_classes] = 0
@@ -48,7 +48,7 @@ def responses(rams: np.ndarray, n_classes: int, addr: np.ndarray, out: np.ndarra
             out[c] += row[c] > 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def relative_sums(rams: np.ndarray, n_classes: int, addr: np.ndarray, total: np.ndarray, peak: np.ndarray) -> None:
     """total[c] = sum over RAMs of class c's addressed counters, peak[c] = their maximum."""
     total[:n_classes] = 0
@@ -62,7 +62,7 @@ def relative_sums(rams: np.ndarray, n_classes: int, addr: np.ndarray, total: np.
                 peak[c] = v
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def best_class(
     rams: np.ndarray, n_classes: int, addr: np.ndarray, scratch: np.ndarray, relative: bool
 ) -> tuple[int, float]:
@@ -91,7 +91,7 @@ def best_class(
     return best, best_r
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def needed_response(w_min: int, n: int, count: int, theta: float) -> float:
     """The learning-control function: min(N, W_min + N * count / theta) (autowisard.md #1).
 
@@ -104,7 +104,7 @@ def needed_response(w_min: int, n: int, count: int, theta: float) -> float:
     return need
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def create_class(rams: np.ndarray, counts: np.ndarray, meta: np.ndarray, addr: np.ndarray) -> int:
     """Write every addressed cell of a fresh discriminator; return its id."""
     k = meta[META_CLASSES]
@@ -115,7 +115,7 @@ def create_class(rams: np.ndarray, counts: np.ndarray, meta: np.ndarray, addr: n
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def train_class(
     rams: np.ndarray,
     counts: np.ndarray,

@@ -41,7 +41,7 @@ def make_mapping(input_bits: int, tuple_size: int, rng: SplitMix64, max_tuple: i
     return flat.reshape(n, tuple_size)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def addresses(mapping: np.ndarray, bits: np.ndarray, out: np.ndarray) -> None:
     """out[j] = sum_k bits[mapping[j, k]] * 2**k: the cell that pattern ``bits`` reads in RAM j."""
     for j in range(mapping.shape[0]):
