@@ -21,10 +21,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
 
 from wisardq.bench import machine, peer_world, poly_world, rollout_rate
 
@@ -43,7 +40,8 @@ def plot(path: Path, xs: list[int], pts: list[dict[str, float]], xlabel: str, yl
     med = [p["median"] for p in pts]
     lo = [p["median"] - p["min"] for p in pts]
     hi = [p["max"] - p["median"] for p in pts]
-    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+    fig = Figure(figsize=(6.4, 4.0), dpi=110)
+    ax = fig.subplots()
     ax.errorbar(xs, med, yerr=[lo, hi], marker="o", capsize=3)
     ax.set_xscale("log")
     ax.set_ylim(bottom=0)
@@ -53,7 +51,6 @@ def plot(path: Path, xs: list[int], pts: list[dict[str, float]], xlabel: str, yl
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
-    plt.close(fig)
 
 
 def main() -> None:

@@ -1,6 +1,7 @@
 """Figures of a run, in the style of the seed paper (Figures 9-13, 17, 18). Plotting only: no logic.
 
-matplotlib runs on the non-interactive Agg backend so figures render on a headless machine.
+Figures are built with matplotlib's object API (``Figure``, not pyplot): no global figure state,
+nothing to close, rendering through Agg on a headless machine, and pyplot's import is skipped.
 """
 
 from __future__ import annotations
@@ -8,13 +9,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import LinearSegmentedColormap
+from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon, Rectangle
 
 from wisardq.encoding import COLS, ROWS
@@ -39,7 +37,8 @@ def draw_world(ax: Axes, world: World) -> None:
 
 def trace(path: Path, world: World, poses: np.ndarray, hits: np.ndarray, radius: float, title: str) -> None:
     """The path over the world with hits marked (Figures 10 and 12)."""
-    fig, ax = plt.subplots(figsize=(7, 7 * world.height / world.width + 0.6), dpi=DPI)
+    fig = Figure(figsize=(7, 7 * world.height / world.width + 0.6), dpi=DPI)
+    ax = fig.subplots()
     draw_world(ax, world)
     ax.plot(poses[:, 0], poses[:, 1], color="tab:blue", lw=0.9, alpha=0.8, label="path")
     hit_at = poses[1:][hits]
@@ -50,7 +49,6 @@ def trace(path: Path, world: World, poses: np.ndarray, hits: np.ndarray, radius:
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, format="png")
-    plt.close(fig)
 
 
 def curves(
@@ -62,7 +60,8 @@ def curves(
     band: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> None:
     """Curves against run cycles (states: Figures 11, 13, 17; hits: Figure 18)."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=DPI)
+    fig = Figure(figsize=(6.4, 3.6), dpi=DPI)
+    ax = fig.subplots()
     for label, ys in series:
         xs = np.arange(1, len(ys) + 1) if x is None else np.asarray(x)
         ax.plot(xs, ys, lw=1.6, label=label)
@@ -76,7 +75,6 @@ def curves(
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, format="png")
-    plt.close(fig)
 
 
 def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
@@ -101,7 +99,8 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
     """
     cols = min(10, max(1, len(images)))
     mosaic = pattern_mosaic(images, cols)
-    fig, ax = plt.subplots(figsize=(1.1 * cols + 0.4, 1.35 * (mosaic.shape[0] + 1) / (ROWS + 1) + 0.6), dpi=DPI)
+    fig = Figure(figsize=(1.1 * cols + 0.4, 1.35 * (mosaic.shape[0] + 1) / (ROWS + 1) + 0.6), dpi=DPI)
+    ax = fig.subplots()
     # cells never set are light grey, the gaps between states white, so each 6x5 grid stands out
     cmap = LinearSegmentedColormap.from_list("cells", ["#e8e8e8", "black"]).with_extremes(bad="white")
     ax.imshow(np.ma.masked_invalid(mosaic), cmap=cmap, vmin=0, vmax=1, interpolation="nearest")
@@ -120,4 +119,3 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, format="png")
-    plt.close(fig)

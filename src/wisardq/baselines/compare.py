@@ -208,14 +208,12 @@ def markdown(summary: list[dict[str, Any]], seeds: list[int], command: str, note
 
 
 def plot(path: Path, summary: list[dict[str, Any]]) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     worlds = list(dict.fromkeys(d["world"] for d in summary))
     methods = list(dict.fromkeys(d["method"] for d in summary))
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    fig = Figure(figsize=(13, 7))
+    axes = fig.subplots(2, 3)
     width = 0.8 / max(len(methods), 1)
     for ax, (key, label, _) in zip(axes.ravel(), METRICS, strict=True):
         for k, m in enumerate(methods):
@@ -237,7 +235,6 @@ def plot(path: Path, summary: list[dict[str, Any]]) -> None:
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)
-    plt.close(fig)
 
 
 def as_dicts(rows: list[RunFigures]) -> list[dict[str, Any]]:

@@ -188,12 +188,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _plot(path: Path, env_id: str, results: list[dict[str, Any]]) -> None:
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig = Figure(figsize=(7, 4))
+    ax = fig.subplots()
     for r in results:
         y = np.asarray(r["train_returns"], dtype=float)
         w = min(CURVE_WINDOW, y.size)
@@ -206,4 +204,3 @@ def _plot(path: Path, env_id: str, results: list[dict[str, Any]]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)

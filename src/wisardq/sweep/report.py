@@ -18,11 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from wisardq.errors import UsageError
 from wisardq.knowledge import write_atomic
@@ -162,12 +159,8 @@ def heatmaps(
         "states": (min(g.states_mean for g in groups), max(g.states_mean for g in groups)),
         "hit": (min(g.hit_mean for g in groups), max(g.hit_mean for g in groups)),
     }
-    fig, axes = plt.subplots(
-        2 * block,
-        ncol,
-        figsize=(1.2 + max(3.2, 0.9 * len(xs)) * ncol, 2 * block * (1.4 + max(2.2, 0.55 * len(ys)))),
-        squeeze=False,
-    )
+    fig = Figure(figsize=(1.2 + max(3.2, 0.9 * len(xs)) * ncol, 2 * block * (1.4 + max(2.2, 0.55 * len(ys)))))
+    axes = fig.subplots(2 * block, ncol, squeeze=False)
     for r, k in itertools.product(range(2), range(len(facets), block * ncol)):  # empty slots of the last row
         axes[r * block + k // ncol][k % ncol].set_visible(False)
     for c, facet in enumerate(facets):
@@ -204,7 +197,6 @@ def heatmaps(
     fig.tight_layout(rect=(0, 0, 1, 0.98))
     path = out / f"heatmap-{world}.png"
     fig.savefig(path, dpi=DPI)
-    plt.close(fig)
     return path
 
 
