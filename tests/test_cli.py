@@ -106,6 +106,17 @@ def test_json_output_is_the_metrics(tmp_path, capsys):
     assert printed["cycles"] == 100 and printed == json.loads((tmp_path / "r" / "metrics.json").read_text())
 
 
+def test_the_program_exits_quickly_with_everything_written(tmp_path):
+    # The program freezes the collector before shutdown (cli.entry); nothing may be lost by that.
+    out = tmp_path / "r"
+    p = wisardq("run", "--out", str(out), "--json", "--cycles", "120")
+    assert p.returncode == 0, p.stderr
+    printed = json.loads(p.stdout)  # the whole of stdout arrived, and it parses
+    assert printed == json.loads((out / "metrics.json").read_text())
+    assert sorted(f.name for f in out.iterdir()) == sorted(["metrics.json", "knowledge.json", *PNGS])
+    assert wisardq("run", "--cycles", "0").returncode == 2  # argparse's errors keep their exit code
+
+
 def test_worlds_lists_the_builtins(capsys):
     assert main(["worlds", "--json"]) == 0
     names = [w["name"] for w in json.loads(capsys.readouterr().out)]

@@ -2,6 +2,6 @@
 
 import sys
 
-from wisardq.cli import main
+from wisardq.cli import entry
 
-sys.exit(main())
+sys.exit(entry())

@@ -8,6 +8,7 @@ with ``add_parser(subparsers)`` and ``run(args) -> int``.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import sys
 from collections.abc import Sequence
@@ -75,5 +76,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
+def entry() -> int:
+    """The ``wisardq`` program: :func:`main`, then a quick exit.
+
+    ``gc.freeze()`` puts every live object out of the collector's reach, so the interpreter's
+    shutdown skips its final collections over some 180,000 numba and matplotlib objects: 0.3-0.4 s
+    of a 2 s ``wisardq run`` (docs/benchmarks.md). Exit handlers still run, and every file has been
+    closed by then. Only the program does this; tests and library code call :func:`main`.
+    """
+    code = main()
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(entry())
