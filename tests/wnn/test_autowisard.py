@@ -164,6 +164,18 @@ def test_mental_image_shows_what_a_class_saw():
         aw.mental_image(1)
 
 
+def test_mental_image_weighs_what_a_class_generalised_over():
+    aw = AutoWiSARD(4, 2, w_min=0.5, w_max=1.0, seed=0)
+    aw.learn(np.zeros(4, dtype=np.uint8))
+    aw.mapping = np.array([[0, 1], [2, 3]])
+    aw.rams[:] = 0
+    aw.rams[0, 0b01, 0], aw.rams[0, 0b11, 0] = 3, 1  # RAM 0 reads bits (0, 1): bit 0 always on, bit 1 once in 4
+    aw.rams[1, 0b10, 0] = 2  # RAM 1 reads bits (2, 3): bit 2 off, bit 3 on
+    assert aw.mental_image(0).tolist() == [1.0, 0.25, 0.0, 1.0]
+    aw.mapping = np.array([[0, 1], [2, 0]])  # a padded tuple reads input 0 twice: both RAMs count
+    assert aw.mental_image(0).tolist() == [(4 + 2) / (4 + 2), 0.25, 0.0, 0.0]
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [

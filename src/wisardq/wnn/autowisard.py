@@ -236,9 +236,22 @@ class AutoWiSARD:
         return int(self.counts[state])
 
     def mental_image(self, state: int) -> np.ndarray:
-        """What class ``state`` has seen, per input bit, in [0, 1] (for the Figure 9 style plots)."""
+        """What class ``state`` has seen, per input bit, in [0, 1] (for the Figure 9 style plots).
+
+        Per input bit, the share of the weight written in its RAMs that sits on cells whose address
+        has the bit set: 1.0 = the class only saw the bit on, 0.0 = only off, between = it
+        generalised over it. Plain numpy (drawing figures needs no compiled kernel); integer sums,
+        so the values are exact.
+        """
         self._check_state(state)
-        return K.mental_image(self.rams, state, self.mapping, self.config.input_bits)
+        weights = self.rams[:, :, state].astype(np.int64)  # (N, 2**n): RAM j, cell a
+        n = self.mapping.shape[1]
+        bit_set = (np.arange(weights.shape[1])[None, :] >> np.arange(n)[:, None]) & 1  # (n, 2**n)
+        on = np.zeros(self.config.input_bits, dtype=np.int64)
+        total = np.zeros(self.config.input_bits, dtype=np.int64)
+        np.add.at(on, self.mapping, weights @ bit_set.T)  # padded tuples repeat inputs: add.at sums them
+        np.add.at(total, self.mapping, np.broadcast_to(weights.sum(axis=1)[:, None], self.mapping.shape))
+        return np.divide(on, total, out=np.zeros(self.config.input_bits), where=total > 0)
 
     def memory_bytes(self) -> int:
         """Bytes held by the used part of the model (RAMs, counts, mapping)."""

@@ -254,29 +254,3 @@ def classify_many(
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
         out[p] = classify(rams, meta, mapping, relative, patterns[p], addr, scratch)
-
-
-@njit(cache=True)
-def mental_image(rams: np.ndarray, c: int, mapping: np.ndarray, input_bits: int) -> np.ndarray:
-    """Per input bit, the share of written weight in its RAMs on cells whose address has that bit set.
-
-    1.0: the class only ever saw this bit on; 0.0: only off; in between: it generalised over it.
-    """
-    on = np.zeros(input_bits, dtype=np.float64)
-    total = np.zeros(input_bits, dtype=np.float64)
-    n = mapping.shape[1]
-    for j in range(mapping.shape[0]):
-        for a in range(rams.shape[1]):
-            v = rams[j, a, c]
-            if v == 0:
-                continue
-            for k in range(n):
-                i = mapping[j, k]
-                total[i] += v
-                if (a >> k) & 1:
-                    on[i] += v
-    out = np.zeros(input_bits, dtype=np.float64)
-    for i in range(input_bits):
-        if total[i] > 0:
-            out[i] = on[i] / total[i]
-    return out
