@@ -265,10 +265,13 @@ class World:
 
     def is_free(self, x: float, y: float, radius: float) -> bool:
         """Is a robot disc of ``radius`` at (x, y) inside the world and clear of every obstacle?"""
-        return bool(_pose_free(*self.index, self.solid_xy, self.solid_start, self.size[0], self.size[1], x, y, radius))
+        out = np.zeros(1, dtype=np.bool_)
+        _free_at(*self.index, self.solid_xy, self.solid_start, self.size[0], self.size[1],
+                 np.array([x], dtype=np.float64), np.array([y], dtype=np.float64), radius, out)  # fmt: skip
+        return bool(out[0])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pose_free(
     segments: np.ndarray,
     circles: np.ndarray,
@@ -490,7 +493,7 @@ def free_pose(world: World, radius: float, rng: SplitMix64) -> tuple[float, floa
 
 
 @njit(cache=True)
-def _free_mask(
+def _free_at(
     segments: np.ndarray,
     circles: np.ndarray,
     meta: np.ndarray,
@@ -500,16 +503,17 @@ def _free_mask(
     solid_start: np.ndarray,
     width: float,
     height: float,
-    cell: float,
+    xs: np.ndarray,
+    ys: np.ndarray,
     radius: float,
     out: np.ndarray,
 ) -> None:
-    for j in range(out.shape[0]):
-        for i in range(out.shape[1]):
-            out[j, i] = _pose_free(
-                segments, circles, meta, cell_start, cell_items, solid_xy, solid_start,
-                width, height, (i + 0.5) * cell, (j + 0.5) * cell, radius,
-            )  # fmt: skip
+    """out[k] = is a robot disc of ``radius`` free at (xs[k], ys[k])? (the one kernel behind
+    :meth:`World.is_free` and :func:`coverage_cells`)."""
+    for k in range(xs.shape[0]):
+        out[k] = _pose_free(
+            segments, circles, meta, cell_start, cell_items, solid_xy, solid_start, width, height, xs[k], ys[k], radius
+        )
 
 
 def coverage_cells(world: World, cell: float = 0.25, *, radius: float) -> np.ndarray:
@@ -523,6 +527,8 @@ def coverage_cells(world: World, cell: float = 0.25, *, radius: float) -> np.nda
         raise ValueError(f"cell must be > 0, got {cell}")
     nx = max(1, math.ceil(world.size[0] / cell - 1e-9))
     ny = max(1, math.ceil(world.size[1] / cell - 1e-9))
-    out = np.zeros((ny, nx), dtype=np.bool_)
-    _free_mask(*world.index, world.solid_xy, world.solid_start, world.size[0], world.size[1], cell, radius, out)
-    return out
+    xs = np.tile((np.arange(nx) + 0.5) * cell, ny)  # cell centres, row by row
+    ys = np.repeat((np.arange(ny) + 0.5) * cell, nx)
+    out = np.zeros(nx * ny, dtype=np.bool_)
+    _free_at(*world.index, world.solid_xy, world.solid_start, world.size[0], world.size[1], xs, ys, radius, out)
+    return out.reshape(ny, nx)
