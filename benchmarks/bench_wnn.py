@@ -47,9 +47,9 @@ import numba
 import numpy as np
 from sklearn.datasets import load_digits
 
-from wisardq.bench import machine
+from wisardq.bench import autowisard_step, machine
 from wisardq.wnn import WiSARD
-from wisardq.wnn.autowisard import AutoWiSARD
+from wisardq.wnn.autowisard import AutoWiSARD, AutoWiSARDConfig
 
 HERE = Path(__file__).resolve().parent
 PEER_PY = HERE / ".venv-wisardpkg" / "bin" / "python"
@@ -139,29 +139,10 @@ def supervised(x_tr: np.ndarray, y_tr: np.ndarray, x_te: np.ndarray, y_te: np.nd
 
 
 def online_step(patterns: np.ndarray, repeats: int, **cfg: Any) -> dict[str, Any]:
-    per = []
-    for _ in range(repeats):
-        AutoWiSARD(30, **cfg).learn_many(patterns[:10])
-        aw = AutoWiSARD(30, **cfg)
-        t0 = time.perf_counter()
-        aw.learn_many(patterns)
-        per.append((time.perf_counter() - t0) / len(patterns) * 1e6)
-    aw = AutoWiSARD(30, **cfg)
-    n = min(len(patterns), 5000)
-    lat = np.empty(n)
-    for i in range(n):
-        row = patterns[i]
-        t0 = time.perf_counter_ns()
-        aw.learn(row)
-        lat[i] = (time.perf_counter_ns() - t0) / 1e3
-    lat = lat[n // 10 :]
-    return {
-        "config": cfg,
-        "compiled_us": {"median": statistics.median(per), "min": min(per), "max": max(per)},
-        "python_call_us_median": float(np.median(lat)),
-        "python_call_us_p90": float(np.percentile(lat, 90)),
-        "classes": aw.n_classes,
-    }
+    """wisardq.bench.autowisard_step for an AutoWiSARD of 30 bits with ``cfg`` over its defaults."""
+    r = autowisard_step(patterns, repeats, AutoWiSARDConfig(input_bits=30, **cfg))
+    compiled = r.pop("compiled").to_dict()
+    return {"config": cfg, "compiled_us": {k: compiled[k] for k in ("median", "min", "max")}, **r}
 
 
 # -------------------------------------------------------------------------------------- clusterer

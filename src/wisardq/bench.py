@@ -49,7 +49,7 @@ from wisardq.robot import SonarReading
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.rollout import AgentArrays, run_batch
 from wisardq.sim.world import World, world_from_dict
-from wisardq.wnn.autowisard import AutoWiSARD
+from wisardq.wnn.autowisard import AutoWiSARD, AutoWiSARDConfig
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 
 # The peers' body and lidar: radius 0.2 m, range 5 m from the centre (ours is from the surface).
@@ -163,9 +163,10 @@ def robot_patterns(world: World, cycles: int, seed: int = 0) -> np.ndarray:
     return pats
 
 
-def autowisard_step(patterns: np.ndarray, repeats: int) -> dict[str, Any]:
-    """One learn step of a paper-sim AutoWiSARD: in a compiled loop (learn_many) and called from Python."""
-    cfg = preset(PRESET).autowisard
+def autowisard_step(patterns: np.ndarray, repeats: int, cfg: AutoWiSARDConfig | None = None) -> dict[str, Any]:
+    """One learn step of an AutoWiSARD (default: paper-sim's) in a compiled loop (learn_many) and
+    called from Python."""
+    cfg = cfg or preset(PRESET).autowisard
     per_step = []
     for _ in range(repeats):
         aw = AutoWiSARD.from_config(cfg)
