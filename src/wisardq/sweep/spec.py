@@ -30,8 +30,6 @@ agent would refuse is an error before any work (or, with ``invalid: skip``, a dr
 
 from __future__ import annotations
 
-import dataclasses
-import difflib
 import hashlib
 import itertools
 import json
@@ -43,11 +41,23 @@ from typing import Any
 import yaml
 
 from wisardq.errors import UsageError
-from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
+from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS
 from wisardq.runner import DEFAULT_CYCLES
-from wisardq.sim.robot import SimRobot
+from wisardq.settings import (  # the parameter table lives in wisardq.settings (shared with ``run --set``)
+    PARAMS,
+    SECTIONS,
+    Param,
+    Setting,
+    agent_config,
+    check_setting,
+    lookup,
+    robot_params,
+)
+from wisardq.settings import coerce as _coerce
+from wisardq.settings import is_int as _is_int
+from wisardq.settings import is_number as _is_number
+from wisardq.settings import suggest as _suggest
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
-from wisardq.wnn.autowisard import SCORES
 
 KeyPath = tuple[str | int, ...]
 
@@ -55,61 +65,23 @@ TOP_KEYS = ("robot", "preset", "worlds", "cycles", "seeds", "fixed", "grid", "ra
 RANDOM_KEYS = ("samples", "seed", "params")
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
 MAX_RUNS = 10_000_000
-
-
-@dataclass(frozen=True)
-class Param:
-    """A sweepable parameter: ``section.field`` with its value type (float, int, bool, or str from
-    ``choices``; theta may be null)."""
-
-    name: str
-    kind: type
-    nullable: bool = False
-    robots: tuple[str, ...] = ROBOTS
-    choices: tuple[str, ...] = ()
-
-    @property
-    def section(self) -> str:
-        return self.name.split(".", 1)[0]
-
-    @property
-    def field(self) -> str:
-        return self.name.split(".", 1)[1]
-
-    @property
-    def shape(self) -> bool:
-        """True when the value changes array shapes (runs of different values cannot share a batch)."""
-        return self.name in ("autowisard.tuple_size", "autowisard.max_classes")
-
-
-PARAMS: dict[str, Param] = {
-    p.name: p
-    for p in (
-        Param("autowisard.tuple_size", int),
-        Param("autowisard.w_min", float),
-        Param("autowisard.w_max", float),
-        Param("autowisard.theta", float, nullable=True),
-        Param("autowisard.partial", bool),
-        Param("autowisard.score", str, choices=SCORES),
-        Param("autowisard.max_classes", int),  # qlearning.max_states follows it
-        Param("qlearning.alpha", float),
-        Param("qlearning.gamma", float),
-        Param("qlearning.epsilon", float),
-        Param("encoder.threshold", float),
-        Param("rewards.hit", float),
-        Param("rewards.forward", float),
-        Param("rewards.spin_same", float),
-        Param("rewards.spin_opposite", float),
-        Param("robot.step_m", float),
-        Param("robot.spin_deg", float),
-        Param("robot.radius_m", float),
-        Param("robot.max_range_m", float),
-        Param("robot.touch_reach_m", float, robots=("ev3",)),
-    )
-}
-SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "robot")
-
-Setting = dict[str, Any]  # parameter name -> value (already of the parameter's type)
+# The parameters (PARAMS, Param, SECTIONS) and agent_config / robot_params / check_setting are in
+# wisardq.settings: add a key there, with one Param line, and sweeps and ``wisardq run --set`` both take it.
+__all__ = [
+    "PARAMS",
+    "SECTIONS",
+    "Param",
+    "RunSpec",
+    "Setting",
+    "Spec",
+    "SpecError",
+    "agent_config",
+    "check_setting",
+    "load_spec",
+    "robot_params",
+    "run_id",
+    "shape_key",
+]
 
 
 class SpecError(UsageError):
@@ -193,41 +165,6 @@ def shape_key(setting: Setting) -> tuple[int, int]:
     )
 
 
-# ------------------------------------------------------------------------------------------- configs
-
-
-def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
-    """``base`` with the agent parameters of ``setting`` (``robot.*`` are left out; see :func:`robot_params`)."""
-    by_section: dict[str, dict[str, Any]] = {}
-    for name, value in setting.items():
-        p = PARAMS[name]
-        if p.section != "robot":
-            by_section.setdefault(p.section, {})[p.field] = value
-    parts: dict[str, Any] = {}
-    for section in ("autowisard", "qlearning", "encoder", "rewards"):
-        if section in by_section:
-            parts[section] = dataclasses.replace(getattr(base, section), **by_section[section])
-    if "max_classes" in by_section.get("autowisard", {}):  # one Q row per state: the Q table follows the cap
-        q = parts.get("qlearning", base.qlearning)
-        parts["qlearning"] = dataclasses.replace(q, max_states=by_section["autowisard"]["max_classes"])
-    return dataclasses.replace(base, **parts) if parts else base
-
-
-def robot_params(setting: Setting) -> dict[str, Any]:
-    return {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
-
-
-def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
-    """None if the agent and robot accept the setting, else what they said."""
-    try:
-        cfg = agent_config(PRESETS[preset], setting)
-        cfg.with_seed(0)
-        SimRobot(world, robot, seed=0, **robot_params(setting))
-    except (ValueError, TypeError) as e:
-        return str(e)
-    return None
-
-
 # -------------------------------------------------------------------------------------------- loading
 
 
@@ -273,55 +210,12 @@ def _lines(node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int], dups: list
             _lines(item, (*path, i), lines, dups)
 
 
-def _suggest(word: str, choices: list[str] | tuple[str, ...]) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def _is_int(v: Any) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool)
-
-
-def _is_number(v: Any) -> bool:
-    return (isinstance(v, int | float) and not isinstance(v, bool)) and math.isfinite(v)
-
-
-def _coerce(p: Param, v: Any) -> Any:
-    """The value as the parameter's type, or raise ValueError saying what was expected."""
-    if v is None and p.nullable:
-        return None
-    if p.kind is bool:
-        if isinstance(v, bool):
-            return v
-        raise ValueError(f"expected true or false, got {v!r}")
-    if p.kind is str:
-        if v in p.choices:
-            return v
-        raise ValueError(f"expected one of {', '.join(p.choices)}, got {v!r}")
-    if p.kind is int:
-        if _is_int(v) or (isinstance(v, float) and v.is_integer()):
-            return int(v)
-        raise ValueError(f"expected an integer, got {v!r}")
-    if _is_number(v):
-        return float(v)
-    raise ValueError(f"expected a finite number{' or null' if p.nullable else ''}, got {v!r}")
-
-
 def _param(r: _Reader, path: KeyPath, name: Any, robot: str) -> Param | None:
-    if not isinstance(name, str) or name not in PARAMS:
-        text = str(name)
-        section = text.split(".", 1)[0]
-        if section not in SECTIONS:
-            r.add(path, f"unknown parameter {text!r}: expected SECTION.FIELD with SECTION one of {', '.join(SECTIONS)}")
-        else:
-            fields = [n for n in PARAMS if n.startswith(section + ".")]
-            r.add(path, f"unknown parameter {text!r}{_suggest(text, fields)}; {section} has: {', '.join(fields)}")
+    try:
+        return lookup(name, robot)
+    except ValueError as e:
+        r.add(path, str(e))
         return None
-    p = PARAMS[name]
-    if robot in ROBOTS and robot not in p.robots:
-        r.add(path, f"{name} applies to the {'/'.join(p.robots)} robot only, not {robot}")
-        return None
-    return p
 
 
 def _values(r: _Reader, path: KeyPath, p: Param, raw: Any) -> list[Any]:

@@ -1,0 +1,250 @@
+"""Settings: ``SECTION.FIELD = value`` changes to a preset, shared by sweep specs and ``--set``.
+
+One table (:data:`PARAMS`) names every key a sweep spec (``fixed``, ``grid``, ``random``) and
+``wisardq run --set KEY=VALUE`` accept, with its type; both read keys with :func:`lookup`, turn
+values into the key's type with :func:`coerce` and apply a setting with :func:`agent_config` (the
+agent's sections) and :func:`robot_params` (``robot.*``), so the keys, the coercion and the error
+messages are the same everywhere. To add a key, add one :class:`Param` line to the table: the
+field must exist on the section's config (``AutoWiSARDConfig``, ``QConfig``, ``EncoderConfig``,
+``RewardTable``) or be a keyword of :class:`~wisardq.sim.robot.SimRobot` for ``robot.*``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from wisardq.presets import PRESETS, ROBOTS, AgentConfig
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.world import World
+from wisardq.wnn.autowisard import SCORES
+
+
+@dataclass(frozen=True)
+class Param:
+    """A settable parameter: ``section.field`` with its value type (float, int, bool, or str from
+    ``choices``; theta may be null)."""
+
+    name: str
+    kind: type
+    nullable: bool = False
+    robots: tuple[str, ...] = ROBOTS
+    choices: tuple[str, ...] = ()
+
+    @property
+    def section(self) -> str:
+        return self.name.split(".", 1)[0]
+
+    @property
+    def field(self) -> str:
+        return self.name.split(".", 1)[1]
+
+    @property
+    def shape(self) -> bool:
+        """True when the value changes array shapes (runs of different values cannot share a batch)."""
+        return self.name in ("autowisard.tuple_size", "autowisard.max_classes")
+
+
+PARAMS: dict[str, Param] = {
+    p.name: p
+    for p in (
+        Param("autowisard.tuple_size", int),
+        Param("autowisard.w_min", float),
+        Param("autowisard.w_max", float),
+        Param("autowisard.theta", float, nullable=True),
+        Param("autowisard.partial", bool),
+        Param("autowisard.score", str, choices=SCORES),
+        Param("autowisard.max_classes", int),  # qlearning.max_states follows it
+        Param("qlearning.alpha", float),
+        Param("qlearning.gamma", float),
+        Param("qlearning.epsilon", float),
+        Param("encoder.threshold", float),
+        Param("rewards.hit", float),
+        Param("rewards.forward", float),
+        Param("rewards.spin_same", float),
+        Param("rewards.spin_opposite", float),
+        Param("robot.step_m", float),
+        Param("robot.spin_deg", float),
+        Param("robot.radius_m", float),
+        Param("robot.max_range_m", float),
+        Param("robot.touch_reach_m", float, robots=("ev3",)),
+    )
+}
+SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "robot")
+AGENT_SECTIONS = ("autowisard", "qlearning", "encoder", "rewards")
+
+Setting = dict[str, Any]  # parameter name -> value (already of the parameter's type)
+
+
+def suggest(word: str, choices: list[str] | tuple[str, ...]) -> str:
+    """`` (did you mean 'x'?)`` for the closest choice, or an empty string."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def is_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def is_number(v: Any) -> bool:
+    return (isinstance(v, int | float) and not isinstance(v, bool)) and math.isfinite(v)
+
+
+def lookup(name: Any, robot: str) -> Param:
+    """The parameter called ``name`` for this robot, or raise ValueError saying what exists."""
+    if not isinstance(name, str) or name not in PARAMS:
+        text = str(name)
+        section = text.split(".", 1)[0]
+        if section not in SECTIONS:
+            raise ValueError(
+                f"unknown parameter {text!r}{suggest(text, list(PARAMS))}: expected SECTION.FIELD with SECTION "
+                f"one of {', '.join(SECTIONS)}"
+            )
+        fields = [n for n in PARAMS if n.startswith(section + ".")]
+        raise ValueError(f"unknown parameter {text!r}{suggest(text, fields)}; {section} has: {', '.join(fields)}")
+    p = PARAMS[name]
+    if robot in ROBOTS and robot not in p.robots:
+        raise ValueError(f"{name} applies to the {'/'.join(p.robots)} robot only, not {robot}")
+    return p
+
+
+def coerce(p: Param, v: Any) -> Any:
+    """The value as the parameter's type, or raise ValueError saying what was expected."""
+    if v is None and p.nullable:
+        return None
+    if p.kind is bool:
+        if isinstance(v, bool):
+            return v
+        raise ValueError(f"expected true or false, got {v!r}")
+    if p.kind is str:
+        if v in p.choices:
+            return v
+        raise ValueError(f"expected one of {', '.join(p.choices)}, got {v!r}")
+    if p.kind is int:
+        if is_int(v) or (isinstance(v, float) and v.is_integer()):
+            return int(v)
+        raise ValueError(f"expected an integer, got {v!r}")
+    if is_number(v):
+        return float(v)
+    raise ValueError(f"expected a finite number{' or null' if p.nullable else ''}, got {v!r}")
+
+
+def scalar(text: str) -> Any:
+    """A command-line value as the scalar YAML would read: null, true/false, an integer, a number or a string."""
+    t = text.strip()
+    low = t.lower()
+    if low in ("null", "none", "~"):
+        return None
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return int(t)
+    except ValueError:
+        pass
+    try:
+        return float(t)
+    except ValueError:
+        return t
+
+
+def parse_assignments(items: list[str] | None, robot: str, option: str = "--set") -> Setting:
+    """``["KEY=VALUE", ...]`` as a setting for ``robot``; raise ValueError naming the item and what was expected.
+
+    Every problem is reported, one per line; a key given twice is an error.
+    """
+    setting: Setting = {}
+    problems: list[str] = []
+    for item in items or []:
+        key, eq, raw = item.partition("=")
+        key = key.strip()
+        if not eq or not key:
+            problems.append(f"{option} {item!r}: expected KEY=VALUE, e.g. qlearning.alpha=0.2")
+            continue
+        try:
+            p = lookup(key, robot)
+            value = coerce(p, scalar(raw))
+        except ValueError as e:
+            problems.append(f"{option} {item}: {e}")
+            continue
+        if p.name in setting:
+            problems.append(f"{option} {item}: {p.name} is set twice")
+            continue
+        setting[p.name] = value
+    if problems:
+        raise ValueError("\n".join(problems))
+    return setting
+
+
+def check_mapping(raw: Any, robot: str) -> Setting:
+    """A stored setting (a JSON/YAML mapping of key -> value) checked against the table; ValueError if wrong."""
+    if not isinstance(raw, dict):
+        raise ValueError(f"expected a mapping of parameter: value, got {type(raw).__name__}")
+    out: Setting = {}
+    for name, v in raw.items():
+        p = lookup(name, robot)
+        try:
+            out[p.name] = coerce(p, v)
+        except ValueError as e:
+            raise ValueError(f"{name}: {e}") from None
+    return out
+
+
+def split(setting: Setting) -> tuple[Setting, Setting]:
+    """(the agent's keys, the ``robot.*`` keys)."""
+    agent = {n: v for n, v in setting.items() if PARAMS[n].section != "robot"}
+    return agent, {n: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+
+
+def current(config: AgentConfig, name: str) -> Any:
+    """The value an agent configuration has for an agent key (not ``robot.*``)."""
+    p = PARAMS[name]
+    return getattr(getattr(config, p.section), p.field)
+
+
+def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
+    """``base`` with the agent parameters of ``setting`` (``robot.*`` are left out; see :func:`robot_params`)."""
+    by_section: dict[str, dict[str, Any]] = {}
+    for name, value in setting.items():
+        p = PARAMS[name]
+        if p.section != "robot":
+            by_section.setdefault(p.section, {})[p.field] = value
+    parts: dict[str, Any] = {}
+    for section in AGENT_SECTIONS:
+        if section in by_section:
+            parts[section] = dataclasses.replace(getattr(base, section), **by_section[section])
+    if "max_classes" in by_section.get("autowisard", {}):  # one Q row per state: the Q table follows the cap
+        q = parts.get("qlearning", base.qlearning)
+        parts["qlearning"] = dataclasses.replace(q, max_states=by_section["autowisard"]["max_classes"])
+    return dataclasses.replace(base, **parts) if parts else base
+
+
+def robot_params(setting: Setting) -> dict[str, Any]:
+    """The ``robot.*`` keys of a setting as :class:`~wisardq.sim.robot.SimRobot` keywords."""
+    return {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+
+
+def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
+    """None if the agent and robot accept the setting, else what they said."""
+    try:
+        cfg = agent_config(PRESETS[preset], setting)
+        cfg.with_seed(0)
+        SimRobot(world, robot, seed=0, **robot_params(setting))
+    except (ValueError, TypeError) as e:
+        return str(e)
+    return None
+
+
+def describe(setting: Setting) -> str:
+    """``key=value, ...`` as on the command line."""
+    return ", ".join(f"{k}={_text(v)}" for k, v in setting.items())
+
+
+def _text(v: Any) -> str:
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return str(v)
