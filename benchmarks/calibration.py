@@ -4,7 +4,9 @@
     .venv/bin/python benchmarks/calibration.py threshold   # sonar threshold t x spin angle
     .venv/bin/python benchmarks/calibration.py ev3         # EV3 step x spin angle
 
-Every row is over seeds 0..9 (paper figures) and 0..19 (2,000-cycle learning check).
+Every row is over the calibration seeds of wisardq.experiments.seeds: 0..9 (paper figures) and
+0..19 (2,000-cycle learning check). These chose the defaults; `wisardq reproduce` and the tests
+judge them on other, held-out seeds.
 """
 
 from __future__ import annotations
@@ -20,12 +22,13 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.encoding import PATTERN_BITS
+from wisardq.experiments.seeds import CALIBRATION_LEARNING_SEEDS, CALIBRATION_SEEDS
 from wisardq.presets import EncoderConfig, preset
 from wisardq.robot import FORWARD
 from wisardq.runner import Run, resolve_world, simulate_batch
 
-SEEDS = list(range(10))
-LEARN_SEEDS = list(range(20))
+SEEDS = list(CALIBRATION_SEEDS)
+LEARN_SEEDS = list(CALIBRATION_LEARNING_SEEDS)
 AW_KEYS = ("tuple_size", "w_min", "w_max", "theta", "partial")
 
 

@@ -3,6 +3,10 @@
 env1 for 500 cycles; env2 for 500 cycles from each env1 knowledge file; the EV3 in ev3-arena for
 250 cycles; and a 2,000-cycle learning check on every built-in world. All robots of an experiment
 run together in the batched kernel on every local core.
+
+Every figure is over held-out report seeds (1000-1199; the constants were calibrated on seeds
+0-9 and 0-19), given as a median or mean with its 95 % interval, and each row says whether the
+paper's figure holds. ``--seeds N`` takes the first N report seeds.
 """
 
 from __future__ import annotations
@@ -16,16 +20,29 @@ from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int
+from wisardq.cliargs import int_in
 from wisardq.experiments.reproduce import report, run_all
+from wisardq.experiments.seeds import REPORT_SEEDS
 from wisardq.runfolder import run_folder
 
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("reproduce", help="run every paper experiment over many seeds and write REPORT.md",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
-    p.add_argument("--seeds", type=positive_int, default=10, help="seeds per experiment (default 10)")
-    p.add_argument("--learning-seeds", type=int, default=20, help="seeds of the learning check (default 20; 0 skips)")
+    n = len(REPORT_SEEDS)
+    p.add_argument(
+        "--seeds",
+        type=int_in(1, n, "a number of seeds"),
+        default=n,
+        help=f"first N held-out report seeds per experiment (default all {n}: {REPORT_SEEDS.start}-"
+        f"{REPORT_SEEDS.stop - 1})",
+    )
+    p.add_argument(
+        "--learning-seeds",
+        type=int_in(0, n, "a number of seeds"),
+        default=n,
+        help=f"first N report seeds of the learning check (default {n}; 0 skips)",
+    )
     p.add_argument("--out", default="runs/reproduce", metavar="DIR", help="output folder (default runs/reproduce)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing output folder")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
@@ -38,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     verbose = not (args.quiet or args.json)
     with run_folder(out, args.overwrite) as folder:
-        results = run_all(folder, args.seeds, max(0, args.learning_seeds),
+        results = run_all(folder, args.seeds, args.learning_seeds,
                           (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)  # fmt: skip
         command = (
             "wisardq reproduce " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["reproduce"] else "wisardq reproduce"
@@ -49,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
         echo(json.dumps({"out": str(out), "rows": rows}, indent=1))
     elif not args.quiet:
         for row in rows:
-            echo(f"{'ok ' if row['ok'] else 'NO '} {row['experiment']}: {row['quantity']}: ours {row['ours']} "
-                  f"(paper {row['paper']})")  # fmt: skip
+            mark = {True: "ok ", False: "NO ", None: "-- "}[row["ok"]]
+            echo(f"{mark} {row['experiment']}: {row['quantity']}: ours {row['ours']} (paper {row['paper']}): "
+                 f"{row['reason']}")  # fmt: skip
         echo(f"report: {out}/REPORT.md")
     return 0
