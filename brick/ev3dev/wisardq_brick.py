@@ -407,6 +407,7 @@ class Agent(object):
         self.last_spin = NO_SPIN
         self.state = -1
         self.events = {CREATED: 0, TRAINED: 0, RECOGNIZED: 0}
+        self.origin = {}  # the file's "preset" and "settings", written back unchanged (not used here)
 
     def encode(self, reading):
         """A reading -> 30 bits: (distance_cm, touch_left, touch_right) for ev3, 13 ranges for sonar13."""
@@ -590,7 +591,7 @@ def _check_q_config(ck, d):
 def to_dict(agent):
     """The knowledge dict, the same layout (and, written by :func:`dumps`, the same bytes) as wisardq's."""
     aw, q, cfg = agent.autowisard, agent.q, agent.config
-    return {
+    d = {
         "format": FORMAT,
         "version": FORMAT_VERSION,
         "robot": cfg["robot"],
@@ -611,6 +612,8 @@ def to_dict(agent):
         },
         "rng": {"autowisard": state_to_hex(aw.rng.state), "qlearning": state_to_hex(q.rng.state)},
     }
+    d.update(agent.origin)
+    return d
 
 
 def dumps(data):
@@ -689,7 +692,9 @@ def read(path):
 def from_dict(data, source="<knowledge>"):
     """Validate a knowledge dict and rebuild the agent that wrote it."""
     ck = _Checker(source)
-    top = ck.obj(data, "(top level)", ("format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"))
+    keys = TOP_KEYS + tuple(k for k in ORIGIN_KEYS if isinstance(data, dict) and k in data)
+    top = ck.obj(data, "(top level)", keys)
+    origin = _check_origin(ck, top)
     if top["format"] != FORMAT:
         raise ck.fail("format", repr(FORMAT), top["format"])
     if top["version"] != FORMAT_VERSION or isinstance(top["version"], bool):
@@ -741,7 +746,39 @@ def from_dict(data, source="<knowledge>"):
     if isinstance(last, bool) or last not in (NO_SPIN, SPIN_LEFT, SPIN_RIGHT):
         raise ck.fail("qlearning.last_spin", "-1 (none), 1 (left) or 2 (right)", last)
     agent.last_spin = last
+    agent.origin = origin
     return agent
+
+
+TOP_KEYS = ("format", "version", "robot", "encoder", "autowisard", "qlearning", "rng")
+# Optional keys: the preset and the settings (`wisardq run --set`) the agent was learned with. The
+# brick does not use them; it checks their types and writes them back, so they survive the trip.
+ORIGIN_KEYS = ("preset", "settings")
+MAX_SETTINGS = 1000
+
+
+def _check_origin(ck, top):
+    origin = {}
+    if "preset" in top:
+        preset = top["preset"]
+        if not (isinstance(preset, str) and 0 < len(preset) <= 100):
+            raise ck.fail("preset", "a preset name (a non-empty string)", "null" if preset is None else preset)
+        origin["preset"] = preset
+    if "settings" in top:
+        raw = top["settings"]
+        if not isinstance(raw, dict):
+            raise ck.fail("settings", "an object of SECTION.FIELD: value", type(raw).__name__)
+        if len(raw) > MAX_SETTINGS:
+            raise ck.fail("settings", "at most %d keys" % MAX_SETTINGS, "%d keys" % len(raw))
+        for k, v in raw.items():
+            section, dot, field = k.partition(".")
+            if not (dot and section and field):
+                raise ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k)
+            ok = v is None or isinstance(v, (bool, str)) or (isinstance(v, (int, float)) and _finite(v))
+            if not ok:
+                raise ck.fail("settings." + k, "null, true, false, a finite number or a string", v)
+        origin["settings"] = dict(raw)
+    return origin
 
 
 def _check_mapping(ck, d, awc):

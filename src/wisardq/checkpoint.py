@@ -26,6 +26,7 @@ from wisardq import atomic, knowledge
 from wisardq.errors import UsageError
 from wisardq.knowledge import KnowledgeError
 from wisardq.runner import Session, Trace, resolve_world
+from wisardq.settings import check_mapping, robot_params
 from wisardq.sim.robot import SimRobot
 
 CHECKPOINT = "checkpoint.json"
@@ -84,7 +85,8 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
         args, done, cycles = doc["args"], int(doc["done"]), int(doc["cycles"])
         agent = knowledge.from_dict(doc["knowledge"], f"{path}: knowledge")
         world = resolve_world(args["world"])
-        robot = SimRobot(world, args["robot"], pose=tuple(doc["pose"]))
+        setting = check_mapping(args.get("settings") or {}, args["robot"])  # wisardq run --set
+        robot = SimRobot(world, args["robot"], pose=tuple(doc["pose"]), **robot_params(setting, doc.get("preset")))
         with np.load(folder / doc["trace"], allow_pickle=False) as z:
             saved = {f: z[f] for f in TRACE_FIELDS}
     except (KeyError, TypeError, ValueError, OSError) as e:

@@ -6,8 +6,11 @@ Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
     encoder     {kind, threshold}
     autowisard  {config, mapping (N lists of n input positions), classes, counts, cap_events}
                 classes[c] = [[ram, address, value], ...] for every non-zero cell of class c
-    qlearning   {config, actions, rewards, table (one row per state), last_spin}
+    qlearning   {config, actions, rewards, table (one row per state), last_spin[, steps]}
+                steps (actions chosen so far) only with an epsilon schedule, whose clock it is
     rng         {autowisard: "0x<16 hex>", qlearning: "0x<16 hex>"}
+    preset      (optional) name of the preset the agent was first configured from, e.g. "paper-sim"
+    settings    (optional) the ``SECTION.FIELD: value`` changes to that preset (``--set``), {} for none
 
 Readable with nothing but a JSON parser (Python 3.5's ``json``, a few lines of Java). Loading
 validates every field and raises :class:`KnowledgeError` naming the file, the key and what was
@@ -40,12 +43,19 @@ MAX_FILE_BYTES = 64 * 1024 * 1024  # a 1,000-class model is well under 1 MiB; re
 MAX_COUNTER = 2**32 - 1
 
 
+TOP_KEYS = frozenset({"format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"})
+ORIGIN_KEYS = frozenset({"preset", "settings"})  # optional: what the agent was learned with
+
+
 class KnowledgeError(ValueError):
     """A knowledge file that cannot be loaded; the message names the file, key and expectation."""
 
 
 # -- writing ------------------------------------------------------------------------------------
-def to_dict(agent: SelfLearningAgent) -> dict[str, Any]:
+def to_dict(
+    agent: SelfLearningAgent, preset: str | None = None, settings: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """The knowledge dict; with ``preset`` (or ``settings``) it records what the agent was learned with."""
     aw, q, cfg = agent.autowisard, agent.q, agent.config
     k = aw.n_classes
     classes = []
@@ -70,9 +80,19 @@ def to_dict(agent: SelfLearningAgent) -> dict[str, Any]:
             "rewards": cfg.rewards.to_dict(),
             "table": [[float(v) for v in row] for row in q.table[: q.n_states]],
             "last_spin": agent.last_spin,
+            **({"steps": q.steps} if q.config.scheduled else {}),
         },
         "rng": {"autowisard": state_to_hex(aw.rng.get_state()), "qlearning": state_to_hex(q.rng.get_state())},
-    }
+    } | _origin_keys(preset, settings)
+
+
+def _origin_keys(preset: str | None, settings: dict[str, Any] | None) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if preset is not None:
+        out["preset"] = preset
+    if preset is not None or settings is not None:
+        out["settings"] = dict(settings or {})
+    return out
 
 
 def dumps(data: dict[str, Any]) -> str:
@@ -85,8 +105,16 @@ def write_atomic(path: str | Path, text: str, staging: Path | None = None) -> No
     atomic.write_text(path, text, staging)
 
 
-def save(path: str | Path, agent: SelfLearningAgent, staging: Path | None = None) -> None:
-    write_atomic(path, dumps(to_dict(agent)), staging)
+def save(
+    path: str | Path,
+    agent: SelfLearningAgent,
+    staging: Path | None = None,
+    *,
+    preset: str | None = None,
+    settings: dict[str, Any] | None = None,
+) -> None:
+    """Write the agent's knowledge atomically; ``preset`` and ``settings`` are recorded when given."""
+    write_atomic(path, dumps(to_dict(agent, preset, settings)), staging)
 
 
 # -- reading ------------------------------------------------------------------------------------
@@ -103,7 +131,9 @@ class _Checker:
         tail = f", got {shown}" if got is not None else ""
         return KnowledgeError(f"{self.source}: {key}: expected {expected}{tail}")
 
-    def obj(self, d: object, key: str, keys: set[str], optional: frozenset[str] = frozenset()) -> dict[str, Any]:
+    def obj(
+        self, d: object, key: str, keys: set[str] | frozenset[str], optional: frozenset[str] = frozenset()
+    ) -> dict[str, Any]:
         if not isinstance(d, dict):
             raise self.fail(key, "an object", type(d).__name__)
         missing = keys - optional - d.keys()
@@ -178,7 +208,8 @@ def read(path: str | Path) -> dict[str, Any]:
 def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearningAgent:
     """Validate a knowledge dict and rebuild the agent that wrote it."""
     ck = _Checker(source)
-    top = ck.obj(data, "(top level)", {"format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"})
+    top = ck.obj(data, "(top level)", TOP_KEYS | ORIGIN_KEYS, optional=ORIGIN_KEYS)
+    origin(top, source)
     if top["format"] != FORMAT:
         raise ck.fail("format", repr(FORMAT), top["format"])
     if top["version"] != VERSION:
@@ -197,8 +228,11 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
     awc = _autowisard_config(ck, awd["config"])
     if awc.input_bits != PATTERN_BITS:
         raise ck.fail("autowisard.config.input_bits", f"{PATTERN_BITS} for the {robot} encoder", awc.input_bits)
-    qd = ck.obj(top["qlearning"], "qlearning", {"config", "actions", "rewards", "table", "last_spin"})
+    qd = ck.obj(top["qlearning"], "qlearning", {"config", "actions", "rewards", "table", "last_spin", "steps"},
+                optional=frozenset({"steps"}))  # fmt: skip
     qc = _q_config(ck, qd["config"])
+    if qc.scheduled != ("steps" in qd):
+        raise ck.fail("qlearning.steps", "present exactly when qlearning.config has an epsilon schedule")
     actions = ck.list_(qd["actions"], "qlearning.actions", qc.n_actions)
     if tuple(actions) != ACTIONS:
         raise ck.fail("qlearning.actions", f"{list(ACTIONS)}", actions)
@@ -237,6 +271,8 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
     if last not in (NO_SPIN, 1, 2) or isinstance(last, bool):
         raise ck.fail("qlearning.last_spin", "-1 (none), 1 (left) or 2 (right)", last)
     agent.last_spin = last
+    if "steps" in qd:
+        agent.q.steps = ck.int_(qd["steps"], "qlearning.steps", 0, 2**62)
 
     rng = ck.obj(top["rng"], "rng", {"autowisard", "qlearning"})
     for name, gen in (("autowisard", aw.rng), ("qlearning", agent.q.rng)):
@@ -245,6 +281,36 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
         except ValueError as e:
             raise KnowledgeError(f"{source}: rng.{name}: {e}") from None
     return agent
+
+
+MAX_SETTINGS = 1000
+
+
+def origin(data: dict[str, Any], source: str = "<knowledge>") -> tuple[str | None, dict[str, Any]]:
+    """(preset, settings) the knowledge was learned with: (None, {}) for files that do not record them.
+
+    ``settings`` maps ``SECTION.FIELD`` keys to null, true/false, finite numbers or strings; whether
+    a key exists and fits its value is :mod:`wisardq.settings`' to say (``wisardq run`` checks it).
+    """
+    ck = _Checker(source)
+    preset = data.get("preset")
+    if preset is not None and not (isinstance(preset, str) and 0 < len(preset) <= 100):
+        raise ck.fail("preset", "a preset name (a non-empty string)", preset)
+    if "preset" in data and preset is None:
+        raise ck.fail("preset", "a preset name (a non-empty string)", "null")
+    raw = data.get("settings", {})
+    if not isinstance(raw, dict):
+        raise ck.fail("settings", "an object of SECTION.FIELD: value", type(raw).__name__)
+    if len(raw) > MAX_SETTINGS:
+        raise ck.fail("settings", f"at most {MAX_SETTINGS} keys", f"{len(raw)} keys")
+    for k, v in raw.items():
+        section, dot, field = k.partition(".")
+        if not (dot and section and field):
+            raise ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k)
+        ok = v is None or isinstance(v, bool | str) or (isinstance(v, int | float) and math.isfinite(v))
+        if not ok:
+            raise ck.fail(f"settings.{k}", "null, true, false, a finite number or a string", v)
+    return preset, dict(raw)
 
 
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
@@ -281,7 +347,12 @@ def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
 
 
 def _q_config(ck: _Checker, d: object) -> QConfig:
-    c = ck.obj(d, "qlearning.config", {"alpha", "gamma", "epsilon", "n_actions", "max_states", "seed"})
+    schedule = frozenset({"epsilon_end", "epsilon_cycles"})  # absent = the paper's constant epsilon
+    c = ck.obj(d, "qlearning.config", {"alpha", "gamma", "epsilon", "n_actions", "max_states", "seed"} | schedule,
+               optional=schedule)  # fmt: skip
+    if ("epsilon_end" in c) != ("epsilon_cycles" in c):
+        raise ck.fail("qlearning.config", "both epsilon_end and epsilon_cycles, or neither")
+    scheduled = "epsilon_end" in c
     return QConfig(
         alpha=ck.num(c["alpha"], "qlearning.config.alpha", 0, 1),
         gamma=ck.num(c["gamma"], "qlearning.config.gamma", 0, 1),
@@ -289,6 +360,8 @@ def _q_config(ck: _Checker, d: object) -> QConfig:
         n_actions=ck.int_(c["n_actions"], "qlearning.config.n_actions", len(ACTIONS), len(ACTIONS)),
         max_states=ck.int_(c["max_states"], "qlearning.config.max_states", 1, 1 << 16),
         seed=ck.int_(c["seed"], "qlearning.config.seed", 0, 2**64 - 1),
+        epsilon_end=ck.num(c["epsilon_end"], "qlearning.config.epsilon_end", 0, 1) if scheduled else None,
+        epsilon_cycles=ck.int_(c["epsilon_cycles"], "qlearning.config.epsilon_cycles", 1, 2**62) if scheduled else 0,
     )
 
 
@@ -305,8 +378,15 @@ def _load_mapping(ck: _Checker, d: object, out: np.ndarray, input_bits: int) -> 
 
 def load(path: str | Path, robot: str | None = None) -> SelfLearningAgent:
     """Load and validate a knowledge file; ``robot`` (if given) must match the file's robot."""
+    return load_with_origin(path, robot)[0]
+
+
+def load_with_origin(
+    path: str | Path, robot: str | None = None
+) -> tuple[SelfLearningAgent, str | None, dict[str, Any]]:
+    """:func:`load`, and the preset and settings the file records (:func:`origin`)."""
     data = read(path)
     agent = from_dict(data, str(path))
     if robot is not None and agent.config.robot != robot:
         raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got {agent.config.robot!r}")
-    return agent
+    return (agent, *origin(data, str(path)))

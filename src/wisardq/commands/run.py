@@ -2,6 +2,13 @@
 
 Writes a run folder with ``metrics.json``, ``knowledge.json`` and the paper's figures:
 ``trace.png`` (Figures 10, 12), ``states.png`` (11, 13, 17), ``hits.png`` (18), ``patterns.png`` (9).
+
+``--set KEY=VALUE`` (repeatable) changes one parameter of the preset, with the keys of a sweep
+spec (docs/sweeps.md), e.g. ``--set qlearning.epsilon=0 --set robot.spin_deg=45``. The preset and
+the settings are recorded in metrics.json and knowledge.json. A run from ``--knowledge FILE``
+keeps the agent the file holds: its preset and settings carry over (robot.* ones apply to the
+robot again), ``--set`` may change robot.* keys only, and an agent key or a ``--preset`` that
+contradicts the file is refused. ``--resume`` keeps the settings the run was started with.
 """
 
 from __future__ import annotations
@@ -18,12 +25,15 @@ from typing import Any
 from tqdm import tqdm
 
 from wisardq import atomic, checkpoint, knowledge, metrics, plots
+from wisardq import settings as S
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
-from wisardq.presets import PRESETS, ROBOTS
+from wisardq.knowledge import KnowledgeError
+from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.runfolder import check_target, run_folder
 from wisardq.runner import DEFAULT_CYCLES, DEFAULT_WORLD, Run, Session, resolve_world
+from wisardq.sim.world import World
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
 
@@ -40,6 +50,14 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--preset", choices=sorted(PRESETS), help="learning preset (default: the robot's paper preset)")
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the whole run (default 0)")
+    p.add_argument(
+        "--set",
+        action="append",
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="change one parameter of the preset, e.g. qlearning.epsilon=0 (repeatable; the keys of a sweep spec, "
+        "docs/sweeps.md)",
+    )
     p.add_argument("--knowledge", metavar="FILE", help="start from a knowledge file learned before")
     p.add_argument("--out", metavar="DIR", help="run folder (default runs/WORLD-ROBOT-seedS)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
@@ -58,7 +76,7 @@ def add_parser(sub: Any) -> None:
 def write_run_folder(folder: Path, r: Run, m: dict[str, Any], staging: Path | None = None) -> None:
     """metrics.json, knowledge.json and the four figures, each written atomically."""
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
-    knowledge.save(folder / "knowledge.json", r.agent, staging)
+    knowledge.save(folder / "knowledge.json", r.agent, staging, preset=r.preset, settings=m.get("settings", {}))
     t = r.trace
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
     x = metrics.curve_points(m["cycles"])
@@ -92,18 +110,77 @@ def summary(m: dict[str, Any], out: Path) -> str:
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
 
 
+def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
+    """metrics.json with the run's settings after its preset."""
+    out: dict[str, Any] = {}
+    for k, v in m.items():
+        out[k] = v
+        if k == "preset":
+            out["settings"] = dict(setting)
+    return out
+
+
+def resolve_settings(
+    args: argparse.Namespace, world: World
+) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:
+    """(preset recorded, settings recorded, agent config or None from knowledge, robot parameters) of a run.
+
+    Raises UsageError (or KnowledgeError) naming the key and what was expected, before any work.
+    """
+    try:
+        given = S.parse_assignments(args.settings, args.robot)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    name = args.preset or DEFAULT_PRESET[args.robot]
+    if PRESETS[name].robot != args.robot:
+        raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {args.robot!r}")
+    if args.knowledge is None:
+        problem = S.check_setting(args.robot, name, world, given)
+        if problem is not None:
+            raise UsageError(f"--set {S.describe(given)}: refused: {problem}")
+        return name, given, S.agent_config(PRESETS[name], given), S.robot_params(given)
+    agent, file_preset, raw = knowledge.load_with_origin(args.knowledge, robot=args.robot)
+    try:
+        learned = S.check_mapping(raw, args.robot)
+    except ValueError as e:
+        raise KnowledgeError(f"{args.knowledge}: settings: {e}") from None
+    if args.preset and file_preset and args.preset != file_preset:
+        raise UsageError(
+            f"--preset {args.preset} contradicts {args.knowledge}, which was learned with preset {file_preset!r}: "
+            "a run from a knowledge file keeps its agent (leave --preset out)"
+        )
+    for key, value in S.split(given)[0].items():
+        have = S.current(agent.config, key)
+        if have != value:
+            raise UsageError(
+                f"--set {S.describe({key: value})} contradicts {args.knowledge}, which holds "
+                f"{S.describe({key: have})}: a run from a knowledge file keeps the agent's configuration; "
+                "only robot.* keys can change"
+            )
+    setting = {**learned, **given}
+    problem = S.check_setting(args.robot, name, world, S.split(setting)[1])
+    if problem is not None:
+        raise UsageError(f"--set {S.describe(setting)}: refused: {problem}")
+    return file_preset or name, setting, None, S.robot_params(setting)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.resume:
+        if args.settings:
+            raise UsageError("--set with --resume: a resumed run keeps the settings it was started with")
         return resume(args)
     world_name = args.world or DEFAULT_WORLD[args.robot]
     world = resolve_world(world_name)
     cycles = args.cycles or DEFAULT_CYCLES[args.robot]
     out = Path(args.out or f"runs/{world.name}-{args.robot}-seed{args.seed}")
     check_target(out, args.overwrite)  # fail before the work, not after
+    label, setting, config, robot_params = resolve_settings(args, world)
     session = Session.start(world, args.robot, cycles, [args.seed], preset_name=args.preset,
-                            knowledge_in=[args.knowledge])  # fmt: skip
+                            knowledge_in=[args.knowledge], config=config, robot_params=robot_params)  # fmt: skip
+    session.presets = [label]  # from a knowledge file: the preset it was learned with
     saved = {"world": world_name, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
-             "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every}  # fmt: skip
+             "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every,
+             "settings": setting}  # fmt: skip
     if args.checkpoint_every:
         return run_checkpointed(args, session, out, saved, fresh=True)
     bar = progress_bar(args, cycles)
@@ -113,7 +190,7 @@ def run(args: argparse.Namespace) -> int:
     r = session.finish()[0]
     elapsed = time.perf_counter() - start
     bar.close()
-    m = metrics.compute(r, world_name=world_name, elapsed_s=elapsed)
+    m = with_settings(metrics.compute(r, world_name=world_name, elapsed_s=elapsed), setting)
     with run_folder(out, args.overwrite) as folder:
         write_run_folder(folder, r, m)
     return report(args, m, out)
@@ -138,7 +215,7 @@ def run_checkpointed(args: argparse.Namespace, session: Session, out: Path, save
     r = session.finish()[0]
     elapsed = time.perf_counter() - start
     bar.close()
-    m = metrics.compute(r, world_name=saved["world"], elapsed_s=elapsed)
+    m = with_settings(metrics.compute(r, world_name=saved["world"], elapsed_s=elapsed), saved.get("settings") or {})
     write_run_folder(out, r, m, staging)
     checkpoint.clear(out)
     shutil.rmtree(staging, ignore_errors=True)
