@@ -1,6 +1,8 @@
 package org.wisardq.brick;
 
 import java.io.IOException;
+import java.util.LinkedHashMap;
+import java.util.Map;
 
 /**
  * AutoWiSARD + Q-learning, the seed paper's Figure 7 loop (conformance/README.md section 6).
@@ -45,11 +47,18 @@ public final strictfp class Agent {
     private int lastSpin = RewardTable.NO_SPIN;
     private int state = -1;
     private AutoWiSARD.Event lastEvent;
+    /** The knowledge file's "preset" and "settings" (what it was learned with): kept and written back, not used. */
+    private final Map<String, Object> origin = new LinkedHashMap<String, Object>();
 
     public Agent(AgentConfig config) {
         this.config = config;
         this.autowisard = new AutoWiSARD(config.autowisard);
         this.q = new QLearner(config.qlearning);
+    }
+
+    /** The optional "preset" and "settings" keys of the knowledge this agent was loaded from (empty: none). */
+    public Map<String, Object> origin() {
+        return origin;
     }
 
     public AgentConfig config() {

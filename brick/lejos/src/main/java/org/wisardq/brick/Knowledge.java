@@ -33,7 +33,12 @@ import java.util.TreeSet;
  * autowisard  {config, mapping, classes, counts, cap_events}; classes[c] = [[ram, address, value], ...]
  * qlearning   {config, actions, rewards, table, last_spin}
  * rng         {autowisard: "0x..", qlearning: "0x.."}
+ * preset      (optional) the preset the agent was learned with, e.g. "paper-ev3"
+ * settings    (optional) {"SECTION.FIELD": value}: the changes to that preset (wisardq run --set)
  * </pre>
+ *
+ * The controller does not use preset and settings; it checks their types, keeps them with the
+ * agent ({@link Agent#origin()}) and writes them back, so they survive the trip to the brick.
  *
  * Reading validates every key (unknown, missing, wrong type, NaN/Infinity, shapes that do not fit
  * the config) and throws {@link KnowledgeException} naming the file and the key. Writing is atomic:
@@ -72,6 +77,7 @@ public final class Knowledge {
         rng.put("autowisard", SplitMix64.toHex(aw.rng().getState()));
         rng.put("qlearning", SplitMix64.toHex(q.rng().getState()));
         top.put("rng", rng);
+        top.putAll(agent.origin());
         return top;
     }
 
@@ -393,8 +399,15 @@ public final class Knowledge {
 
     public static Agent fromJson(Object data, String source) throws KnowledgeException {
         Checker ck = new Checker(source);
-        Map<String, Object> top = ck.obj(data, "(top level)", "format", "version", "robot", "encoder", "autowisard",
-                "qlearning", "rng");
+        List<String> topKeys = new ArrayList<String>(Arrays.asList("format", "version", "robot", "encoder",
+                "autowisard", "qlearning", "rng"));
+        for (String k : ORIGIN_KEYS) {
+            if (data instanceof Map && ((Map<?, ?>) data).containsKey(k)) {
+                topKeys.add(k);
+            }
+        }
+        Map<String, Object> top = ck.obj(data, "(top level)", topKeys.toArray(new String[0]));
+        Map<String, Object> origin = origin(ck, top);
         if (!FORMAT.equals(top.get("format"))) {
             throw ck.fail("format", Json.quote(FORMAT), top.get("format"));
         }
@@ -492,7 +505,49 @@ public final class Knowledge {
         aw.restore(mapping, rams, classCounts, cap, awState);
         agent.q().restore(rows, qState);
         agent.setLastSpin(((BigInteger) last).intValue());
+        agent.origin().putAll(origin);
         return agent;
+    }
+
+    /** Optional top-level keys: what the agent was learned with (wisardq's preset and --set settings). */
+    static final String[] ORIGIN_KEYS = {"preset", "settings"};
+    static final int MAX_SETTINGS = 1000;
+
+    @SuppressWarnings("unchecked")
+    private static Map<String, Object> origin(Checker ck, Map<String, Object> top) throws KnowledgeException {
+        Map<String, Object> out = new LinkedHashMap<String, Object>();
+        if (top.containsKey("preset")) {
+            Object p = top.get("preset");
+            if (!(p instanceof String) || ((String) p).isEmpty() || ((String) p).length() > 100) {
+                throw ck.fail("preset", "a preset name (a non-empty string)", p);
+            }
+            out.put("preset", p);
+        }
+        if (top.containsKey("settings")) {
+            Object raw = top.get("settings");
+            if (!(raw instanceof Map)) {
+                throw ck.fail("settings", "an object of SECTION.FIELD: value", typeName(raw));
+            }
+            Map<String, Object> m = (Map<String, Object>) raw;
+            if (m.size() > MAX_SETTINGS) {
+                throw ck.fail("settings", "at most " + MAX_SETTINGS + " keys", m.size() + " keys");
+            }
+            for (Map.Entry<String, Object> e : m.entrySet()) {
+                String k = e.getKey();
+                int dot = k.indexOf('.');
+                if (dot <= 0 || dot == k.length() - 1) {
+                    throw ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k);
+                }
+                Object v = e.getValue();
+                boolean ok = v == Json.NULL || v instanceof Boolean || v instanceof String || v instanceof BigInteger
+                        || (v instanceof Double && !((Double) v).isNaN() && !((Double) v).isInfinite());
+                if (!ok) {
+                    throw ck.fail("settings." + k, "null, true, false, a finite number or a string", v);
+                }
+            }
+            out.put("settings", new LinkedHashMap<String, Object>(m));
+        }
+        return out;
     }
 
     /**
