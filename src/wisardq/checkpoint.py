@@ -32,7 +32,7 @@ from wisardq.sim.robot import SimRobot
 CHECKPOINT = "checkpoint.json"
 FORMAT = "wisardq-checkpoint"
 VERSION = 1
-TRACE_FIELDS = ("states", "events", "n_classes", "actions", "hits", "rewards", "poses")
+TRACE_FIELDS = ("states", "events", "n_classes", "actions", "hits", "rewards", "poses", "scores")
 
 
 def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | None = None) -> None:
@@ -45,7 +45,7 @@ def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | N
     session.sync()
     done, t = session.done, session.traces[0]
     trace_name = f"trace-{done}.npz"
-    arrays = {f: getattr(t, f)[: done + 1 if f in ("states", "events", "n_classes", "poses") else done]
+    arrays = {f: getattr(t, f)[: done + 1 if f in ("states", "events", "n_classes", "poses", "scores") else done]
               for f in TRACE_FIELDS}  # fmt: skip
     with atomic.atomic_output(folder / trace_name, staging) as tmp, open(tmp, "wb") as f:
         np.savez(f, **arrays)

@@ -34,6 +34,28 @@ def coverage(run: Run) -> float:
     return float((visited & free).sum() / n_free) if n_free else 0.0
 
 
+def score_histogram(run: Run) -> list[int]:
+    """Index r counts the learn steps whose best class answered with r RAMs (N + 1 entries).
+
+    Steps without a class to score (the very first reading) are left out. With the relative score
+    r is floored to whole RAMs. Read with the window: r <= W_min created, W_min < r < W_max trained
+    (or created by the learning control), r >= W_max recognised (docs/autowisard.md).
+    """
+    n = run.agent.autowisard.config.rams
+    s = run.trace.scores
+    return np.bincount(np.clip(s[s >= 0], 0, n), minlength=n + 1).tolist()
+
+
+def class_sizes(run: Run) -> list[int]:
+    """Distinct patterns each class has absorbed (its creating pattern and every one it was trained on).
+
+    A pattern is absorbed at most once: after training, the class answers it with at least W_max
+    and it is recognised from then on, so the count of a class is its number of distinct patterns.
+    """
+    aw = run.agent.autowisard
+    return [int(v) for v in aw.counts[: aw.n_classes]]
+
+
 def curve_points(cycles: int) -> np.ndarray:
     """Cycle indices (1-based) at which curves are stored."""
     if cycles <= MAX_CURVE_POINTS:
@@ -64,6 +86,8 @@ def compute(run: Run, *, world_name: str, elapsed_s: float | None = None) -> dic
         "new_states": states - run.states_before,
         "cap_events": run.agent.autowisard.cap_events,
         "events": {name: int(events[k]) for k, name in enumerate(EVENT_NAMES)},
+        "score_histogram": score_histogram(run),
+        "class_sizes": class_sizes(run),
         "states_curve": t.n_classes[at].tolist(),
         "hits_curve": np.cumsum(t.hits)[at - 1].tolist(),
         "forward_curve": np.cumsum(forward_ok)[at - 1].tolist(),
@@ -75,6 +99,7 @@ def compute(run: Run, *, world_name: str, elapsed_s: float | None = None) -> dic
                 "spin_deg": run.robot.spin_deg,
                 "radius_m": run.robot.radius_m,
                 "max_range_m": run.robot.max_range_m,
+                "beam_rays": run.robot.beam_rays,
             },
         },
         "version": __version__,

@@ -77,6 +77,33 @@ def curves(
     fig.savefig(path, format="png")
 
 
+def banded_curves(
+    path: Path,
+    x: Sequence[int] | np.ndarray,
+    panels: Sequence[tuple[str, Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray]]]],
+    title: str,
+    band_label: str = "band over seeds",
+) -> None:
+    """Side-by-side panels of curves against run cycles, each ``(label, mean, lo, hi)`` with its band
+    (learning curves of ``wisardq compare --presets``)."""
+    fig = Figure(figsize=(5.2 * len(panels), 3.8), dpi=DPI)
+    axes = np.atleast_1d(fig.subplots(1, len(panels)))
+    xs = np.asarray(x)
+    for ax, (ylabel, series) in zip(axes, panels, strict=True):
+        for k, (label, mean, lo, hi) in enumerate(series):
+            colour = f"C{k % 10}"
+            ax.plot(xs, mean, lw=1.6, color=colour, marker="o", ms=2.5, label=label)
+            ax.fill_between(xs, lo, hi, color=colour, alpha=0.18, lw=0)
+        ax.set_xlabel("run cycles (end of block)")
+        ax.set_ylabel(ylabel)
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, title=f"mean; shaded: {band_label}", title_fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+
+
 def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
     """All 6x5 images side by side in one array, NaN in the gaps (drawn as background)."""
     n = max(1, len(images))
@@ -117,5 +144,31 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
         spine.set_visible(False)
     ax.set_ylim(mosaic.shape[0] - 0.5, -1.6)
     ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+
+
+def score_histograms(
+    path: Path, series: Sequence[tuple[str, np.ndarray, int, int]], title: str
+) -> None:
+    """Share of learn steps per winning score r (RAMs), one panel per (label, shares, W_min, W_max).
+
+    The learning window is drawn on each: r <= W_min creates, W_min < r < W_max trains, r >= W_max
+    is recognised (seed paper, Figures 5 and 6).
+    """
+    fig = Figure(figsize=(3.2 * len(series), 3.2), dpi=DPI)
+    axes = fig.subplots(1, len(series), squeeze=False)[0]
+    for ax, (label, shares, w_min, w_max) in zip(axes, series, strict=True):
+        r = np.arange(len(shares))
+        colours = ["tab:red" if v <= w_min else "tab:green" if v >= w_max else "tab:orange" for v in r]
+        ax.bar(r, np.asarray(shares) * 100, color=colours)
+        ax.axvline(w_min + 0.5, color="k", lw=0.8, ls="--")
+        ax.axvline(w_max - 0.5, color="k", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xlabel("winning score r (RAMs)")
+        ax.set_ylabel("learn steps (%)")
+        ax.set_title(label, fontsize=9)
+        ax.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, format="png")

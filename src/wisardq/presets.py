@@ -1,4 +1,5 @@
-"""Agent configurations and the paper's presets (``paper-sim``: Tables 1-3, ``paper-ev3``: Tables 4-6).
+"""Agent configurations: the paper's presets (``paper-sim``: Tables 1-3, ``paper-ev3``: Tables 4-6)
+and the navigation presets beyond the paper (``nav``, ``nav-ev3``; docs/calibration.md, issue 13).
 
 An :class:`AgentConfig` is everything the Figure 7 loop needs besides a body and a seed: which
 encoder turns readings into bits, the AutoWiSARD window, the Q-learning parameters and the reward
@@ -19,6 +20,9 @@ ROBOTS = ("sonar13", "ev3")
 
 # Table 1's distance threshold t for the simulated sonars, in metres (docs/calibration.md).
 SONAR_THRESHOLD_M = 0.08
+# nav-ev3's ultrasonic threshold in cm (docs/calibration.md): nearer than Table 4's 30 cm, so the
+# robot drives closer before it turns.
+NAV_EV3_OBSTACLE_CM = 20.0
 
 
 @dataclass(frozen=True)
@@ -95,7 +99,46 @@ PRESETS: dict[str, AgentConfig] = {
     ),
 }
 
+# Beyond the paper: presets that keep improving over 20,000 cycles (docs/calibration.md, "nav").
+# Each change was chosen by measurement on calibration seeds (wisardq.experiments.seeds):
+# - window W_min = 14, W_max = 15 of 15 RAMs: one changed sonar (two bits of Table 1) makes a new
+#   state instead of being recognised as the old one, so "wall ahead" is no longer aliased with
+#   "free ahead"; the class cap grows to 512 to hold the finer states;
+# - epsilon annealed 0.1 -> 0.02 over 10,000 cycles: explore early, then stop paying for it;
+# - a hit costs 5 forward moves and spins cost more (-0.3 / -0.5): forward into a state that hits
+#   one time in five no longer pays, and spinning in place forever (-0.3 / (1 - gamma) = -3) is
+#   worse than trying forward again, which breaks the spin loops seen with -0.1.
+NAV_REWARDS = RewardTable(hit=-5.0, forward=1.0, spin_same=-0.3, spin_opposite=-0.5)
+# nav-ev3: Table 5's forward reward, a hit twice Table 5's, and spins that cost instead of paying
+# (Table 5 pays +0.5 for a spin, so a robot that only spins earns well); ultrasonic at 20 cm.
+NAV_EV3_REWARDS = RewardTable(hit=-6.0, forward=3.0, spin_same=-0.3, spin_opposite=-0.9)
+PRESETS["nav"] = AgentConfig(
+    robot="sonar13",
+    encoder=EncoderConfig("sonar13", SONAR_THRESHOLD_M),
+    autowisard=AutoWiSARDConfig(w_min=0.9, w_max=1.0, max_classes=512),
+    qlearning=QConfig(alpha=0.1, gamma=0.9, epsilon=0.1, epsilon_end=0.02, epsilon_cycles=10_000, max_states=512),
+    rewards=NAV_REWARDS,
+)
+PRESETS["nav-ev3"] = AgentConfig(
+    robot="ev3",
+    encoder=EncoderConfig("ev3", NAV_EV3_OBSTACLE_CM),
+    autowisard=AutoWiSARDConfig(),
+    qlearning=QConfig(alpha=0.1, gamma=0.9, epsilon=0.2, epsilon_end=0.02, epsilon_cycles=10_000),
+    rewards=NAV_EV3_REWARDS,
+)
+
+# The simulated body a preset implies, as SimRobot keywords; ``robot.*`` settings override them.
+# nav's sonars are beams of 5 sub-rays (sim/robot.py, sonar13_kernel): real sonars have a beam, and
+# exact rays leave wedges in which a thin wall's tip reads "free" (issue 13). The paper presets keep
+# the paper's exact rays.
+PRESET_BODIES: dict[str, dict[str, Any]] = {"nav": {"beam_rays": 5}}
+
 DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3"}
+
+
+def preset_body(name: str | None) -> dict[str, Any]:
+    """The SimRobot keywords preset ``name`` implies (empty for the paper presets and unknown names)."""
+    return dict(PRESET_BODIES.get(name or "", {}))
 
 
 def preset(name: str) -> AgentConfig:

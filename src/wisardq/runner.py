@@ -17,7 +17,7 @@ import numpy as np
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.errors import UsageError
-from wisardq.presets import DEFAULT_PRESET, AgentConfig, preset
+from wisardq.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.rollout import AgentArrays, BatchTrace, run_batch
@@ -39,6 +39,7 @@ class Trace:
     hits: np.ndarray  # (C,) bool
     rewards: np.ndarray  # (C,)
     poses: np.ndarray  # (C + 1, 3) x, y, heading_deg
+    scores: np.ndarray  # (C + 1,) winning AutoWiSARD score of each learn, whole RAMs (-1: no class yet)
 
     @classmethod
     def empty(cls, cycles: int) -> Trace:
@@ -50,6 +51,7 @@ class Trace:
             hits=np.zeros(cycles, dtype=np.bool_),
             rewards=np.empty(cycles, dtype=np.float64),
             poses=np.empty((cycles + 1, 3), dtype=np.float64),
+            scores=np.full(cycles + 1, -1, dtype=np.int64),
         )
 
     def fill(self, out: BatchTrace, b: int, done: int, n: int) -> None:
@@ -59,6 +61,7 @@ class Trace:
         self.events[done + first : done + n + 1] = out.events[b, first : n + 1]
         self.n_classes[done + first : done + n + 1] = out.n_classes[b, first : n + 1]
         self.poses[done + first : done + n + 1] = out.poses[b, first : n + 1]
+        self.scores[done + first : done + n + 1] = out.scores[b, first : n + 1]
         self.actions[done : done + n] = out.actions[b, :n]
         self.hits[done : done + n] = out.hits[b, :n]
         self.rewards[done : done + n] = out.rewards[b, :n]
@@ -82,10 +85,21 @@ def resolve_world(name: str) -> World:
         raise UsageError(str(e)) from None
 
 
-def make_robot(world: World, robot_kind: str, seed: int, robot_params: dict[str, Any] | None = None) -> SimRobot:
-    """The simulated robot of a run with this seed (its start pose draws from stream 3)."""
+def make_robot(
+    world: World,
+    robot_kind: str,
+    seed: int,
+    robot_params: dict[str, Any] | None = None,
+    preset_name: str | None = None,
+) -> SimRobot:
+    """The simulated robot of a run with this seed (its start pose draws from stream 3).
+
+    The body is the preset's (:func:`~wisardq.presets.preset_body`, e.g. nav's beam sonars) with
+    ``robot_params`` on top.
+    """
+    params = {**preset_body(preset_name), **(robot_params or {})}
     try:
-        return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **(robot_params or {}))
+        return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **params)
     except WorldError:
         raise  # e.g. the robot cannot fit anywhere: the world's own message says so
     except (ValueError, TypeError) as e:
@@ -198,7 +212,7 @@ class Session:
         starts = knowledge_in or [None] * len(seeds)
         made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
         agents = [a for a, _ in made]
-        robots = [make_robot(world, robot_kind, s, robot_params) for s in seeds]
+        robots = [make_robot(world, robot_kind, s, robot_params, n) for s, (_, n) in zip(seeds, made, strict=True)]
         before = [a.n_states for a in agents]
         for a in agents:
             a.state = -1  # a new run starts from a new reading, whatever was learned before

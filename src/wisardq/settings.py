@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from wisardq.presets import PRESETS, ROBOTS, AgentConfig
+from wisardq.presets import PRESETS, ROBOTS, AgentConfig, preset_body
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
 from wisardq.wnn.autowisard import SCORES
@@ -61,6 +61,8 @@ PARAMS: dict[str, Param] = {
         Param("qlearning.alpha", float),
         Param("qlearning.gamma", float),
         Param("qlearning.epsilon", float),
+        Param("qlearning.epsilon_end", float, nullable=True),
+        Param("qlearning.epsilon_cycles", int),
         Param("encoder.threshold", float),
         Param("rewards.hit", float),
         Param("rewards.forward", float),
@@ -71,6 +73,7 @@ PARAMS: dict[str, Param] = {
         Param("robot.radius_m", float),
         Param("robot.max_range_m", float),
         Param("robot.touch_reach_m", float, robots=("ev3",)),
+        Param("robot.beam_rays", int, robots=("sonar13",)),
     )
 }
 SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "robot")
@@ -221,9 +224,11 @@ def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
     return dataclasses.replace(base, **parts) if parts else base
 
 
-def robot_params(setting: Setting) -> dict[str, Any]:
-    """The ``robot.*`` keys of a setting as :class:`~wisardq.sim.robot.SimRobot` keywords."""
-    return {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+def robot_params(setting: Setting, preset: str | None = None) -> dict[str, Any]:
+    """The ``robot.*`` keys of a setting as :class:`~wisardq.sim.robot.SimRobot` keywords, on top of
+    the body the preset implies (:func:`~wisardq.presets.preset_body`) when ``preset`` is given."""
+    own = {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+    return {**preset_body(preset), **own}
 
 
 def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
@@ -231,7 +236,7 @@ def check_setting(robot: str, preset: str, world: World, setting: Setting) -> st
     try:
         cfg = agent_config(PRESETS[preset], setting)
         cfg.with_seed(0)
-        SimRobot(world, robot, seed=0, **robot_params(setting))
+        SimRobot(world, robot, seed=0, **robot_params(setting, preset))
     except (ValueError, TypeError) as e:
         return str(e)
     return None

@@ -64,7 +64,7 @@ def test_sonar_is_clipped_at_zero_inside_the_body() -> None:
     out = np.zeros(13)
     world = room()
     pose = np.array([3.9, 2.0, 0.0])  # closer to the wall than the radius
-    sonar13_kernel(*world.index, pose, R, 1.5, out)
+    sonar13_kernel(*world.index, pose, R, 1.5, 1, out)
     assert out[6] == 0.0
 
 

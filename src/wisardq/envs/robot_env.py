@@ -20,7 +20,7 @@ from wisardq.presets import SONAR_THRESHOLD_M
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import KIND_CODES, P_RADIUS, P_RANGE, P_REACH, P_SPIN, P_STEP, P_THRESHOLD
+from wisardq.sim.rollout import KIND_CODES, N_PAR, P_BEAM, P_RADIUS, P_RANGE, P_REACH, P_SPIN, P_STEP, P_THRESHOLD
 from wisardq.sim.world import FREE_POSE_TRIES, World, WorldError, load_world
 
 from .kernels import sense_one, step_one
@@ -94,10 +94,11 @@ class RobotConfig:
         self.rewards = self.reward_table.as_array()
         self.random_start = bool(random_start)
         self.kind_code = KIND_CODES[kind]
-        par = np.zeros(10, dtype=np.float64)
+        par = np.zeros(N_PAR, dtype=np.float64)
         rb = self.robot
         par[P_STEP], par[P_SPIN], par[P_RADIUS] = rb.step_m, rb.spin_deg, rb.radius_m
         par[P_RANGE], par[P_REACH], par[P_THRESHOLD] = rb.max_range_m, rb.touch_reach_m, self.threshold
+        par[P_BEAM] = rb.beam_rays
         self.par = par
         self.n_sensors = 13 if sonar else 3
 

@@ -107,6 +107,7 @@ class Result:
     rows: list[Row]
     figures: list[str]
     notes: list[str] = field(default_factory=list)
+    body: list[str] = field(default_factory=list)  # Markdown printed as it is, after the figures (tables)
 
 
 def judge(est: Estimate, lo: float | None, hi: float | None, paper: float | None = None,

@@ -7,7 +7,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from wisardq import __version__
-from wisardq.experiments import env1, env2, ev3, learning
+from wisardq.experiments import env1, env2, ev3, learning, rules
 from wisardq.experiments.common import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Result
 from wisardq.experiments.seeds import CALIBRATION_LEARNING_SEEDS, CALIBRATION_SEEDS, REPORT_SEEDS, describe
 
@@ -32,6 +32,8 @@ def run_all(out: Path, seeds: int, learning_seeds: int, progress: Callable[[str]
     if learning_seeds > 0:
         note("learning")
         results.append(learning.run(report_seeds(learning_seeds), out))
+    note("how AutoWiSARD learned")
+    results.append(rules.run(ids, out))
     return results
 
 
@@ -85,6 +87,8 @@ def report(results: list[Result], command: str, elapsed_s: float) -> str:
     for r in results:
         lines += ["", f"## {r.title}", ""]
         lines += [f"![{f}]({f})" for f in r.figures]
+        if r.body:
+            lines += [""] + r.body
         if r.notes:
             lines += [""] + [f"- {n}" for n in r.notes]
     return "\n".join(lines) + "\n"

@@ -25,11 +25,23 @@ REPORT_SEEDS = range(1000, 1200)
 TEST_SEEDS = range(2000, 2100)
 """Held out from calibration and report: the bands of the paper tests."""
 
+NAV_CALIBRATION_SEEDS = range(100, 120)
+"""Seeds on which the nav and nav-ev3 presets were chosen (env1, env2, ev3-arena; docs/calibration.md)."""
+
+NAV_REPORT_SEEDS = range(3000, 3020)
+"""Held out: the learning benchmark (benchmarks/learning.py) and the nav figures of the docs."""
+
+NAV_WORLD_SEEDS = range(0, 20)
+"""Generated worlds of the learning benchmark (``wisardq worlds generate --seed S``); no constant was tuned on
+any generated world."""
+
 ALL_SETS: dict[str, range] = {
     "calibration": CALIBRATION_SEEDS,
     "calibration (learning)": CALIBRATION_LEARNING_SEEDS,
     "report": REPORT_SEEDS,
     "test": TEST_SEEDS,
+    "nav calibration": NAV_CALIBRATION_SEEDS,
+    "nav report": NAV_REPORT_SEEDS,
 }
 
 

@@ -7,6 +7,12 @@ double, so the ev3dev and leJOS controllers reproduce the same table bit for bit
 Action choice is epsilon-greedy from the portable generator: one ``random()`` draw every cycle;
 when it is below epsilon a second draw ``below(n_actions)`` picks the action, otherwise the greedy
 action (ties to the lowest index, so a fresh state tries "forward" first).
+
+Epsilon is the paper's constant (Tables 3 and 6) unless ``epsilon_end`` is set: then it is annealed
+linearly from ``epsilon`` to ``epsilon_end`` over the learner's first ``epsilon_cycles`` actions and
+stays at ``epsilon_end`` (the schedule of Mnih et al. 2015, "Human-level control through deep
+reinforcement learning"), computed as ``end + (start - end) * (1 - steps / cycles)``: three IEEE
+operations, so every implementation draws against the same value.
 """
 
 from __future__ import annotations
@@ -29,6 +35,16 @@ def greedy(table: np.ndarray, s: int) -> int:
         if table[s, a] > table[s, best]:
             best = a
     return best
+
+
+@njit(cache=True, inline="always")
+def epsilon_at(epsilon: float, epsilon_end: float, epsilon_cycles: int, steps: int) -> float:
+    """The exploration rate of action number ``steps`` (0-based) of the learner's life."""
+    if epsilon_cycles <= 0:
+        return epsilon
+    if steps >= epsilon_cycles:
+        return epsilon_end
+    return epsilon_end + (epsilon - epsilon_end) * (1.0 - steps / epsilon_cycles)
 
 
 @njit(cache=True, inline="always")
@@ -55,7 +71,11 @@ class QConfig:
 
     :param alpha: learning rate (Tables 3 and 6: 0.1).
     :param gamma: discount factor (Tables 3 and 6: 0.9).
-    :param epsilon: exploration rate (Table 3: 0.1 in simulation; Table 6: 0.2 on the EV3).
+    :param epsilon: exploration rate (Table 3: 0.1 in simulation; Table 6: 0.2 on the EV3); the
+        start of the schedule when ``epsilon_end`` is set.
+    :param epsilon_end: None (the paper: constant epsilon) or the rate reached after
+        ``epsilon_cycles`` actions by a linear anneal (beyond the paper; the ``nav`` presets).
+    :param epsilon_cycles: length of the anneal in actions (> 0 when ``epsilon_end`` is set).
     :param n_actions: number of actions (3: forward, spin left, spin right).
     :param max_states: rows preallocated; matches the AutoWiSARD class cap.
     :param seed: seed of the epsilon-greedy draws (sub-stream 2).
@@ -67,6 +87,8 @@ class QConfig:
     n_actions: int = 3
     max_states: int = 128
     seed: int = 0
+    epsilon_end: float | None = None
+    epsilon_cycles: int = 0
 
     def __post_init__(self) -> None:
         for name in ("alpha", "gamma", "epsilon"):
@@ -78,9 +100,31 @@ class QConfig:
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"{name} must be a positive integer, got {v!r}")
         check_seed(self.seed)
+        e, n = self.epsilon_end, self.epsilon_cycles
+        if e is not None and (isinstance(e, bool) or not isinstance(e, int | float) or not 0.0 <= e <= 1.0):
+            raise ValueError(f"epsilon_end must be a number in [0, 1] or None (constant epsilon), got {e!r}")
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+            raise ValueError(f"epsilon_cycles must be an integer >= 0, got {n!r}")
+        if (e is None) != (n == 0):
+            raise ValueError(
+                f"an epsilon schedule needs both epsilon_end and epsilon_cycles > 0 (got epsilon_end={e!r}, "
+                f"epsilon_cycles={n!r}); leave both unset for the paper's constant epsilon"
+            )
+
+    @property
+    def scheduled(self) -> bool:
+        return self.epsilon_end is not None
+
+    @property
+    def epsilon_end_value(self) -> float:
+        """The kernels' end rate: epsilon itself when there is no schedule."""
+        return self.epsilon if self.epsilon_end is None else float(self.epsilon_end)
 
     def to_dict(self) -> dict[str, object]:
-        return asdict(self)
+        d = asdict(self)
+        if not self.scheduled:  # the paper's constant epsilon: files stay readable by the brick controllers
+            del d["epsilon_end"], d["epsilon_cycles"]
+        return d
 
 
 class QLearner:
@@ -94,6 +138,7 @@ class QLearner:
         self.rng = SplitMix64(derive_seed(self.config.seed, QLEARNING_STREAM))
         self.table = np.zeros((self.config.max_states, self.config.n_actions), dtype=np.float64)
         self.n_states = 0
+        self.steps = 0  # actions chosen so far in the learner's life (the epsilon schedule's clock)
 
     def ensure_state(self, s: int) -> None:
         """Grow the table to hold state ``s`` (new rows are zeros)."""
@@ -101,9 +146,17 @@ class QLearner:
             raise ValueError(f"state {s} outside the table's capacity {self.config.max_states}")
         self.n_states = max(self.n_states, s + 1)
 
+    @property
+    def epsilon(self) -> float:
+        """The exploration rate of the next action."""
+        c = self.config
+        return float(epsilon_at(c.epsilon, c.epsilon_end_value, c.epsilon_cycles, self.steps))
+
     def act(self, s: int) -> int:
         self._check(s)
-        return int(act(self.table, s, self.config.epsilon, self.rng.state))
+        a = int(act(self.table, s, self.epsilon, self.rng.state))
+        self.steps += 1
+        return a
 
     def greedy(self, s: int) -> int:
         self._check(s)

@@ -37,9 +37,12 @@ from wisardq.wnn import autowisard_kernels as AW
 KIND_CODES = {"sonar13": 0, "ev3": 1}
 
 # Columns of the per-robot float parameter row (body, sensors, learners).
-P_STEP, P_SPIN, P_RADIUS, P_RANGE, P_REACH, P_THRESHOLD, P_THETA, P_ALPHA, P_GAMMA, P_EPS = range(10)
+(P_STEP, P_SPIN, P_RADIUS, P_RANGE, P_REACH, P_THRESHOLD, P_THETA, P_ALPHA, P_GAMMA, P_EPS, P_BEAM,
+ P_EPS_END) = range(12)  # fmt: skip
+N_PAR = 12
 # Columns of the per-robot integer state row.
-I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE, I_RELATIVE = range(8)
+I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE, I_RELATIVE, I_EPS_CYCLES, I_STEPS = range(10)
+N_IPAR = 10
 
 
 @njit(cache=True)
@@ -57,7 +60,10 @@ def sense_encode(
 ) -> None:
     """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``."""
     if kind == 0:
-        sonar13_kernel(segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], sensor_buf)
+        sonar13_kernel(
+            segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], int(par[P_BEAM]),
+            sensor_buf,
+        )  # fmt: skip
         encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
     else:
         ev3_sense_kernel(
@@ -146,12 +152,14 @@ def rollout_kernel(
     out_hits: np.ndarray,
     out_rewards: np.ndarray,
     out_poses: np.ndarray,
+    out_scores: np.ndarray,
     record: bool,
 ) -> None:
     """Run ``cycles`` Figure 7 cycles; if the robot has no state yet, learn its first reading first.
 
-    Outputs (when ``record``) have C + 1 rows for states/events/classes/poses (row 0 = before the
-    first cycle of this call) and C rows for actions/hits/rewards.
+    Outputs (when ``record``) have C + 1 rows for states/events/classes/poses/scores (row 0 = before
+    the first cycle of this call) and C rows for actions/hits/rewards. ``out_scores`` is the winning
+    score of each learn step in whole RAMs (-1 when there was no class yet).
     """
     kind = ipar[I_KIND]
     n = mapping.shape[0]
@@ -171,9 +179,12 @@ def rollout_kernel(
         out_poses[0, 0] = pose[0]
         out_poses[0, 1] = pose[1]
         out_poses[0, 2] = pose[2]
+        out_scores[0] = awmeta[AW.META_LAST_SCORE] if e_first >= 0 else -1
     for i in range(cycles):
         s = ipar[I_STATE]
-        a = Q.act(table, s, par[P_EPS], q_rng)
+        eps = Q.epsilon_at(par[P_EPS], par[P_EPS_END], ipar[I_EPS_CYCLES], ipar[I_STEPS])
+        a = Q.act(table, s, eps, q_rng)
+        ipar[I_STEPS] += 1
         r, hit, last_spin = body_cycle(
             segments, circles, meta, cell_start, cell_items, kind, pose, a, ipar[I_LAST_SPIN], par, rewards,
             sensor_buf, bits,
@@ -191,6 +202,7 @@ def rollout_kernel(
             out_poses[i + 1, 0] = pose[0]
             out_poses[i + 1, 1] = pose[1]
             out_poses[i + 1, 2] = pose[2]
+            out_scores[i + 1] = awmeta[AW.META_LAST_SCORE]
 
 
 @njit(cache=True, parallel=True)
@@ -219,6 +231,7 @@ def batch_rollout_kernel(
     out_hits: np.ndarray,
     out_rewards: np.ndarray,
     out_poses: np.ndarray,
+    out_scores: np.ndarray,
     record: bool,
 ) -> None:
     """:func:`rollout_kernel` for B robots in parallel; row b of every array belongs to robot b."""
@@ -227,7 +240,7 @@ def batch_rollout_kernel(
             segments, circles, meta, cell_start, cell_items, poses[b], par[b], ipar[b], rams[b], counts[b],
             awmeta[b], mappings[b], aw_rng[b], tables[b], q_rng[b], rewards[b], cycles,
             out_states[b], out_events[b], out_classes[b], out_actions[b], out_hits[b], out_rewards[b],
-            out_poses[b], record,
+            out_poses[b], out_scores[b], record,
         )  # fmt: skip
 
 
@@ -236,11 +249,11 @@ class AgentArrays:
     """The learner and body state of B robots as stacked arrays (row b = robot b)."""
 
     poses: np.ndarray  # (B, 3)
-    par: np.ndarray  # (B, 10) float64, columns P_*
-    ipar: np.ndarray  # (B, 8) int64, columns I_*
+    par: np.ndarray  # (B, N_PAR) float64, columns P_*
+    ipar: np.ndarray  # (B, N_IPAR) int64, columns I_*
     rams: np.ndarray  # (B, N, 2**n, K) uint32
     counts: np.ndarray  # (B, K)
-    awmeta: np.ndarray  # (B, 2)
+    awmeta: np.ndarray  # (B, 3)
     mappings: np.ndarray  # (B, N, n)
     aw_rng: np.ndarray  # (B, 1) uint64
     tables: np.ndarray  # (B, K, 3)
@@ -259,16 +272,18 @@ class AgentArrays:
         shapes = {(a.autowisard.rams.shape, a.q.table.shape) for a in agents}
         if len(shapes) != 1:
             raise ValueError("agents in one batch must share tuple size, class cap and input length")
-        par = np.zeros((len(agents), 10))
-        ipar = np.zeros((len(agents), 8), dtype=np.int64)
+        par = np.zeros((len(agents), N_PAR))
+        ipar = np.zeros((len(agents), N_IPAR), dtype=np.int64)
         for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
             cfg = ag.config
             par[b] = [rb.step_m, rb.spin_deg, rb.radius_m, rb.max_range_m, rb.touch_reach_m,
                       cfg.encoder.threshold, cfg.autowisard.theta_value, cfg.qlearning.alpha,
-                      cfg.qlearning.gamma, cfg.qlearning.epsilon]  # fmt: skip
+                      cfg.qlearning.gamma, cfg.qlearning.epsilon, rb.beam_rays,
+                      cfg.qlearning.epsilon_end_value]  # fmt: skip
             ipar[b] = [KIND_CODES[rb.kind], cfg.autowisard.w_min_count, cfg.autowisard.w_max_count,
                        int(cfg.autowisard.partial), ag.q.n_states, ag.last_spin, ag.state,
-                       int(cfg.autowisard.score == "relative")]  # fmt: skip
+                       int(cfg.autowisard.score == "relative"), cfg.qlearning.epsilon_cycles,
+                       ag.q.steps]  # fmt: skip
         return cls(
             poses=np.stack([rb.pose_array for rb in robots]).copy(),
             par=par,
@@ -294,6 +309,7 @@ class AgentArrays:
             ag.q.table[:] = self.tables[b]
             ag.q.rng.state[:] = self.q_rng[b]
             ag.q.n_states = int(self.ipar[b, I_QSTATES])
+            ag.q.steps = int(self.ipar[b, I_STEPS])
             ag.last_spin = int(self.ipar[b, I_LAST_SPIN])
             ag.state = int(self.ipar[b, I_STATE])
 
@@ -309,6 +325,7 @@ class BatchTrace:
     hits: np.ndarray  # (B, C)
     rewards: np.ndarray  # (B, C)
     poses: np.ndarray  # (B, C + 1, 3)
+    scores: np.ndarray  # (B, C + 1) winning score of each learn step, whole RAMs (-1: no class yet)
 
     @classmethod
     def empty(cls, b: int, cycles: int, record: bool = True) -> BatchTrace:
@@ -321,6 +338,7 @@ class BatchTrace:
             hits=np.zeros((b, max(c, 1)), dtype=np.bool_),
             rewards=np.zeros((b, max(c, 1)), dtype=np.float64),
             poses=np.zeros((b, c + 1, 3), dtype=np.float64),
+            scores=np.full((b, c + 1), -1, dtype=np.int64),
         )
 
 
@@ -338,12 +356,12 @@ def run_batch(world_index: tuple[np.ndarray, ...], arrays: AgentArrays, cycles: 
         serial(
             *world_index, a.poses[0], a.par[0], a.ipar[0], a.rams[0], a.counts[0], a.awmeta[0], a.mappings[0],
             a.aw_rng[0], a.tables[0], a.q_rng[0], a.rewards[0], cycles, out.states[0], out.events[0],
-            out.n_classes[0], out.actions[0], out.hits[0], out.rewards[0], out.poses[0], record,
+            out.n_classes[0], out.actions[0], out.hits[0], out.rewards[0], out.poses[0], out.scores[0], record,
         )  # fmt: skip
     else:
         parallel(
             *world_index, a.poses, a.par, a.ipar, a.rams, a.counts, a.awmeta, a.mappings, a.aw_rng, a.tables,
             a.q_rng, a.rewards, cycles, out.states, out.events, out.n_classes, out.actions, out.hits, out.rewards,
-            out.poses, record,
+            out.poses, out.scores, record,
         )  # fmt: skip
     return out

@@ -112,7 +112,9 @@ def simulate_mixed(
         agent, name = make_agent(robot_kind, preset_name, seed, None, agent_config(base, setting))
         agents.append(agent)
         names.append(name)
-        robots.append(SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **robot_params(setting)))
+        robots.append(
+            SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **robot_params(setting, preset_name))
+        )
     before = [a.n_states for a in agents]
     for a in agents:
         a.state = -1

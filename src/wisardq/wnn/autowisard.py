@@ -153,7 +153,7 @@ class AutoWiSARD:
         n = self.config.rams
         self.rams = np.zeros((n, 1 << tuple_size, max_classes), dtype=np.uint32)  # class-last: kernels docstring
         self.counts = np.zeros(max_classes, dtype=np.int64)
-        self.meta = np.zeros(2, dtype=np.int64)
+        self.meta = np.zeros(K.META_SIZE, dtype=np.int64)
         self._addr = np.empty(n, dtype=np.int64)
         self._scratch = K.new_scratch.py_func(self.rams)  # plain Python: no compile for one allocation
         self._relative = score == "relative"
@@ -175,6 +175,11 @@ class AutoWiSARD:
     @property
     def n_classes(self) -> int:
         return int(self.meta[K.META_CLASSES])
+
+    @property
+    def last_score(self) -> int:
+        """The winning score of the last learn step in whole RAMs (-1: there was no class to score)."""
+        return int(self.meta[K.META_LAST_SCORE])
 
     @property
     def cap_events(self) -> int:

@@ -6,7 +6,8 @@ The state of one AutoWiSARD is:
   Class-last, so one RAM cell of all classes is one contiguous row: a step adds N rows into the
   class responses with vector instructions instead of gathering N cells per class;
 * ``counts``  (K_max,) int64         - patterns each class has absorbed (created = 1);
-* ``meta``    (2,) int64             - [number of classes K, cap events];
+* ``meta``    (3,) int64             - [number of classes K, cap events, the last step's winning score
+  (floored to whole RAMs; -1 when there was no class to score)];
 * ``mapping`` (N, n) int64           - the shared tuple mapping;
 * ``rng``     (1,) uint64            - the generator state used by partial training.
 
@@ -16,6 +17,8 @@ with the decisions that ``reference/autowisard.md`` leaves open, as fixed in ``d
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -30,6 +33,8 @@ EVENT_NAMES = ("created", "trained", "recognized")
 
 META_CLASSES = 0
 META_CAP_EVENTS = 1
+META_LAST_SCORE = 2  # for the instruments: metrics.json's score_histogram (docs/autowisard.md)
+META_SIZE = 3
 
 
 @njit(cache=True, inline="always")
@@ -186,8 +191,10 @@ def learn(
     addresses(mapping, bits, addr)
     k = meta[META_CLASSES]
     if k == 0:
+        meta[META_LAST_SCORE] = -1
         return create_class(rams, counts, meta, addr), CREATED
     b, r = best_class(rams, k, addr, scratch, relative)
+    meta[META_LAST_SCORE] = int(math.floor(r))
     if r >= w_max:
         return b, RECOGNIZED
     n = addr.shape[0]
