@@ -4,6 +4,13 @@ Every method runs on the paper's tasks (env1 and env2 with the 13-sonar robot fo
 EV3 in ev3-arena for 250 cycles) for every seed, learning online from nothing; writes a Markdown
 table (mean ± std over seeds) and a plot. DQN needs the optional extra (``pip install
 'wisardq[baselines]'``) and is skipped with a note when it is missing.
+
+``--presets paper-sim,nav`` compares presets instead: learning curves (hit rate and forward share
+per block of ``--block`` cycles over ``--cycles`` cycles, mean and the middle 95 % of seeds) of the
+paper's agent configured by each preset (and ``--set KEY=VALUE`` changes), in each preset's default
+world or in ``--worlds``. It writes ``learning-curves.png`` with ``.json`` and ``.csv`` of every seed
+and block next to ``--out`` and a "Learning curves" section into ``--out``, replacing that section
+only (the baselines' tables stay; and a run without ``--presets`` keeps the section).
 """
 
 from __future__ import annotations
@@ -33,8 +40,16 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("--worlds", default=None, help="comma-separated subset of: env1, env2, ev3-arena")
     p.add_argument("--no-dqn", action="store_true", help="skip DQN even if Stable-Baselines3 is installed")
+    p.add_argument("--presets", metavar="P,Q", help="compare these presets' learning curves instead of the baselines")
+    p.add_argument("--cycles", type=positive_int, help=f"with --presets: cycles per run (default {CURVE_CYCLES})")
+    p.add_argument("--block", type=positive_int, help="with --presets: cycles per block (default cycles/20)")
+    p.add_argument("--set", action="append", dest="settings", metavar="KEY=VALUE",
+                   help="with --presets: change a parameter of every preset (as wisardq run --set)")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the per-run figures as JSON")
     p.set_defaults(func=run)
+
+
+CURVE_CYCLES = 2000
 
 
 def _subset(text: str | None, allowed: tuple[str, ...], what: str) -> tuple[str, ...]:
@@ -49,7 +64,13 @@ def _subset(text: str | None, allowed: tuple[str, ...], what: str) -> tuple[str,
 
 def run(args: argparse.Namespace) -> int:
     from wisardq.baselines import compare as C
+    from wisardq.baselines import curves as LC
 
+    if args.presets is not None:
+        return run_curves(args)
+    for given, flag in ((args.cycles, "--cycles"), (args.block, "--block"), (args.settings, "--set")):
+        if given:
+            raise UsageError(f"{flag} applies to --presets (learning curves); the baselines run the paper's tasks")
     methods = _subset(args.methods, C.METHODS, "methods")
     worlds = _subset(args.worlds, tuple(w for w, _, _ in C.PAPER_TASKS), "worlds")
     tasks = tuple(t for t in C.PAPER_TASKS if t[0] in worlds)
@@ -78,9 +99,81 @@ def run(args: argparse.Namespace) -> int:
     except ValueError:
         rel = str(plot.resolve())
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(C.markdown(summary, seeds, command.strip(), notes, rel))
+    text = C.markdown(summary, seeds, command.strip(), notes, rel)
+    kept = LC.section_of(out.read_text(encoding="utf-8")) if out.is_file() else None
+    out.write_text(text if kept is None else text.rstrip("\n") + "\n\n" + kept)  # keep the learning curves
     if args.json:
         echo(json.dumps({"out": str(out), "plot": str(plot), "runs": C.as_dicts(rows), "summary": summary}, indent=1))
     else:
         echo(f"wrote {out} and {plot}")
+    return 0
+
+
+def _relative(path: Path, doc: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(doc.resolve().parent))
+    except ValueError:
+        return str(path.resolve())
+
+
+def run_curves(args: argparse.Namespace) -> int:
+    """``--presets``: learning curves of presets over seeds (wisardq.baselines.curves)."""
+    from wisardq import atomic
+    from wisardq import settings as S
+    from wisardq.baselines import curves as LC
+    from wisardq.presets import PRESETS
+    from wisardq.runner import DEFAULT_WORLD, resolve_world
+
+    names = [t.strip() for t in args.presets.split(",") if t.strip()]
+    bad = [n for n in names if n not in PRESETS]
+    if bad or not names:
+        hint = S.suggest(bad[0], list(PRESETS)) if bad else ""
+        raise UsageError(f"--presets {args.presets!r}: unknown preset {bad[0] if bad else ''!r}{hint}; expected a "
+                         f"comma-separated list of: {', '.join(PRESETS)}")  # fmt: skip
+    if len(set(names)) != len(names):
+        raise UsageError(f"--presets {args.presets!r}: a preset is named twice")
+    if args.methods is not None or args.no_dqn:
+        raise UsageError("--methods and --no-dqn choose baselines; with --presets only the presets run")
+    setting: S.Setting = {}
+    for robot in dict.fromkeys(PRESETS[n].robot for n in names):
+        try:
+            setting = S.parse_assignments(args.settings, robot)
+        except ValueError as e:
+            raise UsageError(f"{e} (for the {robot} presets)") from None
+    worlds = None if args.worlds is None else [w.strip() for w in args.worlds.split(",") if w.strip()]
+    if worlds is not None and not worlds:
+        raise UsageError(f"--worlds {args.worlds!r}: expected a comma-separated list of world names or paths")
+    for n in names:
+        for w in worlds or [DEFAULT_WORLD[PRESETS[n].robot]]:
+            problem = S.check_setting(PRESETS[n].robot, n, resolve_world(w), setting)
+            if problem is not None:
+                raise UsageError(f"--set {S.describe(setting)}: refused for preset {n}: {problem}")
+    cycles = args.cycles or CURVE_CYCLES
+    block = args.block or max(1, cycles // 20)
+    if block > cycles:
+        raise UsageError(f"--block {block}: longer than the run ({cycles} cycles)")
+    seeds = list(range(args.seed, args.seed + args.seeds))
+    command = "wisardq compare " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["compare"] else "wisardq compare"
+    command = command.strip()
+    if not args.json:
+        echo(f"learning curves: {', '.join(names)} x {len(seeds)} seeds x {cycles} cycles ...", file=sys.stderr)
+    curves = LC.run_presets(names, seeds, cycles, block, worlds, setting)
+    out = Path(args.out)
+    plot = Path(args.plot) if args.plot else out.with_name("learning-curves.png")
+    raw_json, raw_csv = plot.with_suffix(".json"), plot.with_suffix(".csv")
+    plot.parent.mkdir(parents=True, exist_ok=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    title = f"Learning curves: {', '.join(names)}, {len(seeds)} seeds, blocks of {block} cycles"
+    with atomic.atomic_output(plot) as tmp:
+        LC.plot(tmp, curves, title)
+    LC.write_raw(raw_json, raw_csv, curves, command, setting)
+    section = LC.markdown(curves, command, setting, _relative(plot, out),
+                          [_relative(raw_json, out), _relative(raw_csv, out)])  # fmt: skip
+    old = out.read_text(encoding="utf-8") if out.is_file() else ""
+    atomic.write_text(out, LC.replace_section(old, section))
+    if args.json:
+        echo(json.dumps({"out": str(out), "plot": str(plot), "json": str(raw_json), "csv": str(raw_csv),
+                         **LC.as_dict(curves, command, setting)}, indent=1))  # fmt: skip
+    else:
+        echo(f"wrote {out} (learning curves section), {plot}, {raw_json} and {raw_csv}")
     return 0
