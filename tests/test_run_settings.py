@@ -203,3 +203,18 @@ def test_settings_module_is_the_one_table():
     assert spec.PARAMS is settings.PARAMS and spec.agent_config is settings.agent_config
     cfg = settings.agent_config(preset("paper-sim"), settings.parse_assignments(["qlearning.alpha=0.25"], "sonar13"))
     assert cfg.qlearning.alpha == 0.25 and settings.current(cfg, "qlearning.alpha") == 0.25
+
+
+def test_a_run_from_knowledge_gets_the_body_of_the_preset_it_was_learned_with(tmp_path):
+    from wisardq.presets import PRESETS, preset_body
+
+    name = next((n for n in PRESETS if preset_body(n)), None)
+    if name is None:
+        pytest.skip("no preset implies a body")
+    first, second = tmp_path / "first", tmp_path / "second"
+    assert run("--robot", PRESETS[name].robot, "--preset", name, "--out", str(first)) == 0
+    assert run("--robot", PRESETS[name].robot, "--knowledge", str(first / "knowledge.json"), "--out", str(second)) == 0
+    m = read(second / "metrics.json")
+    assert m["preset"] == name
+    for k, v in preset_body(name).items():
+        assert m["config"]["sim"][k] == v

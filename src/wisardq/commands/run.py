@@ -158,10 +158,12 @@ def resolve_settings(
                 "only robot.* keys can change"
             )
     setting = {**learned, **given}
-    problem = S.check_setting(args.robot, name, world, S.split(setting)[1])
+    label = file_preset or name
+    base = label if label in PRESETS and PRESETS[label].robot == args.robot else name
+    problem = S.check_setting(args.robot, base, world, S.split(setting)[1])
     if problem is not None:
         raise UsageError(f"--set {S.describe(setting)}: refused: {problem}")
-    return file_preset or name, setting, None, S.robot_params(setting)
+    return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
 def run(args: argparse.Namespace) -> int:
