@@ -62,3 +62,41 @@ def test_table_grows_and_checks_states():
 def test_parameters_outside_unit_interval_are_refused(field):
     with pytest.raises(ValueError, match=field):
         QConfig(**{field: 1.5})
+
+
+# -- the epsilon schedule (nav presets) ---------------------------------------------------------
+def test_epsilon_is_constant_without_a_schedule():
+    q = QLearner(QConfig(epsilon=0.3))
+    q.ensure_state(0)
+    for _ in range(50):
+        q.act(0)
+    assert q.epsilon == 0.3 and q.steps == 50
+    assert "epsilon_end" not in q.config.to_dict()  # paper files keep the keys the bricks know
+
+
+def test_epsilon_anneals_linearly_then_stays_at_the_end():
+    from wisardq.rl.qlearning import epsilon_at
+
+    assert epsilon_at(0.1, 0.02, 100, 0) == 0.1
+    assert epsilon_at(0.1, 0.02, 100, 50) == pytest.approx(0.06)
+    assert epsilon_at(0.1, 0.02, 100, 100) == 0.02
+    assert epsilon_at(0.1, 0.02, 100, 10**9) == 0.02
+    q = QLearner(QConfig(epsilon=0.5, epsilon_end=0.0, epsilon_cycles=10))
+    q.ensure_state(0)
+    seen = []
+    for _ in range(12):
+        seen.append(q.epsilon)
+        q.act(0)
+    assert seen[:10] == sorted(seen[:10], reverse=True) and seen[0] == 0.5
+    assert seen[10:] == [0.0, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [({"epsilon_end": 0.1}, "epsilon_cycles"), ({"epsilon_cycles": 5}, "epsilon_end"),
+     ({"epsilon_end": 1.5, "epsilon_cycles": 5}, "epsilon_end"),
+     ({"epsilon_end": 0.1, "epsilon_cycles": -1}, "epsilon_cycles")],
+)  # fmt: skip
+def test_a_half_given_or_out_of_range_schedule_is_refused(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        QConfig(**kwargs)

@@ -245,3 +245,35 @@ def test_ev3_bumper_reach_parameter() -> None:
     pose = (4.0 - RE - 0.02, 2.0, 0.0)  # 2 cm from the wall ahead
     assert ev3(room(), pose).touch_left
     assert not ev3(room(), pose, touch_reach_m=0.01).touch_left
+
+
+# -- beam sonars (robot.beam_rays, the nav preset's body) ----------------------------------------
+def _thin_wall_world():
+    """A zero-thickness wall almost along the line of sight, 5.5-6.5 degrees right of the heading of a robot at
+    (1, 1) heading 0: between the exact rays of S6 (0 deg) and S7 (-15 deg), its tip 5 cm from the body."""
+    from wisardq.sim.world import world_from_dict
+
+    def at(r, deg):
+        return [round(1.0 + r * math.cos(math.radians(deg)), 5), round(1.0 + r * math.sin(math.radians(deg)), 5)]
+
+    return world_from_dict({"name": "tip", "size": [4.0, 4.0], "walls": [[at(0.2, -6.5), at(1.0, -5.5)]]})
+
+
+def test_a_beam_sees_a_wall_that_the_exact_rays_miss():
+    w = _thin_wall_world()
+    ray = SimRobot(w, "sonar13", pose=(1.0, 1.0, 0.0))
+    beam = SimRobot(w, "sonar13", pose=(1.0, 1.0, 0.0), beam_rays=5)  # S6's sub-rays: 0, +-3, +-6 deg
+    exact, wide = ray.sense().ranges, beam.sense().ranges
+    assert np.all(wide <= exact)  # a beam reads the nearest echo of its sub-rays
+    assert exact[6] == exact[7] == ray.max_range_m  # both exact rays pass beside the wall: no echo
+    assert wide[6] < 0.8  # S6's beam hears it
+    assert np.array_equal(wide[:6], exact[:6])  # sonars whose beams miss it read as before
+
+
+def test_beam_rays_are_validated():
+    w = load_world("env1")
+    for bad in (0, 16, 2.5, True):
+        with pytest.raises(ValueError, match="beam_rays"):
+            SimRobot(w, "sonar13", beam_rays=bad)
+    with pytest.raises(ValueError, match="sonar13"):
+        SimRobot(w, "ev3", beam_rays=3)

@@ -88,7 +88,7 @@ def report(results: list[Result], command: str, elapsed_s: float) -> str:
         lines += ["", f"## {r.title}", ""]
         lines += [f"![{f}]({f})" for f in r.figures]
         if r.body:
-            lines += [""] + r.body
+            lines += ["", *r.body]
         if r.notes:
             lines += [""] + [f"- {n}" for n in r.notes]
     return "\n".join(lines) + "\n"

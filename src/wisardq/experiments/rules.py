@@ -95,9 +95,9 @@ def run(seeds: list[int], out: Path) -> Result:
     base = PRESETS["paper-sim"]
     for partial in (False, True):
         for theta in THETAS:
-            cfg = replace(base, autowisard=replace(base.autowisard, theta=theta, partial=partial))
-            short = simulate_batch(world, "sonar13", 500, seeds, config=cfg, preset_name="paper-sim")
-            long = simulate_batch(world, "sonar13", CHECK_CYCLES, seeds, config=cfg, preset_name="paper-sim")
+            variant = replace(base, autowisard=replace(base.autowisard, theta=theta, partial=partial))
+            short = simulate_batch(world, "sonar13", 500, seeds, config=variant, preset_name="paper-sim")
+            long = simulate_batch(world, "sonar13", CHECK_CYCLES, seeds, config=variant, preset_name="paper-sim")
             first, last, fwd = learning_check(long)
             states = np.median([r.agent.n_states for r in short])
             body.append(

@@ -194,7 +194,7 @@ def learn(
         meta[META_LAST_SCORE] = -1
         return create_class(rams, counts, meta, addr), CREATED
     b, r = best_class(rams, k, addr, scratch, relative)
-    meta[META_LAST_SCORE] = int(math.floor(r))
+    meta[META_LAST_SCORE] = math.floor(r)
     if r >= w_max:
         return b, RECOGNIZED
     n = addr.shape[0]

@@ -1,0 +1,108 @@
+"""The learning benchmark: do the presets keep improving? (issue 13, item 4)
+
+Every preset learns from nothing for CYCLES cycles on every built-in world its robot fits and on
+generated worlds (``wisardq worlds generate``), over held-out seeds. It reports the last WINDOW
+cycles: mean hit rate and forward share with 95 % intervals, and whether the ``nav`` target holds
+(hit rate <= 1 %, forward share >= 85 %). The paper presets run beside them in the same table.
+
+Seeds: runs use ``NAV_REPORT_SEEDS`` (held out); ``nav`` was calibrated on ``NAV_CALIBRATION_SEEDS``
+in env1 and env2 (wisardq.experiments.seeds), and no constant was tuned on a generated world.
+
+    .venv/bin/python benchmarks/learning.py                      # the full benchmark (a few minutes)
+    .venv/bin/python benchmarks/learning.py --out docs/learning  # and write learning.json + learning.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from wisardq.experiments import navigation as nav
+from wisardq.experiments.seeds import NAV_CALIBRATION_SEEDS, NAV_REPORT_SEEDS, NAV_WORLD_SEEDS, describe
+from wisardq.presets import PRESETS
+
+PRESET_ORDER = ("paper-sim", "nav", "paper-ev3", "nav-ev3")
+
+
+def table(cells: list[nav.Cell]) -> list[str]:
+    lines = [
+        "| preset | world | hit rate, last window | forward share, last window | coverage | states | target |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for c in cells:
+        h, f, cov = c.estimate("hit_rate"), c.estimate("forward_share"), c.estimate("coverage")
+        ok = "meets" if c.meets_target else "misses"
+        lines.append(
+            f"| {c.preset} | {c.world} | {h.text('{:.2%}')} | {f.text('{:.1%}')} | {cov.value:.2f} | "
+            f"{np.mean(c.states):.0f} | {ok} |"
+        )
+    return lines
+
+
+def summary(cells: list[nav.Cell]) -> list[str]:
+    """Per preset: the mean over the generated worlds, and how many worlds meet the target."""
+    lines = ["| preset | worlds meeting the target | generated worlds: mean hit rate | mean forward share |",
+             "|---|---|---|---|"]  # fmt: skip
+    for p in dict.fromkeys(c.preset for c in cells):
+        mine = [c for c in cells if c.preset == p]
+        gen = [c for c in mine if c.world.startswith("gen-")]
+        met = sum(c.meets_target for c in mine)
+        hit = np.mean([np.mean(c.hit_rate) for c in gen]) if gen else float("nan")
+        fwd = np.mean([np.mean(c.forward_share) for c in gen]) if gen else float("nan")
+        lines.append(f"| {p} | {met} of {len(mine)} | {hit:.2%} | {fwd:.1%} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cycles", type=int, default=20_000)
+    ap.add_argument("--window", type=int, default=2_000)
+    ap.add_argument("--seeds", type=int, default=len(NAV_REPORT_SEEDS), help="first N held-out seeds")
+    ap.add_argument("--worlds", type=int, default=len(NAV_WORLD_SEEDS), help="first N generated worlds")
+    ap.add_argument("--presets", default=",".join(PRESET_ORDER))
+    ap.add_argument("--out", type=Path, help="write learning.json and learning.md here")
+    args = ap.parse_args(argv)
+    presets = [p for p in args.presets.split(",") if p]
+    unknown = [p for p in presets if p not in PRESETS]
+    if unknown:
+        print(f"--presets: unknown {', '.join(unknown)}; expected names from {', '.join(PRESETS)}", file=sys.stderr)
+        return 2
+    seeds = list(NAV_REPORT_SEEDS)[: args.seeds]
+    world_seeds = list(NAV_WORLD_SEEDS)[: args.worlds]
+    command = "python benchmarks/learning.py " + shlex.join(argv if argv is not None else sys.argv[1:])
+    print(f"command: {command.strip()}")
+    print(f"seeds: {describe(seeds)} (held out; nav calibrated on {describe(NAV_CALIBRATION_SEEDS)})")
+    print(f"generated worlds: seeds {describe(world_seeds)}, kinds {', '.join(nav.GENERATED_KINDS)} in turn")
+    generated = nav.generated_worlds(world_seeds)
+    cells: list[nav.Cell] = []
+    t0 = time.perf_counter()
+    for p in presets:
+        for w in nav.worlds_for(PRESETS[p].robot, generated):
+            cells.append(nav.evaluate(p, w, seeds, args.cycles, args.window))
+    elapsed = time.perf_counter() - t0
+    head = (
+        f"Last {args.window} of {args.cycles} cycles, mean over {len(seeds)} held-out seeds [95 % bootstrap "
+        f"interval]; target: hit rate <= {nav.HIT_TARGET:.0%}, forward share >= {nav.FORWARD_TARGET:.0%}."
+    )
+    lines = [head, "", *summary(cells), "", *table(cells), "", f"({elapsed:.0f} s)"]
+    print("\n".join(lines))
+    if args.out:
+        args.out.mkdir(parents=True, exist_ok=True)
+        raw = {"command": command.strip(), "cycles": args.cycles, "window": args.window, "seeds": seeds,
+               "world_seeds": world_seeds, "calibration_seeds": list(NAV_CALIBRATION_SEEDS),
+               "cells": [c.to_dict() for c in cells]}  # fmt: skip
+        (args.out / "learning.json").write_text(json.dumps(raw, indent=1) + "\n")
+        md = ["# Learning benchmark", "", f"Generated by `{command.strip()}`; raw data: `learning.json`.", "",
+              *lines[:-1]]  # fmt: skip
+        (args.out / "learning.md").write_text("\n".join(md) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,88 @@
+"""Does a preset converge? Long runs on built-in and generated worlds, judged on the last cycles (issue 13).
+
+For every preset and world, all seeds run together in the batched kernel from nothing; what counts
+is the **last** ``window`` cycles: their hit rate and their forward share (successful forward
+moves), averaged over seeds with a 95 % interval (:func:`~wisardq.experiments.common.mean_ci`).
+The target of the ``nav`` presets is a hit rate <= 1 % and a forward share >= 85 % over the last
+2,000 of 20,000 cycles (``benchmarks/learning.py`` runs it; tests run short versions).
+
+The seeds and generated worlds here chose no constant: ``nav`` was calibrated on
+:data:`~wisardq.experiments.seeds.NAV_CALIBRATION_SEEDS` in env1 and env2 only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from wisardq.experiments.common import Estimate, mean_ci
+from wisardq.metrics import coverage
+from wisardq.presets import PRESETS
+from wisardq.robot import FORWARD
+from wisardq.runner import Run, resolve_world, simulate_batch
+from wisardq.sim.world import World
+from wisardq.sim.worldgen import generated_world
+
+HIT_TARGET = 0.01
+FORWARD_TARGET = 0.85
+
+# The built-in worlds each robot can drive in (ev3-arena's passages are too narrow for sonar13).
+BUILT_IN = {"sonar13": ("env1", "env2"), "ev3": ("ev3-arena", "env1", "env2")}
+GENERATED_KINDS = ("rooms", "clutter", "corridors", "mixed")
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One preset in one world: per-seed figures of the last ``window`` cycles and their means."""
+
+    preset: str
+    world: str
+    seeds: list[int]
+    hit_rate: list[float]
+    forward_share: list[float]
+    coverage: list[float]
+    states: list[int]
+
+    def estimate(self, what: str) -> Estimate:
+        return mean_ci(getattr(self, what))
+
+    @property
+    def meets_target(self) -> bool:
+        return bool(np.mean(self.hit_rate) <= HIT_TARGET and np.mean(self.forward_share) >= FORWARD_TARGET)
+
+    def to_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def generated_worlds(seeds: list[int] | range) -> list[World]:
+    """Generated worlds, kinds in turn: world seed s gets kind ``GENERATED_KINDS[i % 4]``."""
+    return [generated_world(s, GENERATED_KINDS[i % len(GENERATED_KINDS)]) for i, s in enumerate(seeds)]
+
+
+def last_window(runs: list[Run], window: int) -> tuple[list[float], list[float]]:
+    """Per run: hit rate and forward share of the last ``window`` cycles."""
+    hits = [float(r.trace.hits[-window:].mean()) for r in runs]
+    fwd = [float(((r.trace.actions[-window:] == FORWARD) & ~r.trace.hits[-window:]).mean()) for r in runs]
+    return hits, fwd
+
+
+def evaluate(preset: str, world: World, seeds: list[int], cycles: int, window: int) -> Cell:
+    """Run ``preset`` from nothing for ``cycles`` cycles on every seed; judge the last ``window``."""
+    if not 0 < window <= cycles:
+        raise ValueError(f"window must be in [1, cycles={cycles}], got {window}")
+    runs = simulate_batch(world, PRESETS[preset].robot, cycles, list(seeds), preset_name=preset)
+    hits, fwd = last_window(runs, window)
+    return Cell(
+        preset=preset,
+        world=world.name,
+        seeds=list(seeds),
+        hit_rate=hits,
+        forward_share=fwd,
+        coverage=[coverage(r) for r in runs],
+        states=[r.agent.n_states for r in runs],
+    )
+
+
+def worlds_for(robot: str, generated: list[World]) -> list[World]:
+    return [resolve_world(name) for name in BUILT_IN[robot]] + generated
