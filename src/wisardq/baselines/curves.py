@@ -132,6 +132,12 @@ def markdown(curves: list[Curves], command: str, setting: Setting, plot: str | N
         "**Hit rate**: blocked forward moves per cycle (lower is better); **forward share**: cycles that were a "
         "free forward move (higher is better). See `wisardq.baselines.curves` for the rules.",
         "",
+        "Options: `--presets P,Q` (any of: " + ", ".join(f"`{n}`" for n in PRESETS) + "), `--cycles N` (default "
+        "2000), `--block B` (cycles per block; default N/20), `--seeds S` and `--seed FIRST`, `--worlds W,V` (default: "
+        "each preset's robot's default world), `--set KEY=VALUE` (applied to every preset; the keys of `wisardq run "
+        "--set` and sweep specs, docs/sweeps.md). Only this section is rewritten; `wisardq compare` without "
+        "`--presets` rewrites the baselines above and keeps it.",
+        "",
         "| preset | robot | world | hit rate, first block | hit rate, last block | hit rate, whole run "
         "| forward share, first block | forward share, last block | forward share, whole run | states at the end |",
         "|---|---|---|---|---|---|---|---|---|---|",
