@@ -29,7 +29,7 @@ class LiveRun:
     ) -> None:
         self.world = world
         self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in)
-        self.robot = make_robot(world, robot_kind, seed)
+        self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
         self.agent.state = -1
         self.bits = self.agent.encode(self.robot.sense())
@@ -39,6 +39,7 @@ class LiveRun:
         self.trail = [self.robot.pose[:2]]
         self.hit_points: list[tuple[float, float]] = []
         self.last_action: int | None = None
+        self.last_event = "created"
 
     def step(self) -> Frame | None:
         """One cycle, then the frame to draw; None once ``cycles`` cycles are done."""
@@ -48,12 +49,20 @@ class LiveRun:
         self.bits = self.agent.encode(self.robot.sense())
         self.done += 1
         self.last_action = c.action
+        self.last_event = c.event
         if c.hit:
             self.hits += 1
             self.hit_points.append(self.robot.pose[:2])
         self.trail.append(self.robot.pose[:2])
         del self.trail[:-TRAIL]
         return self.frame()
+
+    def autowisard_line(self) -> str:
+        aw = self.agent.autowisard
+        c = aw.config
+        score = "-" if aw.last_score < 0 else f"{aw.last_score}/{c.rams}"
+        return (f"score {score} (window {c.w_min_count}/{c.w_max_count}) {self.last_event}, "
+                f"class holds {aw.class_count(self.agent.state)}")  # fmt: skip
 
     def frame(self) -> Frame:
         s = self.agent.state
@@ -64,6 +73,9 @@ class LiveRun:
             "action": ACTIONS[self.last_action] if self.last_action is not None else "-",
             "Q": "  ".join(f"{name} {v:+.2f}" for name, v in zip(ACTIONS, q, strict=True)),
             "hits": str(self.hits),
+            # How AutoWiSARD answered the last reading (issue 13): the winning score against the window,
+            # what it did, and how many patterns the state's class holds.
+            "AutoWiSARD": self.autowisard_line(),
         }
         return Frame(
             pose=self.robot.pose,

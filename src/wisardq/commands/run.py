@@ -18,6 +18,7 @@ import json
 import shutil
 import sys
 import time
+from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -95,6 +96,18 @@ def write_run_folder(folder: Path, r: Run, m: dict[str, Any], staging: Path | No
             draw(tmp)
 
 
+def score_line(m: dict[str, Any]) -> str:
+    """'r=15: 480, r=13: 12, ...': the non-empty bins of the score histogram, best score first."""
+    hist = m["score_histogram"]
+    return ", ".join(f"r={r}: {n}" for r, n in reversed(list(enumerate(hist))) if n) or "-"
+
+
+def sizes_line(sizes: list[int]) -> str:
+    """How many classes hold 1, 2, ... patterns."""
+    counts = Counter(sizes)
+    return ", ".join(f"{n} of {k} pattern{'s' if k != 1 else ''}" for k, n in sorted(counts.items())) or "-"
+
+
 def summary(m: dict[str, Any], out: Path) -> str:
     rows = [
         ("world / robot / preset", f"{m['world']} / {m['robot']} / {m['preset']}"),
@@ -104,6 +117,8 @@ def summary(m: dict[str, Any], out: Path) -> str:
         ("forward moves (share)", f"{m['forward_moves']} ({m['forward_share']:.1%})"),
         ("distance, coverage", f"{m['distance_m']:.2f} m, {m['coverage']:.1%} of free cells"),
         ("events", ", ".join(f"{k} {v}" for k, v in m["events"].items())),
+        ("winning scores", score_line(m)),
+        ("class sizes", sizes_line(m["class_sizes"])),
         ("run folder", str(out)),
     ]
     width = max(len(k) for k, _ in rows)
