@@ -45,7 +45,7 @@ def test_nav_knowledge_keeps_the_schedule_clock_and_continues(tmp_path):
     assert back.q.steps == 700 and back.q.epsilon == run.agent.q.epsilon < 0.1
     del data["qlearning"]["steps"]
     path.write_text(json.dumps(data))
-    with pytest.raises(knowledge.KnowledgeError, match="qlearning.steps"):
+    with pytest.raises(knowledge.KnowledgeError, match=r"qlearning\.steps"):
         knowledge.load(path)
 
 
