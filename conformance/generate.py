@@ -120,12 +120,18 @@ def agent_vector(
         inputs = {"patterns": [bits_str(p) for p in patterns]}
     s0, e0 = agent.start(patterns[0])
     steps = []
+    epsilons = []
     for i in range(cycles):
         s = agent.state
+        epsilons.append(agent.q.epsilon)
         a = agent.act()
         rew, s1, ev = agent.feedback(a, bool(hits[i]), patterns[i + 1])
         steps.append([s, a, rew, s1, ev])
     k = knowledge.to_dict(agent)
+    expected: dict[str, Any] = {"start": [s0, e0], "cycles": steps}
+    if cfg.qlearning.scheduled:  # the schedule's values themselves, so a replay checks them bit for bit
+        expected["epsilon"] = epsilons
+    expected["knowledge"] = {"autowisard": k["autowisard"], "qlearning": k["qlearning"], "rng": k["rng"]}
     return {
         "name": name,
         "description": description,
@@ -133,16 +139,15 @@ def agent_vector(
         "config": cfg.to_dict(),
         "input": inputs,
         "hits": hits,
-        "expected": {
-            "start": [s0, e0],
-            "cycles": steps,
-            "knowledge": {"autowisard": k["autowisard"], "qlearning": k["qlearning"], "rng": k["rng"]},
-        },
+        "expected": expected,
     }
 
 
 def agent_vectors() -> list[dict[str, Any]]:
     sim, ev3 = preset("paper-sim"), preset("paper-ev3")
+    nav_ev3 = preset("nav-ev3")
+    # nav-ev3 with its anneal shortened from 10,000 to 150 actions: 200 cycles cross its end
+    nav_ev3_short = replace(nav_ev3, qlearning=replace(nav_ev3.qlearning, epsilon_cycles=150))
     capped = replace(
         sim,
         autowisard=AutoWiSARDConfig(tuple_size=4, w_min=0.3, w_max=0.8, theta=5.0, partial=False, max_classes=6),
@@ -174,6 +179,16 @@ def agent_vectors() -> list[dict[str, Any]]:
         ),
         agent_vector(
             "agent-control-partial", "tuple 2, partial training, theta 20, epsilon 0.5", control, 12345, 400, 104
+        ),
+        agent_vector(
+            "agent-nav-ev3-readings",
+            "nav-ev3 preset (20 cm, nav-ev3 rewards) from raw EV3 readings, its epsilon schedule shortened to "
+            "0.2 -> 0.02 over 150 actions: 200 cycles anneal, then hold epsilon_end",
+            nav_ev3_short,
+            3,
+            200,
+            105,
+            use_readings=True,
         ),
     ]
 

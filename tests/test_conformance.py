@@ -75,11 +75,25 @@ def test_agent(path):
     else:
         patterns = [encode_ev3(d, left, right, cfg.encoder.threshold) for d, left, right in v["input"]["readings"]]
     assert list(agent.start(patterns[0])) == v["expected"]["start"]
+    epsilons = v["expected"].get("epsilon")  # vectors with an epsilon schedule (README §5)
+    assert (epsilons is not None) == cfg.qlearning.scheduled
     for i, expected in enumerate(v["expected"]["cycles"]):
         s = agent.state
+        if epsilons is not None:
+            assert agent.q.epsilon == epsilons[i], f"cycle {i} epsilon"
         a = agent.act()
         r, s1, ev = agent.feedback(a, bool(v["hits"][i]), patterns[i + 1])
         assert [s, a, r, s1, ev] == expected, f"cycle {i}"
     k = knowledge.to_dict(agent)
     for section in ("autowisard", "qlearning", "rng"):
         assert k[section] == v["expected"]["knowledge"][section], section
+
+
+def test_a_vector_crosses_the_end_of_an_epsilon_schedule():
+    v = load("agent-nav-ev3-readings.json")
+    q = v["config"]["qlearning"]
+    eps = v["expected"]["epsilon"]
+    n = q["epsilon_cycles"]
+    assert 0 < n < len(eps)
+    assert eps[0] == q["epsilon"] and eps[n - 1] > q["epsilon_end"] and set(eps[n:]) == {q["epsilon_end"]}
+    assert v["expected"]["knowledge"]["qlearning"]["steps"] == len(eps)

@@ -303,24 +303,45 @@ ACTIONS = ["forward", "spin_left", "spin_right"]
 NO_SPIN = -1
 
 
+def epsilon_at(epsilon, epsilon_end, epsilon_cycles, steps):
+    """The exploration rate of action number ``steps`` (0-based): constant when epsilon_cycles <= 0,
+    else annealed linearly to epsilon_end over epsilon_cycles actions (conformance/README.md §5)."""
+    if epsilon_cycles <= 0:
+        return epsilon
+    if steps >= epsilon_cycles:
+        return epsilon_end
+    return epsilon_end + (epsilon - epsilon_end) * (1.0 - float(steps) / float(epsilon_cycles))
+
+
 class QLearner(object):
     def __init__(self, config, rng_state=None):
         self.config = config
         self.alpha = config["alpha"]
         self.gamma = config["gamma"]
         self.epsilon = config["epsilon"]
+        # the optional schedule (absent = the paper's constant epsilon)
+        self.epsilon_end = config.get("epsilon_end", self.epsilon)
+        self.epsilon_cycles = config.get("epsilon_cycles", 0)
+        self.scheduled = "epsilon_end" in config
         self.n_actions = config["n_actions"]
         if rng_state is None:
             rng_state = derive_seed(config["seed"], QLEARNING_STREAM)
         self.rng = SplitMix64(rng_state)
         self.table = []
+        self.steps = 0  # actions chosen so far in the learner's life (the schedule's clock)
 
     def ensure_state(self, s):
         while len(self.table) <= s:
             self.table.append([0.0] * self.n_actions)
 
+    def current_epsilon(self):
+        """The exploration rate of the next action."""
+        return epsilon_at(self.epsilon, self.epsilon_end, self.epsilon_cycles, self.steps)
+
     def act(self, s):
-        if self.rng.random() < self.epsilon:
+        epsilon = self.current_epsilon()
+        self.steps += 1
+        if self.rng.random() < epsilon:
             return self.rng.below(self.n_actions)
         row = self.table[s]
         best = 0
@@ -350,14 +371,17 @@ def reward(rewards, action, last_spin, hit):
 
 
 # -- presets (wisardq.presets, calibrated in docs/calibration.md; a test checks they equal wisardq's) --
-def _preset(robot, threshold, epsilon, rewards):
+def _preset(robot, threshold, epsilon, rewards, w_min=0.7, w_max=0.87, max_classes=128, schedule=None):
+    """``schedule`` = (epsilon_end, epsilon_cycles) for an annealed epsilon, None for the paper's constant."""
+    q = {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": max_classes, "seed": 0}
+    if schedule is not None:
+        q["epsilon_end"], q["epsilon_cycles"] = schedule
     return {
         "robot": robot,
         "encoder": {"kind": robot, "threshold": threshold},
-        "autowisard": {"input_bits": 30, "tuple_size": 2, "w_min": 0.7, "w_max": 0.87, "theta": None,
-                       "partial": False, "max_classes": 128, "seed": 0},
-        "qlearning": {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": 128,
-                      "seed": 0},
+        "autowisard": {"input_bits": 30, "tuple_size": 2, "w_min": w_min, "w_max": w_max, "theta": None,
+                       "partial": False, "max_classes": max_classes, "seed": 0},
+        "qlearning": q,
         "rewards": rewards,
     }
 
@@ -369,6 +393,15 @@ PRESETS = {
     # §V: Table 4 encoding (30 cm), Table 5 rewards (Table 2's row order), Table 6 parameters.
     "paper-ev3": _preset("ev3", EV3_OBSTACLE_CM, 0.2,
                          {"hit": -3.0, "forward": 3.0, "spin_same": 0.5, "spin_opposite": 0.05}),
+    # Beyond the paper (docs/calibration.md): epsilon annealed to 0.02 over 10,000 actions.
+    # nav: a finer window (14, 15 of 15 RAMs), 512 classes, nav rewards (a sonar13 robot: --sim).
+    "nav": _preset("sonar13", 0.08, 0.1,
+                   {"hit": -5.0, "forward": 1.0, "spin_same": -0.3, "spin_opposite": -0.5},
+                   w_min=0.9, w_max=1.0, max_classes=512, schedule=(0.02, 10000)),
+    # nav-ev3: the paper's window, ultrasonic under 20 cm, spins that cost.
+    "nav-ev3": _preset("ev3", 20.0, 0.2,
+                       {"hit": -6.0, "forward": 3.0, "spin_same": -0.3, "spin_opposite": -0.9},
+                       schedule=(0.02, 10000)),
 }
 
 
@@ -471,10 +504,10 @@ class _Checker(object):
         tail = ", got %s" % _shown(got) if got is not None else ""
         return KnowledgeError("%s: %s: expected %s%s" % (self.source, key, expected, tail))
 
-    def obj(self, d, key, keys):
+    def obj(self, d, key, keys, optional=()):
         if not isinstance(d, dict):
             raise self.fail(key, "an object", type(d).__name__)
-        missing = sorted(set(keys) - set(d))
+        missing = sorted(set(keys) - set(optional) - set(d))
         if missing:
             raise self.fail(key, "the key(s) " + ", ".join(missing))
         unknown = sorted(set(d) - set(keys))
@@ -575,10 +608,16 @@ def _check_autowisard_config(ck, d):
     return out
 
 
+SCHEDULE_KEYS = ("epsilon_end", "epsilon_cycles")  # optional: absent = the paper's constant epsilon
+
+
 def _check_q_config(ck, d):
-    c = ck.obj(d, "qlearning.config", ("alpha", "gamma", "epsilon", "n_actions", "max_states", "seed"))
+    c = ck.obj(d, "qlearning.config", ("alpha", "gamma", "epsilon", "n_actions", "max_states", "seed")
+               + SCHEDULE_KEYS, optional=SCHEDULE_KEYS)
+    if ("epsilon_end" in c) != ("epsilon_cycles" in c):
+        raise ck.fail("qlearning.config", "both epsilon_end and epsilon_cycles, or neither")
     key = "qlearning.config."
-    return {
+    out = {
         "alpha": ck.num(c["alpha"], key + "alpha", 0, 1),
         "gamma": ck.num(c["gamma"], key + "gamma", 0, 1),
         "epsilon": ck.num(c["epsilon"], key + "epsilon", 0, 1),
@@ -586,6 +625,10 @@ def _check_q_config(ck, d):
         "max_states": ck.int_(c["max_states"], key + "max_states", 1, 1 << 16),
         "seed": ck.int_(c["seed"], key + "seed", 0, MASK64),
     }
+    if "epsilon_end" in c:
+        out["epsilon_end"] = ck.num(c["epsilon_end"], key + "epsilon_end", 0, 1)
+        out["epsilon_cycles"] = ck.int_(c["epsilon_cycles"], key + "epsilon_cycles", 1, 2 ** 62)
+    return out
 
 
 def to_dict(agent):
@@ -612,6 +655,8 @@ def to_dict(agent):
         },
         "rng": {"autowisard": state_to_hex(aw.rng.state), "qlearning": state_to_hex(q.rng.state)},
     }
+    if q.scheduled:  # the schedule's clock, only with a schedule (as wisardq writes it)
+        d["qlearning"]["steps"] = q.steps
     d.update(agent.origin)
     return d
 
@@ -701,10 +746,13 @@ def from_dict(data, source="<knowledge>"):
         raise ck.fail("version", "%d (this controller reads version %d)" % (FORMAT_VERSION, FORMAT_VERSION),
                       top["version"])
     awd = ck.obj(top["autowisard"], "autowisard", ("config", "mapping", "classes", "counts", "cap_events"))
-    qd = ck.obj(top["qlearning"], "qlearning", ("config", "actions", "rewards", "table", "last_spin"))
+    qd = ck.obj(top["qlearning"], "qlearning", ("config", "actions", "rewards", "table", "last_spin", "steps"),
+                optional=("steps",))
     config = check_agent_config({"robot": top["robot"], "encoder": top["encoder"], "autowisard": awd["config"],
                                  "qlearning": qd["config"], "rewards": qd["rewards"]}, source)
     awc, qc = config["autowisard"], config["qlearning"]
+    if ("epsilon_end" in qc) != ("steps" in qd):
+        raise ck.fail("qlearning.steps", "present exactly when qlearning.config has an epsilon schedule")
     actions = ck.list_(qd["actions"], "qlearning.actions", qc["n_actions"])
     if actions != ACTIONS:
         raise ck.fail("qlearning.actions", json.dumps(ACTIONS), actions)
@@ -746,6 +794,8 @@ def from_dict(data, source="<knowledge>"):
     if isinstance(last, bool) or last not in (NO_SPIN, SPIN_LEFT, SPIN_RIGHT):
         raise ck.fail("qlearning.last_spin", "-1 (none), 1 (left) or 2 (right)", last)
     agent.last_spin = last
+    if "steps" in qd:
+        agent.q.steps = ck.int_(qd["steps"], "qlearning.steps", 0, 2 ** 62)
     agent.origin = origin
     return agent
 
@@ -1043,7 +1093,7 @@ def run_loop(agent, robot, cycles, on_cycle=None):
     Returns the number of cycles completed; stops early (after a whole cycle) when
     ``robot.interrupted`` is set. The motors are stopped however this returns or raises.
     When the body fails mid-cycle (:class:`RobotError`), the agent is left as the last whole cycle
-    left it (the exploration draw of the unfinished cycle is taken back), so it can be saved.
+    left it (the exploration draw and clock tick of the unfinished cycle are taken back), so it can be saved.
     """
     done = 0
     try:
@@ -1053,13 +1103,13 @@ def run_loop(agent, robot, cycles, on_cycle=None):
             if robot.interrupted:
                 break
             s = agent.state
-            q_rng = agent.q.rng.state
-            a = agent.act()  # draws from the Q-learner's generator: the only change before feedback
+            q_rng, q_steps = agent.q.rng.state, agent.q.steps
+            a = agent.act()  # draws and ticks the Q-learner's clock: the only changes before feedback
             try:
                 hit, _moved = robot.act(a)
                 bits = agent.encode(robot.sense())
             except RobotError:
-                agent.q.rng.state = q_rng
+                agent.q.rng.state, agent.q.steps = q_rng, q_steps
                 raise
             r, s_next, event = agent.feedback(a, hit, bits)
             done = i + 1

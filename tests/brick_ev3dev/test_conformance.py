@@ -82,9 +82,13 @@ def test_agent_vector(brick: ModuleType, path: Path):
     cycles = len(v["hits"])
     assert len(patterns) == cycles + 1
     assert list(agent.start(patterns[0])) == v["expected"]["start"]
+    epsilons = v["expected"].get("epsilon")  # vectors with an epsilon schedule (README §5)
+    assert (epsilons is not None) == ("epsilon_end" in v["config"]["qlearning"])
     steps = []
     for i in range(cycles):
         s = agent.state
+        if epsilons is not None:
+            assert agent.q.current_epsilon() == epsilons[i], f"cycle {i} epsilon"
         a = agent.act()
         r, s1, ev = agent.feedback(a, bool(v["hits"][i]), patterns[i + 1])
         steps.append([s, a, r, s1, ev])
@@ -100,7 +104,7 @@ def test_vectors_exercise_the_policy():
     # guard against a vector set that would replay trivially: together the vectors must reach every
     # branch of README §4-5 (create, train, recognize, the class cap, partial and full training,
     # theta control, every action, hits)
-    events, actions, partial, theta, cap = set(), set(), set(), set(), 0
+    events, actions, partial, theta, cap, scheduled = set(), set(), set(), set(), 0, 0
     for path in AGENT_VECTORS:
         v = load(path)
         events |= {c[4] for c in v["expected"]["cycles"]}
@@ -109,8 +113,12 @@ def test_vectors_exercise_the_policy():
         partial.add(aw["partial"])
         theta.add(aw["theta"] is None)
         cap += v["expected"]["knowledge"]["autowisard"]["cap_events"]
+        q = v["config"]["qlearning"]
+        if "epsilon_end" in q:  # the schedule's anneal and its constant tail
+            scheduled += 0 < q["epsilon_cycles"] < len(v["hits"])
         assert any(v["hits"]) and not all(v["hits"])
     assert events == {"created", "trained", "recognized"}
     assert actions == {0, 1, 2}
     assert partial == {True, False} and theta == {True, False}
     assert cap > 0
+    assert scheduled > 0

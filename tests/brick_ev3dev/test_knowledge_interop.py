@@ -57,7 +57,13 @@ def drive(agent: Any, patterns: list[list[int]], hits: list[int], lo: int, hi: i
     return out
 
 
-VECTORS = ["agent-control-partial", "agent-capped-full", "agent-paper-ev3-readings", "agent-paper-sim"]
+VECTORS = [
+    "agent-control-partial",
+    "agent-capped-full",
+    "agent-paper-ev3-readings",
+    "agent-paper-sim",
+    "agent-nav-ev3-readings",
+]
 
 
 @pytest.mark.parametrize("name", VECTORS)
@@ -169,3 +175,97 @@ def test_paper_ev3_knowledge_from_preset_matches_wisardq(brick: ModuleType):
     b.start(brick.encode_ev3(12.0, False, True))
     w.start(np.array(brick.encode_ev3(12.0, False, True), dtype=np.uint8))
     assert json.loads(brick.dumps(brick.to_dict(b))) == json.loads(knowledge.dumps(knowledge.to_dict(w)))
+
+
+# -- the epsilon schedule (nav-ev3): qlearning.config.epsilon_end / epsilon_cycles and qlearning.steps --
+def _nav_ev3_run(tmp_path: Path) -> Path:
+    from wisardq.cli import main
+
+    run = tmp_path / "run"
+    assert main(["run", "--robot", "ev3", "--preset", "nav-ev3", "--cycles", "60", "--seed", "5", "--out", str(run),
+                 "--quiet"]) == 0  # fmt: skip
+    return run / "knowledge.json"
+
+
+def test_a_nav_ev3_run_file_continues_on_the_brick_as_in_wisardq(brick: ModuleType, tmp_path: Path):
+    path = _nav_ev3_run(tmp_path)
+    data = json.loads(path.read_text())
+    assert data["preset"] == "nav-ev3" and data["qlearning"]["steps"] == 60
+    assert data["encoder"]["threshold"] == 20.0 and data["qlearning"]["rewards"]["hit"] == -6.0
+    b = brick.load(str(path))
+    assert b.q.steps == 60 and b.q.scheduled and b.origin["preset"] == "nav-ev3"
+    assert brick.dumps(brick.to_dict(b)) == path.read_text()  # byte for byte, the schedule carried
+    w = knowledge.load(path)
+    readings = [(5.0 + 4.0 * (i % 17), i % 5 == 0, i % 11 == 0) for i in range(41)]
+    pats = [brick.encode_ev3(d, left, right, 20.0) for d, left, right in readings]
+    hits = [int(i % 4 == 0) for i in range(40)]
+    assert b.q.current_epsilon() == w.q.epsilon == 0.02 + (0.2 - 0.02) * (1.0 - 60 / 10000)
+    on_brick = drive(b, pats, hits, 0, 40, wisardq=False)
+    assert on_brick == drive(w, pats, hits, 0, 40, wisardq=True)  # the same decisions, cycle for cycle
+    assert b.q.steps == w.q.steps == 100 and b.q.current_epsilon() == w.q.epsilon < 0.2
+    out = tmp_path / "brick.json"
+    brick.save(str(out), b)
+    assert knowledge.dumps(knowledge.to_dict(w, "nav-ev3", {})) == out.read_text()
+    back, name, _ = knowledge.load_with_origin(out, robot="ev3")
+    assert name == "nav-ev3" and back.q.steps == 100 and back.config.qlearning == w.config.qlearning
+
+
+def test_a_fresh_nav_ev3_agent_matches_wisardq(brick: ModuleType):
+    b = brick.Agent(brick.preset_config("nav-ev3", 4))
+    w = SelfLearningAgent(preset("nav-ev3").with_seed(4))
+    pats = [brick.encode_ev3(15.0 + 3 * i, i % 6 == 0, False, 20.0) for i in range(31)]
+    hits = [int(i % 3 == 0) for i in range(30)]
+    assert drive(b, pats, hits, 0, 30, wisardq=False) == drive(w, pats, hits, 0, 30, wisardq=True)
+    assert json.loads(brick.dumps(brick.to_dict(b))) == json.loads(knowledge.dumps(knowledge.to_dict(w)))
+    assert json.loads(brick.dumps(brick.to_dict(b)))["qlearning"]["steps"] == 30
+
+
+def test_paper_files_carry_no_schedule(brick: ModuleType):
+    b = brick.Agent(brick.preset_config("paper-ev3", 4))
+    b.start(brick.encode_ev3(12.0, False, True))
+    b.act()
+    q = brick.to_dict(b)["qlearning"]
+    assert "steps" not in q and "epsilon_end" not in q["config"] and "epsilon_cycles" not in q["config"]
+    assert b.q.current_epsilon() == 0.2 and b.q.steps == 1
+
+
+def _scheduled_file(brick: ModuleType, tmp_path: Path) -> dict[str, Any]:
+    b = brick.Agent(brick.preset_config("nav-ev3", 2))
+    b.start(brick.encode_ev3(12.0, False, True))
+    return json.loads(brick.dumps(brick.to_dict(b)))
+
+
+def _without(d: dict[str, Any], key: str) -> dict[str, Any]:
+    return {k: v for k, v in d.items() if k != key}
+
+
+@pytest.mark.parametrize(
+    ("edit", "said"),
+    [
+        (lambda q: q.update(config=_without(q["config"], "epsilon_cycles")),
+         "qlearning.config: expected both epsilon_end and epsilon_cycles, or neither"),
+        (lambda q: q.update(config=_without(q["config"], "epsilon_end")),
+         "qlearning.config: expected both epsilon_end and epsilon_cycles, or neither"),
+        (lambda q: q.pop("steps"), "qlearning.steps: expected present exactly when qlearning.config has an epsilon"),
+        (lambda q: q.update(steps=True), "qlearning.steps: expected an integer in [0, 4611686018427387904], got True"),
+        (lambda q: q.update(steps=-1), "qlearning.steps: expected an integer in [0, 4611686018427387904], got -1"),
+        (lambda q: q.update(steps=1.0), "qlearning.steps: expected an integer in"),
+        (lambda q: q["config"].update(epsilon_end=1.5), "qlearning.config.epsilon_end: expected a finite number in"),
+        (lambda q: q["config"].update(epsilon_end="0.02"), "qlearning.config.epsilon_end: expected a finite number"),
+        (lambda q: q["config"].update(epsilon_cycles=0), "qlearning.config.epsilon_cycles: expected an integer in [1,"),
+        (lambda q: q["config"].update(epsilon_cycles=2.5), "qlearning.config.epsilon_cycles: expected an integer"),
+        (lambda q: q.update(config=_without(_without(q["config"], "epsilon_end"), "epsilon_cycles")),
+         "qlearning.steps: expected present exactly when qlearning.config has an epsilon schedule"),
+    ],
+)  # fmt: skip
+def test_bad_schedules_are_refused_by_both(brick: ModuleType, tmp_path: Path, edit: Any, said: str):
+    d = _scheduled_file(brick, tmp_path)
+    edit(d["qlearning"])
+    path = tmp_path / "k.json"
+    path.write_text(json.dumps(d))
+    with pytest.raises(brick.KnowledgeError) as e:
+        brick.load(str(path))
+    assert said in str(e.value)
+    with pytest.raises(knowledge.KnowledgeError) as w:
+        knowledge.load(path)
+    assert said in str(w.value)

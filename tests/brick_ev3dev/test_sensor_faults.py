@@ -100,11 +100,12 @@ class ConstantBody:
         pass
 
 
+@pytest.mark.parametrize("name", ["paper-ev3", "nav-ev3"])  # nav-ev3: the schedule's clock is taken back too
 @pytest.mark.parametrize("when", ["before-act", "between-act-and-sense"])
 def test_loop_failure_leaves_the_agent_as_the_last_whole_cycle(brick: ModuleType, ev3, fake: FakeSysfs,
-                                                               when: str):  # fmt: skip
+                                                               when: str, name: str):  # fmt: skip
     fake.set_sensor("in4", "200")
-    agent = brick.Agent(brick.preset_config("paper-ev3", 11))
+    agent = brick.Agent(brick.preset_config(name, 11))
     if when == "before-act":
 
         def on_cycle(i: int, *rest: object) -> None:
@@ -135,8 +136,9 @@ def test_loop_failure_leaves_the_agent_as_the_last_whole_cycle(brick: ModuleType
         vars(ev3).pop("act", None)  # no reference cycle (see test_touch_sensor_unplugged_during_a_move)
     assert fake.last_command("outA") == fake.last_command("outD") == "stop"
     # exactly the knowledge of 7 whole cycles on these readings
-    ref = brick.Agent(brick.preset_config("paper-ev3", 11))
+    ref = brick.Agent(brick.preset_config(name, 11))
     assert brick.run_loop(ref, ConstantBody((20.0, False, False)), 7) == 7
+    assert agent.q.steps == ref.q.steps == 7
     assert brick.dumps(brick.to_dict(agent)) == brick.dumps(brick.to_dict(ref))
 
 
