@@ -35,6 +35,10 @@ NAV_WORLD_SEEDS = range(0, 20)
 """Generated worlds of the learning benchmark (``wisardq worlds generate --seed S``); no constant was tuned on
 any generated world."""
 
+GENERALISATION_SEEDS = range(4000, 4020)
+"""Held out: the generalisation experiment (benchmarks/generalisation.py; target worlds 100-119, source worlds
+200-204, wisardq.experiments.generalisation)."""
+
 ALL_SETS: dict[str, range] = {
     "calibration": CALIBRATION_SEEDS,
     "calibration (learning)": CALIBRATION_LEARNING_SEEDS,
@@ -42,6 +46,7 @@ ALL_SETS: dict[str, range] = {
     "test": TEST_SEEDS,
     "nav calibration": NAV_CALIBRATION_SEEDS,
     "nav report": NAV_REPORT_SEEDS,
+    "generalisation": GENERALISATION_SEEDS,
 }
 
 
