@@ -31,7 +31,8 @@ import java.util.TreeSet;
  * robot       "sonar13" | "ev3"
  * encoder     {kind, threshold}
  * autowisard  {config, mapping, classes, counts, cap_events}; classes[c] = [[ram, address, value], ...]
- * qlearning   {config, actions, rewards, table, last_spin}
+ * qlearning   {config, actions, rewards, table, last_spin[, steps]}; config[.epsilon_end, .epsilon_cycles]
+ *             (optional, both or neither: the epsilon schedule; steps, its clock, exactly with it)
  * rng         {autowisard: "0x..", qlearning: "0x.."}
  * preset      (optional) the preset the agent was learned with, e.g. "paper-ev3"
  * settings    (optional) {"SECTION.FIELD": value}: the changes to that preset (wisardq run --set)
@@ -105,6 +106,10 @@ public final class Knowledge {
         m.put("n_actions", c.nActions);
         m.put("max_states", c.maxStates);
         m.put("seed", unsigned(c.seed));
+        if (c.scheduled()) { // only with a schedule: paper files stay as they were
+            m.put("epsilon_end", c.epsilonEnd);
+            m.put("epsilon_cycles", c.epsilonCycles);
+        }
         return m;
     }
 
@@ -166,6 +171,9 @@ public final class Knowledge {
         }
         m.put("table", table);
         m.put("last_spin", agent.lastSpin());
+        if (q.config().scheduled()) {
+            m.put("steps", q.steps());
+        }
         return m;
     }
 
@@ -432,9 +440,12 @@ public final class Knowledge {
             throw ck.fail("autowisard.config.input_bits", Encoding.PATTERN_BITS + " for the " + robot + " encoder",
                     BigInteger.valueOf(awc.inputBits));
         }
-        Map<String, Object> qd = ck.obj(top.get("qlearning"), "qlearning", "config", "actions", "rewards", "table",
-                "last_spin");
+        Map<String, Object> qd = ck.obj(top.get("qlearning"), "qlearning", present(top.get("qlearning"),
+                new String[] {"config", "actions", "rewards", "table", "last_spin"}, "steps"));
         QConfig qc = qConfig(ck, qd.get("config"));
+        if (qc.scheduled() != qd.containsKey("steps")) {
+            throw ck.fail("qlearning.steps", "present exactly when qlearning.config has an epsilon schedule", null);
+        }
         List<Object> actions = ck.list(qd.get("actions"), "qlearning.actions", qc.nActions);
         if (!actions.equals(Arrays.asList((Object[]) Actions.NAMES))) {
             throw ck.fail("qlearning.actions", "[\"forward\", \"spin_left\", \"spin_right\"]", actions);
@@ -503,7 +514,8 @@ public final class Knowledge {
         long qState = hex(ck, rng.get("qlearning"), "rng.qlearning");
 
         aw.restore(mapping, rams, classCounts, cap, awState);
-        agent.q().restore(rows, qState);
+        long steps = qd.containsKey("steps") ? ck.int_(qd.get("steps"), "qlearning.steps", 0, MAX_STEPS) : 0;
+        agent.q().restore(rows, qState, steps);
         agent.setLastSpin(((BigInteger) last).intValue());
         agent.origin().putAll(origin);
         return agent;
@@ -635,17 +647,42 @@ public final class Knowledge {
         return cfg;
     }
 
+    /** 2^62: the largest epsilon_cycles and steps a file may hold (as wisardq.knowledge). */
+    static final long MAX_STEPS = 1L << 62;
+
+    /** The required keys, and those of the optional ones that the object {@code d} has. */
+    private static String[] present(Object d, String[] required, String... optional) {
+        List<String> keys = new ArrayList<String>(Arrays.asList(required));
+        for (String k : optional) {
+            if (d instanceof Map && ((Map<?, ?>) d).containsKey(k)) {
+                keys.add(k);
+            }
+        }
+        return keys.toArray(new String[0]);
+    }
+
     private static QConfig qConfig(Checker ck, Object d) throws KnowledgeException {
         String p = "qlearning.config";
-        Map<String, Object> c = ck.obj(d, p, "alpha", "gamma", "epsilon", "n_actions", "max_states", "seed");
+        // epsilon_end and epsilon_cycles are optional (absent = the paper's constant epsilon)
+        Map<String, Object> c = ck.obj(d, p, present(d, new String[] {"alpha", "gamma", "epsilon", "n_actions",
+            "max_states", "seed"}, "epsilon_end", "epsilon_cycles"));
+        if (c.containsKey("epsilon_end") != c.containsKey("epsilon_cycles")) {
+            throw ck.fail(p, "both epsilon_end and epsilon_cycles, or neither", null);
+        }
         int n = Actions.NAMES.length;
-        return new QConfig(
-                ck.num(c.get("alpha"), p + ".alpha", 0, 1),
-                ck.num(c.get("gamma"), p + ".gamma", 0, 1),
-                ck.num(c.get("epsilon"), p + ".epsilon", 0, 1),
-                (int) ck.int_(c.get("n_actions"), p + ".n_actions", n, n),
-                (int) ck.int_(c.get("max_states"), p + ".max_states", 1, 1 << 16),
-                ck.seed(c.get("seed"), p + ".seed"));
+        double alpha = ck.num(c.get("alpha"), p + ".alpha", 0, 1);
+        double gamma = ck.num(c.get("gamma"), p + ".gamma", 0, 1);
+        double epsilon = ck.num(c.get("epsilon"), p + ".epsilon", 0, 1);
+        int nActions = (int) ck.int_(c.get("n_actions"), p + ".n_actions", n, n);
+        int maxStates = (int) ck.int_(c.get("max_states"), p + ".max_states", 1, 1 << 16);
+        long seed = ck.seed(c.get("seed"), p + ".seed");
+        Double end = null;
+        long cycles = 0;
+        if (c.containsKey("epsilon_end")) {
+            end = ck.num(c.get("epsilon_end"), p + ".epsilon_end", 0, 1);
+            cycles = ck.int_(c.get("epsilon_cycles"), p + ".epsilon_cycles", 1, MAX_STEPS);
+        }
+        return new QConfig(alpha, gamma, epsilon, nActions, maxStates, seed, end, cycles);
     }
 
     private static int[][] mapping(Checker ck, Object d, AutoWiSARDConfig cfg) throws KnowledgeException {

@@ -20,7 +20,7 @@ import org.wisardq.brick.ev3.EV3Hardware;
  */
 public final class Main {
     static final String PROG = "wisardq-brick";
-    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset] [--token T]] [--preset paper-ev3]\n"
+    static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset] [--token T]] [--preset paper-ev3|nav-ev3]\n"
             + "       [--cycles 250] (--seed S | --knowledge-in K.json) --knowledge-out K.json [--quiet]\n"
             + "       [--step-cm 3] [--spin-deg 45] [--wheel-mm 56] [--track-mm 120] [--speed 360] [--reverse-motors]\n"
             + "       [--timeout-ms 30000]";

@@ -9,6 +9,8 @@ import java.util.List;
  * <p>act: one random() every cycle, below(n_actions) when exploring, else greedy (ties to the
  * lowest index). update: m = max Q[s'], target = r + gamma * m, delta = target - Q[s][a],
  * Q[s][a] = Q[s][a] + alpha * delta, each step rounded in IEEE double in this order.
+ * The draw compares against {@link QConfig#epsilonAt} of the actions chosen so far ({@link #steps()}),
+ * which act() then counts up: the constant epsilon, or the schedule's.
  */
 public final strictfp class QLearner {
     public static final int QLEARNING_STREAM = 2;
@@ -16,6 +18,8 @@ public final strictfp class QLearner {
     private final QConfig config;
     private final SplitMix64 rng;
     private final List<double[]> table = new ArrayList<double[]>();
+    /** Actions chosen so far in the learner's life: the epsilon schedule's clock. */
+    private long steps;
 
     public QLearner(QConfig config) {
         this.config = config;
@@ -61,9 +65,21 @@ public final strictfp class QLearner {
         return best;
     }
 
+    /** Actions chosen so far (qlearning.steps of the knowledge file when the config has a schedule). */
+    public long steps() {
+        return steps;
+    }
+
+    /** The exploration rate of the next action: epsilon, or the schedule's value at {@link #steps()}. */
+    public double epsilon() {
+        return config.epsilonAt(steps);
+    }
+
     public int act(int s) {
         check(s);
-        if (rng.random() < config.epsilon) {
+        double epsilon = epsilon();
+        steps++;
+        if (rng.random() < epsilon) {
             return rng.belowInt(config.nActions);
         }
         return greedy(s);
@@ -94,9 +110,10 @@ public final strictfp class QLearner {
         }
     }
 
-    void restore(List<double[]> rows, long rngState) {
+    void restore(List<double[]> rows, long rngState, long restoredSteps) {
         table.clear();
         table.addAll(rows);
         rng.setState(rngState);
+        steps = restoredSteps;
     }
 }

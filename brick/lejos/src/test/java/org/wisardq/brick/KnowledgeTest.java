@@ -150,6 +150,70 @@ class KnowledgeTest {
         }
     }
 
+    // -- the epsilon schedule (nav-ev3): qlearning.config.epsilon_end / epsilon_cycles, qlearning.steps --
+
+    private static Map<String, Object> scheduled() {
+        return Vectors.obj(Vectors.roundTrip(pythonKnowledge(new Replay("agent-nav-ev3-readings.json"))));
+    }
+
+    private static void refusedScheduled(String what, Consumer<Map<String, Object>> edit, String... mustMention) {
+        Map<String, Object> k = scheduled();
+        edit.accept(k);
+        refusedText(what, Json.writePretty(k), mustMention);
+    }
+
+    @Test
+    void aScheduledFileLoadsWithItsClockAndWritesItBack() throws KnowledgeException {
+        String text = Json.writePretty(scheduled()) + "\n";
+        Agent a = Knowledge.parse(text, "nav.json");
+        assertEquals(200, a.q().steps());
+        assertEquals(0.02, a.config().qlearning.epsilonEnd, 0.0);
+        assertEquals(150, a.config().qlearning.epsilonCycles);
+        assertEquals(0.02, a.q().epsilon(), 0.0);
+        assertEquals(text, Knowledge.dumps(a));
+    }
+
+    @Test
+    void paperFilesCarryNoSchedule() {
+        Agent a = replayed(new Replay("agent-paper-ev3-readings.json"));
+        String text = Knowledge.dumps(a);
+        assertFalse(text.contains("\"steps\"") || text.contains("epsilon_end") || text.contains("epsilon_cycles"), text);
+        assertEquals(a.config().qlearning.epsilon, a.q().epsilon(), 0.0);
+        assertEquals(250, a.q().steps());
+    }
+
+    @Test
+    void badSchedulesAreNamed() {
+        String both = "qlearning.config: expected both epsilon_end and epsilon_cycles, or neither";
+        String clock = "qlearning.steps: expected present exactly when qlearning.config has an epsilon schedule";
+        refusedScheduled("end without cycles", k -> Vectors.obj(at(k, "qlearning", "config")).remove("epsilon_cycles"), both);
+        refusedScheduled("cycles without end", k -> Vectors.obj(at(k, "qlearning", "config")).remove("epsilon_end"), both);
+        refusedScheduled("no clock", k -> Vectors.obj(k.get("qlearning")).remove("steps"), clock);
+        refused("a clock without a schedule", k -> Vectors.obj(k.get("qlearning")).put("steps", 3), clock);
+        refusedScheduled("steps negative", k -> Vectors.obj(k.get("qlearning")).put("steps", -1),
+                "qlearning.steps: expected an integer in [0, 4611686018427387904], got -1");
+        refusedScheduled("steps boolean", k -> Vectors.obj(k.get("qlearning")).put("steps", true), "qlearning.steps");
+        refusedScheduled("steps float", k -> Vectors.obj(k.get("qlearning")).put("steps", 1.0), "qlearning.steps");
+        refusedScheduled("end above 1", k -> Vectors.obj(at(k, "qlearning", "config")).put("epsilon_end", 1.5),
+                "qlearning.config.epsilon_end: expected a finite number in [0, 1]");
+        refusedScheduled("end a string", k -> Vectors.obj(at(k, "qlearning", "config")).put("epsilon_end", "0.02"),
+                "qlearning.config.epsilon_end");
+        refusedScheduled("cycles 0", k -> Vectors.obj(at(k, "qlearning", "config")).put("epsilon_cycles", 0),
+                "qlearning.config.epsilon_cycles: expected an integer in [1, 4611686018427387904]");
+        refusedScheduled("cycles float", k -> Vectors.obj(at(k, "qlearning", "config")).put("epsilon_cycles", 2.5),
+                "qlearning.config.epsilon_cycles");
+    }
+
+    @Test
+    void theScheduleIsComputedInTheSpecifiedOrder() {
+        // 0.02 + 0.18 * (1 - 2/150) rounds to 0.19760000000000003, not 0.1976 (README section 5)
+        assertEquals(0.19760000000000003, QConfig.epsilonAt(0.2, 0.02, 150, 2), 0.0);
+        assertEquals(0.2, QConfig.epsilonAt(0.2, 0.02, 0, 7), 0.0);
+        assertEquals(0.02, QConfig.epsilonAt(0.2, 0.02, 150, 150), 0.0);
+        assertThrows(IllegalArgumentException.class, () -> new QConfig(0.1, 0.9, 0.2, 3, 128, 0, 0.02, 0));
+        assertThrows(IllegalArgumentException.class, () -> new QConfig(0.1, 0.9, 0.2, 3, 128, 0, null, 5));
+    }
+
     @Test
     void theGoodFileLoads() throws KnowledgeException {
         assertEquals(AgentConfig.EV3, Knowledge.parse(Json.writePretty(good()), "good.json").config().robot);

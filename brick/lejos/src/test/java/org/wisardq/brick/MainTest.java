@@ -105,6 +105,75 @@ class MainTest {
         assertTrue(drawn >= 40 && drawn <= 80, "40 cycles draw 40 to 80 numbers from the saved state, drew " + drawn);
     }
 
+    /** A fresh --preset nav-ev3 run is the scheduled preset: its decisions, its clock, its file. */
+    @Test
+    void aSimRunOfTheNavEv3PresetAnnealsAndWritesItsClock() throws Exception {
+        Replay r = new Replay("agent-nav-ev3-readings.json");
+        Path out = tmp.resolve("nav.json");
+        try (FakeServer server = new FakeServer(FakeServer.replaying(r))) {
+            Run run = main("--sim", server.address(), "--preset", "nav-ev3", "--cycles", "60", "--seed", "3",
+                    "--knowledge-out", out.toString(), "--quiet");
+            assertEquals(0, run.code, run.err);
+        }
+        Agent ref = new Agent(Presets.get(Presets.NAV_EV3, 3));
+        ref.start(r.patterns.get(0));
+        Replay.run(ref, r, 0, 60);
+        Agent saved = Knowledge.load(out);
+        assertEquals(60, saved.q().steps());
+        assertTrue(saved.config().sameSettings(Presets.get(Presets.NAV_EV3, 3)));
+        assertEquals(Knowledge.dumps(ref), new String(Files.readAllBytes(out), StandardCharsets.UTF_8));
+    }
+
+    private static void wisardq(Path log, String... args) throws Exception {
+        List<String> cmd = new ArrayList<String>();
+        cmd.add(System.getProperty("wisardq.bin"));
+        cmd.addAll(Arrays.asList(args));
+        Process p = new ProcessBuilder(cmd).redirectErrorStream(true).redirectOutput(log.toFile()).start();
+        assertTrue(p.waitFor(300, TimeUnit.SECONDS), "wisardq " + args[0] + " finished");
+        assertEquals(0, p.exitValue(), new String(Files.readAllBytes(log), StandardCharsets.UTF_8));
+    }
+
+    /**
+     * A nav-ev3 file from `wisardq run --robot ev3 --preset nav-ev3` loads here, is written back byte for
+     * byte, continues (its schedule's clock running on) and goes back to wisardq (needs -Dwisardq.bin).
+     */
+    @Test
+    void aNavEv3FileFromWisardqRunContinuesHereAndGoesBack() throws Exception {
+        String bin = System.getProperty("wisardq.bin", "");
+        org.junit.jupiter.api.Assumptions.assumeTrue(!bin.isEmpty() && new File(bin).canExecute(),
+                "-Dwisardq.bin not given: skipped");
+        Path run1 = tmp.resolve("run1");
+        wisardq(tmp.resolve("run1.log"), "run", "--robot", "ev3", "--preset", "nav-ev3", "--cycles", "60", "--seed", "5",
+                "--out", run1.toString(), "--quiet");
+        Path k1 = run1.resolve("knowledge.json");
+        String text = new String(Files.readAllBytes(k1), StandardCharsets.UTF_8);
+        Agent a = Knowledge.load(k1);
+        assertEquals("nav-ev3", a.origin().get("preset"));
+        assertEquals(60, a.q().steps());
+        assertEquals(20.0, a.config().threshold, 0.0);
+        assertTrue(a.config().sameSettings(Presets.get(Presets.NAV_EV3, 5)), "wisardq's nav-ev3 is Presets.NAV_EV3");
+        assertEquals(text, Knowledge.dumps(a));
+
+        Path k2 = tmp.resolve("k2.json");
+        try (FakeServer server = new FakeServer(FakeServer.replaying(new Replay("agent-nav-ev3-readings.json")))) {
+            Run b = main("--sim", server.address(), "--cycles", "40", "--knowledge-in", k1.toString(), "--preset", "nav-ev3",
+                    "--knowledge-out", k2.toString(), "--quiet");
+            assertEquals(0, b.code, b.err);
+        }
+        Agent continued = Knowledge.load(k2);
+        assertEquals(100, continued.q().steps());
+        assertEquals("nav-ev3", continued.origin().get("preset"));
+
+        Path run2 = tmp.resolve("run2");
+        wisardq(tmp.resolve("run2.log"), "run", "--robot", "ev3", "--knowledge", k2.toString(), "--cycles", "10",
+                "--out", run2.toString(), "--quiet");
+        Map<String, Object> back = Vectors.obj(Json.parse(new String(Files.readAllBytes(run2.resolve("knowledge.json")),
+                StandardCharsets.UTF_8)));
+        assertEquals("nav-ev3", back.get("preset"));
+        assertEquals(110, Vectors.i(Vectors.obj(back.get("qlearning")).get("steps")));
+        assertEquals(10000, Vectors.i(Vectors.obj(Vectors.obj(back.get("qlearning")).get("config")).get("epsilon_cycles")));
+    }
+
     @Test
     void badInputExitsTwoWithOneLine() throws IOException {
         Path out = tmp.resolve("k.json");
