@@ -83,14 +83,14 @@ def run(args: argparse.Namespace) -> int:
     clash = [n for n in names if (out / n).exists()]
     if clash and not args.overwrite:
         raise UsageError(f"{out}: {', '.join(clash)} already there; pass --overwrite to replace")
-    agent = (
-        knowledge.load(args.knowledge, robot="ev3")
-        if args.knowledge
-        else SelfLearningAgent(preset("paper-ev3").with_seed(args.seed))
-    )
+    if args.knowledge:  # the file's preset and settings travel with it to the brick
+        agent, origin_preset, origin_settings = knowledge.load_with_origin(args.knowledge, robot="ev3")
+    else:
+        agent = SelfLearningAgent(preset("paper-ev3").with_seed(args.seed))
+        origin_preset, origin_settings = "paper-ev3", {}
     controller = ev3dev_controller() if args.brick == "ev3dev" else lejos_jar().read_bytes()
     out.mkdir(parents=True, exist_ok=True)
-    knowledge.save(out / "knowledge.json", agent)
+    knowledge.save(out / "knowledge.json", agent, preset=origin_preset, settings=origin_settings)
     knowledge.write_atomic(out / "README.txt", EV3DEV_README if args.brick == "ev3dev" else LEJOS_README)
     target = out / names[2]
     tmp = target.with_name(f".{target.name}.tmp")
