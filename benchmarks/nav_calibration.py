@@ -36,12 +36,13 @@ def sonar_candidates() -> list[tuple[str, AgentConfig, dict[str, Any]]]:
         ("paper-sim", paper, {}),
         ("+ epsilon 0.1 -> 0.02", replace(paper, qlearning=sched), {}),
         ("+ window 14/15, cap 512", replace(paper, qlearning=big_q, autowisard=fine), {}),
-        ("+ beams of 5 rays", replace(paper, qlearning=big_q, autowisard=fine), {"beam_rays": 5}),
+        ("+ 15° sonar cones", replace(paper, qlearning=big_q, autowisard=fine), {"beam_deg": 15.0}),
         ("+ hit -5 (spins -0.1/-0.3)", replace(paper, qlearning=big_q, autowisard=fine, rewards=hit_only),
-         {"beam_rays": 5}),
-        ("+ spins -0.3/-0.5 (= nav)", nav, {"beam_rays": 5}),
-        ("nav with exact rays", nav, {"beam_rays": 1}),
-        ("nav, gamma 0.95", replace(nav, qlearning=replace(nav.qlearning, gamma=0.95)), {"beam_rays": 5}),
+         {"beam_deg": 15.0}),
+        ("+ spins -0.3/-0.5 (= nav)", nav, {"beam_deg": 15.0}),
+        ("nav with exact rays", nav, {"beam_deg": 0.0}),
+        ("nav with 30° cones", nav, {"beam_deg": 30.0}),
+        ("nav, gamma 0.95", replace(nav, qlearning=replace(nav.qlearning, gamma=0.95)), {"beam_deg": 15.0}),
     ]
 
 

@@ -99,7 +99,7 @@ def compute(run: Run, *, world_name: str, elapsed_s: float | None = None) -> dic
                 "spin_deg": run.robot.spin_deg,
                 "radius_m": run.robot.radius_m,
                 "max_range_m": run.robot.max_range_m,
-                "beam_rays": run.robot.beam_rays,
+                "beam_deg": run.robot.beam_deg,
             },
         },
         "version": __version__,

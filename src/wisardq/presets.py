@@ -128,10 +128,10 @@ PRESETS["nav-ev3"] = AgentConfig(
 )
 
 # The simulated body a preset implies, as SimRobot keywords; ``robot.*`` settings override them.
-# nav's sonars are beams of 5 sub-rays (sim/robot.py, sonar13_kernel): real sonars have a beam, and
+# nav's sonars are 15° cones (sim/robot.py, sonar13_kernel; sim/cone.py): real sonars have a beam, and
 # exact rays leave wedges in which a thin wall's tip reads "free" (issue 13). The paper presets keep
 # the paper's exact rays.
-PRESET_BODIES: dict[str, dict[str, Any]] = {"nav": {"beam_rays": 5}}
+PRESET_BODIES: dict[str, dict[str, Any]] = {"nav": {"beam_deg": 15.0}}
 
 DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3"}
 

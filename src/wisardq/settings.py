@@ -73,7 +73,7 @@ PARAMS: dict[str, Param] = {
         Param("robot.radius_m", float),
         Param("robot.max_range_m", float),
         Param("robot.touch_reach_m", float, robots=("ev3",)),
-        Param("robot.beam_rays", int, robots=("sonar13",)),
+        Param("robot.beam_deg", float, robots=("sonar13",)),
     )
 }
 SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "robot")

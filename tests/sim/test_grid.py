@@ -79,7 +79,7 @@ def test_sonar13_fan_equals_the_grid_walk_in_the_built_in_worlds(world: str) -> 
     out = np.empty(13)
     for _ in range(3000):
         pose = np.array([rng.random() * w.size[0], rng.random() * w.size[1], rng.random() * 360.0])
-        sonar13_kernel(*index, pose, 0.15, 2.0, 1, out)
+        sonar13_kernel(*index, pose, 0.15, 2.0, 0.0, out)
         walk = [cast_ray(*index, pose[0], pose[1], (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG,
                          2.15) for k in range(13)]  # fmt: skip
         assert out.tolist() == [min(max(t - 0.15, 0.0), 2.0) for t in walk]

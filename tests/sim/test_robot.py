@@ -64,7 +64,7 @@ def test_sonar_is_clipped_at_zero_inside_the_body() -> None:
     out = np.zeros(13)
     world = room()
     pose = np.array([3.9, 2.0, 0.0])  # closer to the wall than the radius
-    sonar13_kernel(*world.index, pose, R, 1.5, 1, out)
+    sonar13_kernel(*world.index, pose, R, 1.5, 0.0, out)
     assert out[6] == 0.0
 
 
@@ -247,7 +247,7 @@ def test_ev3_bumper_reach_parameter() -> None:
     assert not ev3(room(), pose, touch_reach_m=0.01).touch_left
 
 
-# -- beam sonars (robot.beam_rays, the nav preset's body) ----------------------------------------
+# -- beam sonars (robot.beam_deg, the nav preset's body) -----------------------------------------
 def _thin_wall_world():
     """A zero-thickness wall almost along the line of sight, 5.5-6.5 degrees right of the heading of a robot at
     (1, 1) heading 0: between the exact rays of S6 (0 deg) and S7 (-15 deg), its tip 5 cm from the body."""
@@ -262,18 +262,19 @@ def _thin_wall_world():
 def test_a_beam_sees_a_wall_that_the_exact_rays_miss():
     w = _thin_wall_world()
     ray = SimRobot(w, "sonar13", pose=(1.0, 1.0, 0.0))
-    beam = SimRobot(w, "sonar13", pose=(1.0, 1.0, 0.0), beam_rays=5)  # S6's sub-rays: 0, +-3, +-6 deg
+    beam = SimRobot(w, "sonar13", pose=(1.0, 1.0, 0.0), beam_deg=15.0)  # S6's cone: -7.5 to +7.5 deg
     exact, wide = ray.sense().ranges, beam.sense().ranges
     assert np.all(wide <= exact)  # a beam reads the nearest echo of its sub-rays
     assert exact[6] == exact[7] == ray.max_range_m  # both exact rays pass beside the wall: no echo
-    assert wide[6] < 0.8  # S6's beam hears it
+    tip = math.hypot(0.2 * math.cos(math.radians(-6.5)), 0.2 * math.sin(math.radians(-6.5)))
+    assert wide[6] == pytest.approx(tip - ray.radius_m, abs=1e-4)  # S6's beam hears the tip, 5 cm away
     assert np.array_equal(wide[:6], exact[:6])  # sonars whose beams miss it read as before
 
 
-def test_beam_rays_are_validated():
+def test_beam_width_is_validated():
     w = load_world("env1")
-    for bad in (0, 16, 2.5, True):
-        with pytest.raises(ValueError, match="beam_rays"):
-            SimRobot(w, "sonar13", beam_rays=bad)
+    for bad in (-1.0, 91.0, math.nan, True, "15"):
+        with pytest.raises(ValueError, match="beam_deg"):
+            SimRobot(w, "sonar13", beam_deg=bad)
     with pytest.raises(ValueError, match="sonar13"):
-        SimRobot(w, "ev3", beam_rays=3)
+        SimRobot(w, "ev3", beam_deg=15.0)

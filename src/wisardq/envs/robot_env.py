@@ -98,7 +98,7 @@ class RobotConfig:
         rb = self.robot
         par[P_STEP], par[P_SPIN], par[P_RADIUS] = rb.step_m, rb.spin_deg, rb.radius_m
         par[P_RANGE], par[P_REACH], par[P_THRESHOLD] = rb.max_range_m, rb.touch_reach_m, self.threshold
-        par[P_BEAM] = rb.beam_rays
+        par[P_BEAM] = rb.beam_deg
         self.par = par
         self.n_sensors = 13 if sonar else 3
 

@@ -26,7 +26,7 @@ SONAR13_RADIUS_M = 0.15
 SONAR13_STEP_M = 0.05
 SONAR13_SPIN_DEG = 30.0
 SONAR13_MAX_RANGE_M = 1.5
-SONAR13_BEAM_RAYS = 1  # the paper's exact rays; the nav preset's body uses beams (docs/calibration.md)
+SONAR13_BEAM_DEG = 0.0  # the paper's exact rays; the nav preset's body uses 15° beams (docs/calibration.md)
 
 EV3_RADIUS_M = 0.085
 EV3_STEP_M = 0.03

@@ -31,6 +31,7 @@ from numba import njit
 
 from wisardq.rng import SplitMix64
 from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome, SonarReading
+from wisardq.sim.cone import cast_cones, cast_cones_brute
 from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS, cast_fan_brute, cast_ray, disc_collides, normalize_deg
 from wisardq.sim.params import (
     EV3_RADIUS_M,
@@ -38,7 +39,7 @@ from wisardq.sim.params import (
     EV3_STEP_M,
     EV3_TOUCH_REACH_M,
     EV3_US_MAX_RANGE_M,
-    SONAR13_BEAM_RAYS,
+    SONAR13_BEAM_DEG,
     SONAR13_MAX_RANGE_M,
     SONAR13_RADIUS_M,
     SONAR13_SPIN_DEG,
@@ -53,7 +54,7 @@ __all__ = [
     "EV3_TOUCH_REACH_M",
     "EV3_US_MAX_RANGE_M",
     "KINDS",
-    "SONAR13_BEAM_RAYS",
+    "SONAR13_BEAM_DEG",
     "SONAR13_MAX_RANGE_M",
     "SONAR13_RADIUS_M",
     "SONAR13_SPIN_DEG",
@@ -76,7 +77,7 @@ EV3_BUMPER_FROM_DEG = 5.0
 EV3_BUMPER_TO_DEG = 60.0
 EV3_BUMPER_SAMPLE_DEG = 5.0
 EV3_BUMPER_SAMPLES = 12  # 5°, 10°, ..., 60°
-MAX_BEAM_RAYS = 15  # 1° apart at most: finer adds cost and no coverage
+MAX_BEAM_DEG = 90.0  # the cone kernels need cones narrower than 180°; wider beams see behind the robot
 
 
 def sonar13_offsets_deg() -> np.ndarray:
@@ -123,51 +124,52 @@ def sonar13_kernel(
     pose: np.ndarray,
     radius_m: float,
     max_range_m: float,
-    beam_rays: int,
+    beam_deg: float,
     out13: np.ndarray,
 ) -> None:
     """Write the 13 sonar ranges (metres from the body surface) into ``out13``.
 
-    ``beam_rays`` = 1 is the paper's model: one exact ray per sonar. ``beam_rays`` = B > 1 models
-    a sonar's beam: B sub-rays spread evenly over the sonar's own 15° sector (offsets
-    ``(j - (B - 1) / 2) * 15 / B``, so B = 3 casts -5°, 0°, +5°) and the sonar reads the nearest
-    echo, as a real ultrasonic transducer reports its first echo. Adjacent beams then leave no
-    blind wedge between them (issue 13: a thin wall's tip between two rays read "free").
+    ``beam_deg`` = 0 is the paper's model: one exact ray per sonar. ``beam_deg`` = w > 0 models a
+    sonar's beam: each sonar reads the nearest obstacle point inside a cone of width w around its
+    direction (:mod:`wisardq.sim.cone`), as a real transducer reports its first echo. At w = 15
+    (the sonars' spacing) the 13 cones tile ±97.5° with no gap, so nothing a forward move can hit
+    is invisible (issue 13: a thin wall's tip between two exact rays read "free").
 
-    Small worlds test every item against all rays at once; large ones walk the grid per ray.
-    Both give the same ranges to the last bit (tests/sim/test_grid.py).
+    Small worlds test every item against all rays (or cones) at once; large ones walk the grid.
+    Both give the same ranges to the last bit (tests/sim/test_grid.py, tests/sim/test_cone.py).
     """
     reach = max_range_m + radius_m
-    n_rays = SONAR13_COUNT * beam_rays
-    half = 0.5 * (beam_rays - 1)
-    sub_deg = SONAR13_SPACING_DEG / beam_rays
-    if segments.shape[0] + circles.shape[0] <= FAN_BRUTE_MAX_ITEMS:
-        dxs = np.empty(n_rays)
-        dys = np.empty(n_rays)
-        hits = np.empty(n_rays)
+    brute = segments.shape[0] + circles.shape[0] <= FAN_BRUTE_MAX_ITEMS
+    if beam_deg > 0.0:
+        half = 0.5 * beam_deg
+        edges = np.empty((SONAR13_COUNT, 4))
         for k in range(SONAR13_COUNT):
-            for j in range(beam_rays):
-                off = SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k
-                if beam_rays > 1:
-                    off += (j - half) * sub_deg
-                a = (pose[2] + off) * DEG
-                dxs[k * beam_rays + j] = math.cos(a)
-                dys[k * beam_rays + j] = math.sin(a)
-        cast_fan_brute(segments, circles, pose[0], pose[1], dxs, dys, reach, hits)
+            a = pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)
+            edges[k, 0] = math.cos((a - half) * DEG)
+            edges[k, 1] = math.sin((a - half) * DEG)
+            edges[k, 2] = math.cos((a + half) * DEG)
+            edges[k, 3] = math.sin((a + half) * DEG)
+        if brute:
+            cast_cones_brute(segments, circles, pose[0], pose[1], edges, reach, out13)
+        else:
+            cast_cones(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], edges, reach, out13)
         for k in range(SONAR13_COUNT):
-            t = hits[k * beam_rays]
-            for j in range(1, beam_rays):
-                t = min(t, hits[k * beam_rays + j])
-            out13[k] = min(max(t - radius_m, 0.0), max_range_m)
+            out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
+        return
+    if brute:
+        dxs = np.empty(SONAR13_COUNT)
+        dys = np.empty(SONAR13_COUNT)
+        for k in range(SONAR13_COUNT):
+            a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
+            dxs[k] = math.cos(a)
+            dys[k] = math.sin(a)
+        cast_fan_brute(segments, circles, pose[0], pose[1], dxs, dys, reach, out13)
+        for k in range(SONAR13_COUNT):
+            out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
         return
     for k in range(SONAR13_COUNT):
-        t = math.inf
-        for j in range(beam_rays):
-            off = SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k
-            if beam_rays > 1:
-                off += (j - half) * sub_deg
-            a = (pose[2] + off) * DEG
-            t = min(t, cast_ray(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, reach))
+        a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
+        t = cast_ray(segments, circles, meta, cell_start, cell_items, pose[0], pose[1], a, reach)
         out13[k] = min(max(t - radius_m, 0.0), max_range_m)
 
 
@@ -218,8 +220,8 @@ class SimRobot:
     :param radius_m: body radius.
     :param max_range_m: sonar range (sonar13) or ultrasonic range (ev3, 2.55 m on the EV3).
     :param touch_reach_m: ev3 only: how close an obstacle must be to a bumper arc to press it.
-    :param beam_rays: sonar13 only: sub-rays per sonar beam (1 = the paper's exact rays; 3 or 5
-        model a beam that leaves no blind wedge, :func:`sonar13_kernel`).
+    :param beam_deg: sonar13 only: width of each sonar's beam in degrees (0 = the paper's exact
+        rays; 15 = cones that tile the fan with no blind wedge, :func:`sonar13_kernel`).
     :param pose: start (x, y, heading_deg); default the world's start, else a free pose drawn
         with :func:`free_pose` from ``SplitMix64(seed)``.
     :param seed: seed of the generator for random start poses (also used by :meth:`reset`).
@@ -236,7 +238,7 @@ class SimRobot:
         radius_m: float | None = None,
         max_range_m: float | None = None,
         touch_reach_m: float | None = None,
-        beam_rays: int = SONAR13_BEAM_RAYS,
+        beam_deg: float = SONAR13_BEAM_DEG,
         pose: tuple[float, float, float] | None = None,
         seed: int = 0,
     ) -> None:
@@ -255,12 +257,11 @@ class SimRobot:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a finite number > 0, got {value}")
-        bad_beam = isinstance(beam_rays, bool) or not isinstance(beam_rays, int | np.integer)
-        if bad_beam or not 1 <= beam_rays <= MAX_BEAM_RAYS:
-            raise ValueError(f"beam_rays must be an integer in [1, {MAX_BEAM_RAYS}], got {beam_rays!r}")
-        if beam_rays > 1 and not sonar:
-            raise ValueError("beam_rays is a sonar13 setting (the ev3 ultrasonic already has a cone)")
-        self.beam_rays = int(beam_rays)
+        if isinstance(beam_deg, bool) or not isinstance(beam_deg, int | float) or not 0.0 <= beam_deg <= MAX_BEAM_DEG:
+            raise ValueError(f"beam_deg must be a number in [0, {MAX_BEAM_DEG:g}] degrees, got {beam_deg!r}")
+        if beam_deg > 0 and not sonar:
+            raise ValueError("beam_deg is a sonar13 setting (the ev3 ultrasonic has a cone of its own)")
+        self.beam_deg = float(beam_deg)
         if not math.isfinite(self.spin_deg):
             raise ValueError(f"spin_deg must be finite, got {self.spin_deg}")
         if self.step_m >= 2 * self.radius_m:
@@ -298,7 +299,7 @@ class SimRobot:
 
     def sense(self) -> SonarReading | EV3Reading:
         if self.kind == "sonar13":
-            sonar13_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self.beam_rays, self._out)
+            sonar13_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self.beam_deg, self._out)
             return SonarReading(ranges=self._out.copy())
         ev3_sense_kernel(*self.world.index, self._pose, self.radius_m, self.max_range_m, self.touch_reach_m, self._out)
         return EV3Reading(

@@ -61,7 +61,7 @@ def sense_encode(
     """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``."""
     if kind == 0:
         sonar13_kernel(
-            segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], int(par[P_BEAM]),
+            segments, circles, meta, cell_start, cell_items, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM],
             sensor_buf,
         )  # fmt: skip
         encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
@@ -278,7 +278,7 @@ class AgentArrays:
             cfg = ag.config
             par[b] = [rb.step_m, rb.spin_deg, rb.radius_m, rb.max_range_m, rb.touch_reach_m,
                       cfg.encoder.threshold, cfg.autowisard.theta_value, cfg.qlearning.alpha,
-                      cfg.qlearning.gamma, cfg.qlearning.epsilon, rb.beam_rays,
+                      cfg.qlearning.gamma, cfg.qlearning.epsilon, rb.beam_deg,
                       cfg.qlearning.epsilon_end_value]  # fmt: skip
             ipar[b] = [KIND_CODES[rb.kind], cfg.autowisard.w_min_count, cfg.autowisard.w_max_count,
                        int(cfg.autowisard.partial), ag.q.n_states, ag.last_spin, ag.state,
