@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from wisardq.sim.geometry import INF, ray_circle, ray_segment
+from wisardq.sim.geometry import INF, cells_around, ray_circle, ray_segment
 
 
 @njit(cache=True, inline="always")
@@ -124,16 +124,8 @@ def cast_cones(
     result equals the brute force to the bit (tests/sim/test_cone.py).
     """
     out[:] = INF
-    gx0 = meta[0]
-    gy0 = meta[1]
-    cell = meta[2]
     nx = int(meta[3])
-    ny = int(meta[4])
-    pad = cell * 1e-9
-    i0 = int(min(max(np.floor((x - max_range - pad - gx0) / cell), 0.0), nx - 1.0))
-    i1 = int(min(max(np.floor((x + max_range + pad - gx0) / cell), 0.0), nx - 1.0))
-    j0 = int(min(max(np.floor((y - max_range - pad - gy0) / cell), 0.0), ny - 1.0))
-    j1 = int(min(max(np.floor((y + max_range + pad - gy0) / cell), 0.0), ny - 1.0))
+    i0, i1, j0, j1 = cells_around(meta, x, y, max_range)
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
             c = j * nx + i

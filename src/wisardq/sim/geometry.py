@@ -291,6 +291,23 @@ def _walk(
     return best if best < max_range else max_range
 
 
+@njit(cache=True, inline="always")
+def cells_around(meta: np.ndarray, x: float, y: float, radius: float) -> tuple[int, int, int, int]:
+    """(i0, i1, j0, j1): the grid cells the square of half-side ``radius`` around (x, y) touches."""
+    gx0 = meta[0]
+    gy0 = meta[1]
+    cell = meta[2]
+    nx = int(meta[3])
+    ny = int(meta[4])
+    # A tiny pad so that rounding in the cell arithmetic never drops a border cell.
+    pad = cell * 1e-9
+    i0 = int(min(max(np.floor((x - radius - pad - gx0) / cell), 0.0), nx - 1.0))
+    i1 = int(min(max(np.floor((x + radius + pad - gx0) / cell), 0.0), nx - 1.0))
+    j0 = int(min(max(np.floor((y - radius - pad - gy0) / cell), 0.0), ny - 1.0))
+    j1 = int(min(max(np.floor((y + radius + pad - gy0) / cell), 0.0), ny - 1.0))
+    return i0, i1, j0, j1
+
+
 @njit(cache=True)
 def disc_collides(
     segments: np.ndarray,
@@ -303,17 +320,8 @@ def disc_collides(
     radius: float,
 ) -> bool:
     """Does the disc (x, y, radius) overlap any segment or circle? Checks only the cells it covers."""
-    gx0 = meta[0]
-    gy0 = meta[1]
-    cell = meta[2]
     nx = int(meta[3])
-    ny = int(meta[4])
-    # A tiny pad so that rounding in the cell arithmetic never drops a border cell.
-    pad = cell * 1e-9
-    i0 = int(min(max(np.floor((x - radius - pad - gx0) / cell), 0.0), nx - 1.0))
-    i1 = int(min(max(np.floor((x + radius + pad - gx0) / cell), 0.0), nx - 1.0))
-    j0 = int(min(max(np.floor((y - radius - pad - gy0) / cell), 0.0), ny - 1.0))
-    j1 = int(min(max(np.floor((y + radius + pad - gy0) / cell), 0.0), ny - 1.0))
+    i0, i1, j0, j1 = cells_around(meta, x, y, radius)
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
             c = j * nx + i
