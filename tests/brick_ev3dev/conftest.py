@@ -48,3 +48,15 @@ def run_brick_cli(*args: str, timeout: float = 300, env: dict[str, str] | None =
 def _no_token_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
     """A WISARDQ_TOKEN in the developer's shell must not change what the tests see (servers and bricks read it)."""
     monkeypatch.delenv("WISARDQ_TOKEN", raising=False)
+
+
+def assert_both_refuse(brick: ModuleType, path: Path, said: str) -> None:
+    """The brick's reader and wisardq's refuse the knowledge file at ``path``, both saying ``said``."""
+    from wisardq import knowledge
+
+    with pytest.raises(brick.KnowledgeError) as e:
+        brick.load(str(path))
+    assert said in str(e.value)
+    with pytest.raises(knowledge.KnowledgeError) as w:
+        knowledge.load(path)
+    assert said in str(w.value)

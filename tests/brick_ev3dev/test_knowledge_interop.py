@@ -17,7 +17,7 @@ from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import RewardTable
 from wisardq.wnn.autowisard import AutoWiSARDConfig
 
-from .conftest import CONFORMANCE
+from .conftest import CONFORMANCE, assert_both_refuse
 
 
 def vector(name: str) -> dict[str, Any]:
@@ -263,9 +263,4 @@ def test_bad_schedules_are_refused_by_both(brick: ModuleType, tmp_path: Path, ed
     edit(d["qlearning"])
     path = tmp_path / "k.json"
     path.write_text(json.dumps(d))
-    with pytest.raises(brick.KnowledgeError) as e:
-        brick.load(str(path))
-    assert said in str(e.value)
-    with pytest.raises(knowledge.KnowledgeError) as w:
-        knowledge.load(path)
-    assert said in str(w.value)
+    assert_both_refuse(brick, path, said)

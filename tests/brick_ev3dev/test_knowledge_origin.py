@@ -11,6 +11,8 @@ import pytest
 from wisardq import knowledge
 from wisardq.runner import resolve_world, simulate
 
+from .conftest import assert_both_refuse
+
 SETTINGS = {"qlearning.alpha": 0.2, "autowisard.theta": None, "autowisard.partial": False, "autowisard.score": "fired"}
 
 
@@ -54,12 +56,7 @@ def test_the_brick_still_reads_files_without_them(brick: ModuleType, tmp_path: P
 def test_bad_preset_or_settings_are_refused_by_both(brick: ModuleType, tmp_path: Path, learned, patch, said):
     path = tmp_path / "k.json"
     path.write_text(json.dumps(knowledge.to_dict(learned, "paper-ev3", {}) | patch))
-    with pytest.raises(brick.KnowledgeError) as e:
-        brick.load(str(path))
-    assert said in str(e.value)
-    with pytest.raises(knowledge.KnowledgeError) as w:
-        knowledge.load(path)
-    assert said in str(w.value)
+    assert_both_refuse(brick, path, said)
 
 
 def test_a_run_file_continues_on_the_brick_and_comes_back_with_them(brick: ModuleType, tmp_path: Path):

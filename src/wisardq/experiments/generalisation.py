@@ -71,14 +71,12 @@ from wisardq.sim.rollout import (
     I_LAST_SPIN,
     I_QSTATES,
     I_STATE,
-    I_STEPS,
     N_IPAR,
     P_ALPHA,
-    P_EPS,
-    P_EPS_END,
     P_GAMMA,
     AgentArrays,
     body_cycle,
+    choose_action,
     sense_encode,
 )
 from wisardq.sim.world import World
@@ -158,9 +156,7 @@ def tabular_rollout_kernel(
         out_created[0] = c0
     for i in range(cycles):
         s = ipar[I_STATE]
-        eps = Q.epsilon_at(par[P_EPS], par[P_EPS_END], ipar[I_EPS_CYCLES], ipar[I_STEPS])
-        a = Q.act(table, s, eps, q_rng)
-        ipar[I_STEPS] += 1
+        a = choose_action(table, s, par, ipar, q_rng)
         r, hit, last_spin = body_cycle(
             segments, circles, meta, cell_start, cell_items, kind, pose, a, ipar[I_LAST_SPIN], par, rewards,
             sensor_buf, bits,

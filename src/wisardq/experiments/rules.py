@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from wisardq import plots
+from wisardq.experiments import learning
 from wisardq.experiments.common import Result
 from wisardq.presets import PRESETS
-from wisardq.robot import FORWARD
 from wisardq.runner import Run, resolve_world, simulate_batch
 from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 
@@ -30,12 +30,15 @@ WORLD = "env1"
 LENGTHS = (500, 5_000)
 PRESET_NAMES = ("paper-sim", "nav")
 THETAS: tuple[float | None, ...] = (None, 40.0, 20.0, 10.0)
-CHECK_CYCLES, CHECK_WINDOW = 2_000, 500
+CHECK_CYCLES = learning.CYCLES
+SHORT = 500  # the paper's run length (§IV-B): states and the trained share are read at this cycle
 
 
-def event_shares(runs: list[Run]) -> dict[int, float]:
-    """Share of learn steps (all seeds pooled, first readings included) per event code."""
-    ev = np.concatenate([r.trace.events[r.trace.events >= 0] for r in runs])
+def event_shares(runs: list[Run], cycles: int | None = None) -> dict[int, float]:
+    """Share of learn steps (all seeds pooled, first readings included) per event code, over the first
+    ``cycles`` cycles (all when None)."""
+    upto = None if cycles is None else cycles + 1
+    ev = np.concatenate([r.trace.events[:upto][r.trace.events[:upto] >= 0] for r in runs])
     return {code: float(np.mean(ev == code)) for code in (CREATED, TRAINED, RECOGNIZED)}
 
 
@@ -50,13 +53,6 @@ def multi_pattern_share(runs: list[Run]) -> float:
     """Share of all classes (pooled) that absorbed more than one pattern."""
     sizes = np.concatenate([r.agent.autowisard.counts[: r.agent.n_states] for r in runs])
     return float(np.mean(sizes > 1)) if sizes.size else 0.0
-
-
-def learning_check(runs: list[Run]) -> tuple[float, float, float]:
-    hits = np.stack([r.trace.hits for r in runs])
-    fwd = np.stack([(r.trace.actions == FORWARD) & ~r.trace.hits for r in runs])
-    w = CHECK_WINDOW
-    return float(hits[:, :w].mean()), float(hits[:, -w:].mean()), float(fwd[:, -w:].mean())
 
 
 def run(seeds: list[int], out: Path) -> Result:
@@ -96,13 +92,13 @@ def run(seeds: list[int], out: Path) -> Result:
     for partial in (False, True):
         for theta in THETAS:
             variant = replace(base, autowisard=replace(base.autowisard, theta=theta, partial=partial))
-            short = simulate_batch(world, "sonar13", 500, seeds, config=variant, preset_name="paper-sim")
-            long = simulate_batch(world, "sonar13", CHECK_CYCLES, seeds, config=variant, preset_name="paper-sim")
-            first, last, fwd = learning_check(long)
-            states = np.median([r.agent.n_states for r in short])
+            # One run per setting: its first 500 cycles are the 500-cycle run (the kernel is deterministic).
+            runs = simulate_batch(world, "sonar13", CHECK_CYCLES, seeds, config=variant, preset_name="paper-sim")
+            first, last, fwd = learning.rates(runs)
+            states = np.median([r.trace.n_classes[SHORT] for r in runs])
             body.append(
                 f"| {'none (always train)' if theta is None else f'{theta:g}'} | {'partial' if partial else 'full'} | "
-                f"{states:g} | {event_shares(short)[TRAINED]:.2%} | {first:.1%} / {last:.1%} | {fwd:.1%} | "
+                f"{states:g} | {event_shares(runs, SHORT)[TRAINED]:.2%} | {first:.1%} / {last:.1%} | {fwd:.1%} | "
                 f"{'yes' if last < first else '**no**'} |"
             )
     notes = [

@@ -102,6 +102,15 @@ def body_cycle(
     return r, hit, next_last_spin(action, last_spin)
 
 
+@njit(cache=True, inline="always")
+def choose_action(table: np.ndarray, s: int, par: np.ndarray, ipar: np.ndarray, q_rng: np.ndarray) -> int:
+    """QLearner.act: epsilon-greedy at the schedule's epsilon for this action, then the clock ticks."""
+    eps = Q.epsilon_at(par[P_EPS], par[P_EPS_END], ipar[I_EPS_CYCLES], ipar[I_STEPS])
+    a = Q.act(table, s, eps, q_rng)
+    ipar[I_STEPS] += 1
+    return a
+
+
 @njit(cache=True)
 def learn_state(
     rams: np.ndarray,
@@ -182,9 +191,7 @@ def rollout_kernel(
         out_scores[0] = awmeta[AW.META_LAST_SCORE] if e_first >= 0 else -1
     for i in range(cycles):
         s = ipar[I_STATE]
-        eps = Q.epsilon_at(par[P_EPS], par[P_EPS_END], ipar[I_EPS_CYCLES], ipar[I_STEPS])
-        a = Q.act(table, s, eps, q_rng)
-        ipar[I_STEPS] += 1
+        a = choose_action(table, s, par, ipar, q_rng)
         r, hit, last_spin = body_cycle(
             segments, circles, meta, cell_start, cell_items, kind, pose, a, ipar[I_LAST_SPIN], par, rewards,
             sensor_buf, bits,

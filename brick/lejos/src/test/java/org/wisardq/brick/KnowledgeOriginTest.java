@@ -81,16 +81,7 @@ class KnowledgeOriginTest {
     private static void refused(String what, Consumer<Map<String, Object>> edit, String... mustMention) {
         Map<String, Object> k = withOrigin();
         edit.accept(k);
-        try {
-            Knowledge.parse(Json.writePretty(k), "bad.json");
-            fail(what + ": accepted");
-        } catch (KnowledgeException e) {
-            String m = e.getMessage();
-            assertTrue(m.startsWith("bad.json: "), what + ": message names the file: " + m);
-            for (String s : mustMention) {
-                assertTrue(m.contains(s), what + ": message should mention " + s + ": " + m);
-            }
-        }
+        KnowledgeTest.refusedText(what, Json.writePretty(k), mustMention);
     }
 
     /** A file `wisardq run --set ...` wrote loads here and is written back unchanged (needs -Dwisardq.bin). */

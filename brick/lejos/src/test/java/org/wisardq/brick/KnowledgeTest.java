@@ -137,7 +137,8 @@ class KnowledgeTest {
         refusedText(what, Json.writePretty(k), mustMention);
     }
 
-    private static void refusedText(String what, String text, String... mustMention) {
+    /** Parsing ``text`` fails with a message that names bad.json and mentions every ``mustMention``. */
+    static void refusedText(String what, String text, String... mustMention) {
         try {
             Knowledge.parse(text, "bad.json");
             fail(what + ": accepted");
