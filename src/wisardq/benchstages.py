@@ -22,7 +22,7 @@ from numba import njit
 from wisardq.encoding import PATTERN_BITS, TABLE1_IS_LE, TABLE1_SENSOR, encode_sonar13_kernel
 from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import move_kernel, sonar13_rays_fan
+from wisardq.sim.robot import move_kernel, new_fan, sonar13_rays_fan
 from wisardq.sim.rollout import (
     I_PARTIAL,
     I_RELATIVE,
@@ -46,8 +46,9 @@ from wisardq.wnn import autowisard_kernels as AW
 def rays_stage(segments: np.ndarray, circles: np.ndarray, poses: np.ndarray, par: np.ndarray,
                out: np.ndarray) -> None:  # fmt: skip
     for b in range(poses.shape[0]):
+        fan = new_fan()  # each robot keeps its directions from cycle to cycle, as in the rollout
         for c in range(poses.shape[1]):
-            sonar13_rays_fan(segments, circles, poses[b, c], par[b, P_RADIUS], par[b, P_RANGE], out[b, c])
+            sonar13_rays_fan(segments, circles, poses[b, c], par[b, P_RADIUS], par[b, P_RANGE], fan, out[b, c])
 
 
 @njit(cache=True)

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from wisardq.sim.grid import GridIndex
+from wisardq.sim.robot import new_fan
 from wisardq.sim.rollout import SENSE_ANY, body_cycle, sense_encode
 
 
@@ -32,7 +33,9 @@ def step_one(
     bits: np.ndarray,
 ) -> tuple[float, bool]:
     """One cycle: act, reward (Tables 2/5), sense and encode (Tables 1/4). Returns (reward, hit)."""
-    r, hit, last_spin[0] = body_cycle(SENSE_ANY, index, kind, pose, action, last_spin[0], par, rewards, sensors, bits)
+    # SENSE_ANY computes the sonar directions each time: the fan cache is the fused rollout's
+    r, hit, last_spin[0] = body_cycle(SENSE_ANY, index, kind, pose, action, last_spin[0], par, rewards, new_fan(),
+                                      sensors, bits)  # fmt: skip
     return r, hit
 
 

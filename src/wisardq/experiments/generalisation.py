@@ -66,6 +66,7 @@ from wisardq.presets import preset
 from wisardq.rl import qlearning as Q
 from wisardq.runner import Session, Trace, make_robot, resolve_world
 from wisardq.sim.grid import GridIndex
+from wisardq.sim.robot import new_fan
 from wisardq.sim.rollout import (
     I_EPS_CYCLES,
     I_KIND,
@@ -143,6 +144,7 @@ def tabular_rollout_kernel(
     """
     kind = ipar[I_KIND]
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
+    fan = new_fan()  # SENSE_ANY keeps no directions: body_cycle's slot for them
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     out_states[0] = -1
     out_created[0] = False
@@ -156,7 +158,7 @@ def tabular_rollout_kernel(
         s = ipar[I_STATE]
         a = choose_action(table, s, par, ipar, q_rng)
         r, hit, last_spin = body_cycle(
-            SENSE_ANY, index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, sensor_buf, bits
+            SENSE_ANY, index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf, bits
         )
         ipar[I_LAST_SPIN] = last_spin
         s1, c1 = tabular_state(keys, vals, ipar, bits)

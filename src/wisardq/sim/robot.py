@@ -135,7 +135,7 @@ def sonar13_kernel(
     if beam_deg > 0.0:
         sonar13_cones(index, pose, radius_m, max_range_m, beam_deg, out13)
     elif brute:
-        sonar13_rays_fan(index.segments, index.circles, pose, radius_m, max_range_m, out13)
+        sonar13_rays_fan(index.segments, index.circles, pose, radius_m, max_range_m, new_fan(), out13)
     else:
         sonar13_rays_grid(index, pose, radius_m, max_range_m, out13)
 
@@ -171,19 +171,45 @@ def sonar13_cones(
         out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
 
 
+# The 13 sonar directions of a heading, cached with the heading they belong to: a forward move
+# keeps the heading, so the fused rollout computes the 26 sines and cosines only after a spin
+# (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13].
+FAN_SIZE = 1 + 2 * SONAR13_COUNT
+
+
+@njit(cache=True, inline="always")
+def new_fan() -> np.ndarray:
+    """An empty direction cache (its NaN heading matches none)."""
+    fan = np.empty(FAN_SIZE)
+    fan[0] = math.nan
+    return fan
+
+
+@njit(cache=True, inline="always")
+def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
+    """Fill ``fan`` with the unit directions of the 13 sonars at ``heading_deg``, unless it holds them."""
+    if fan[0] == heading_deg:
+        return
+    for k in range(SONAR13_COUNT):
+        a = (heading_deg + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
+        fan[1 + k] = math.cos(a)
+        fan[1 + SONAR13_COUNT + k] = math.sin(a)
+    fan[0] = heading_deg
+
+
 @njit(cache=True, inline="always")
 def sonar13_rays_fan(
-    segments: np.ndarray, circles: np.ndarray, pose: np.ndarray, radius_m: float, max_range_m: float, out13: np.ndarray
-) -> None:
-    """The paper's exact rays in a small world: every item against all 13 rays at once."""
+    segments: np.ndarray, circles: np.ndarray, pose: np.ndarray, radius_m: float, max_range_m: float,
+    fan: np.ndarray, out13: np.ndarray,
+) -> None:  # fmt: skip
+    """The paper's exact rays in a small world: every item against all 13 rays at once.
+
+    ``fan`` is a direction cache (:func:`new_fan`), kept from call to call by the fused rollout.
+    """
     reach = max_range_m + radius_m
-    dxs = np.empty(SONAR13_COUNT)
-    dys = np.empty(SONAR13_COUNT)
-    for k in range(SONAR13_COUNT):
-        a = (pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
-        dxs[k] = math.cos(a)
-        dys[k] = math.sin(a)
-    cast_fan_brute(segments, circles, pose[0], pose[1], dxs, dys, reach, out13)
+    sonar13_directions(pose[2], fan)
+    cast_fan_brute(segments, circles, pose[0], pose[1], fan[1 : 1 + SONAR13_COUNT], fan[1 + SONAR13_COUNT :], reach,
+                   out13)  # fmt: skip
     for k in range(SONAR13_COUNT):
         out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
 

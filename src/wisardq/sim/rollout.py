@@ -39,6 +39,7 @@ from wisardq.sim.robot import (
     SimRobot,
     ev3_sense_kernel,
     move_kernel,
+    new_fan,
     sonar13_cones,
     sonar13_kernel,
     sonar13_rays_fan,
@@ -126,47 +127,51 @@ def sense_for(
     kind: int,
     pose: np.ndarray,
     par: np.ndarray,
+    fan: np.ndarray,
     sensor_buf: np.ndarray,
     bits: np.ndarray,
 ) -> None:
-    """:func:`sense_encode` with the sensor model fixed by ``tag`` when the kernel is compiled."""
+    """:func:`sense_encode` with the sensor model fixed by ``tag`` when the kernel is compiled.
+
+    ``fan`` is the sonar direction cache (:func:`~wisardq.sim.robot.new_fan`) that SENSE_RAYS_FAN keeps.
+    """
     sense_encode(index, kind, pose, par, sensor_buf, bits)
 
 
 @overload(sense_for)  # compiled once per tag, shared by the first reading and body_cycle
-def _sense_for(tag, index, kind, pose, par, sensor_buf, bits):
+def _sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits):
     dtype = tag.dtype
     if dtype == types.uint8:
 
-        def rays_fan(tag, index, kind, pose, par, sensor_buf, bits):
-            sonar13_rays_fan(index.segments, index.circles, pose, par[P_RADIUS], par[P_RANGE], sensor_buf)
+        def rays_fan(tag, index, kind, pose, par, fan, sensor_buf, bits):
+            sonar13_rays_fan(index.segments, index.circles, pose, par[P_RADIUS], par[P_RANGE], fan, sensor_buf)
             encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return rays_fan
     if dtype == types.uint16:
 
-        def rays_grid(tag, index, kind, pose, par, sensor_buf, bits):
+        def rays_grid(tag, index, kind, pose, par, fan, sensor_buf, bits):
             sonar13_rays_grid(index, pose, par[P_RADIUS], par[P_RANGE], sensor_buf)
             encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return rays_grid
     if dtype == types.uint32:
 
-        def cones(tag, index, kind, pose, par, sensor_buf, bits):
+        def cones(tag, index, kind, pose, par, fan, sensor_buf, bits):
             sonar13_cones(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], sensor_buf)
             encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return cones
     if dtype == types.int8:
 
-        def ev3(tag, index, kind, pose, par, sensor_buf, bits):
+        def ev3(tag, index, kind, pose, par, fan, sensor_buf, bits):
             ev3_sense_kernel(index, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH], sensor_buf)
             encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES,
                               bits)  # fmt: skip
 
         return ev3
 
-    def any_model(tag, index, kind, pose, par, sensor_buf, bits):
+    def any_model(tag, index, kind, pose, par, fan, sensor_buf, bits):
         sense_encode(index, kind, pose, par, sensor_buf, bits)
 
     return any_model
@@ -182,6 +187,7 @@ def body_cycle(
     last_spin: int,
     par: np.ndarray,
     rewards: np.ndarray,
+    fan: np.ndarray,
     sensor_buf: np.ndarray,
     bits: np.ndarray,
 ) -> tuple[float, bool, int]:
@@ -192,7 +198,7 @@ def body_cycle(
     """
     hit = move_kernel(index, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS])
     r = reward(rewards, action, last_spin, hit and action == FORWARD)
-    sense_for(tag, index, kind, pose, par, sensor_buf, bits)
+    sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits)
     return r, hit, next_last_spin(action, last_spin)
 
 
@@ -300,9 +306,10 @@ def rollout_kernel(
     addr = np.empty(n, dtype=np.int64)
     scratch = AW.new_scratch(rams)
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
+    fan = new_fan()
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     if ipar[I_STATE] < 0:
-        sense_for(tags[0], index, kind, pose, par, sensor_buf, bits)
+        sense_for(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
         e_first = learn_state(tags[1], tags[2], rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr,
                               scratch)[1]  # fmt: skip
     else:
@@ -318,7 +325,8 @@ def rollout_kernel(
     for i in range(cycles):
         s = ipar[I_STATE]
         a = choose_action(table, s, par, ipar, q_rng)
-        r, hit, last_spin = body_cycle(tags[0], index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, sensor_buf, bits)
+        r, hit, last_spin = body_cycle(tags[0], index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf,
+                                        bits)  # fmt: skip
         ipar[I_LAST_SPIN] = last_spin
         s1, e = learn_state(tags[1], tags[2], rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr, scratch)
         r = reward_for(tags[3], r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
