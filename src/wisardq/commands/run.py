@@ -49,6 +49,7 @@ from wisardq.runfolder import (
     replacing_folder,
 )
 from wisardq.runner import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
+from wisardq.sim import compile_ahead
 from wisardq.sim.world import World
 from wisardq.stopping import StopRequests, exit_code
 from wisardq.trace_stream import TraceWriter
@@ -206,11 +207,28 @@ def resolve_settings(
     return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
+def compile_ahead_for(args: argparse.Namespace) -> compile_ahead.LearnAhead:
+    """Start compiling the run's learn step in a second process (sim/compile_ahead.py, on a cold cache).
+
+    Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
+    that do not parse (resolve_settings reports them), starts nothing.
+    """
+    if args.knowledge is not None:
+        return compile_ahead.LearnAhead()
+    try:
+        given = S.parse_assignments(S.with_reward(args.settings, args.reward), args.robot)
+        config = S.agent_config(PRESETS[args.preset or DEFAULT_PRESET[args.robot]], given)
+    except (ValueError, KeyError):
+        return compile_ahead.LearnAhead()
+    return compile_ahead.start_for(config)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.resume:
         if args.settings or args.reward:
             raise UsageError("--set or --reward with --resume: a resumed run keeps the settings it was started with")
         return resume(args)
+    ahead = compile_ahead_for(args)
     world_name = args.world or DEFAULT_WORLD[args.robot]
     world = resolve_world(world_name)
     cycles = args.cycles or DEFAULT_CYCLES[args.robot]
@@ -220,6 +238,7 @@ def run(args: argparse.Namespace) -> int:
     session = Session.start(world, args.robot, cycles, [args.seed], preset_name=args.preset,
                             knowledge_in=[args.knowledge], config=config, robot_params=robot_params,
                             streamed=True)  # fmt: skip
+    ahead.finish(session.world.index, session.arrays)
     session.presets = [label]  # from a knowledge file: the preset it was learned with
     saved = {"world": world_name, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
              "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every,

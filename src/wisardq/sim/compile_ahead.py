@@ -1,0 +1,124 @@
+"""A cold start on both cores: the learn step compiles in a second process (issue 17, start-up).
+
+On an empty numba cache most of a ``wisardq run`` is numba compiling the fused rollout, one
+kernel after another on one core. Its two biggest parts do not depend on each other: the body
+(``rollout.body_cycle``: move, collision, sensors, encoder - it needs the world) and the learn
+step (``rollout.learn_state``: AutoWiSARD and the Q-table's growth - it needs only the preset's
+score and training). So :func:`start` launches ``python -m wisardq.sim.compile_ahead`` to compile
+the learn step into numba's cache while this process loads the world and compiles the body;
+:meth:`LearnAhead.finish` then waits for it, and the rollout loads the learn step from the cache
+instead of compiling it. Nothing changes in what runs: the same kernels, the same cache.
+
+Nothing is started when the cache already holds the learn step (a warm start), when the pairing
+does not run the fused rollout, or when ``WISARDQ_COMPILE_AHEAD=0``. A child that fails or is slow
+only costs the time it would have saved: the rollout then compiles the learn step itself.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+
+from wisardq.encoding import PATTERN_BITS
+from wisardq.presets import AgentConfig
+from wisardq.sim.grid import GridIndex
+from wisardq.sim.robot import new_fan
+from wisardq.sim.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag
+from wisardq.wnn import autowisard_kernels as AW
+from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, effective_autowisard_config
+
+WAIT_S = 120.0  # a child slower than this is stopped; the rollout compiles the learn step itself
+# the learn step's tags (AW.SCORE_*, AW.TRAIN_*) by the AutoWiSARD's score and training
+TAGS: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {
+    (score, training): (AW.score_tag(score == "relative"), AW.train_tag(training == "partial"))
+    for score in ("fired", "relative")
+    for training in ("full", "partial")
+}
+
+
+def learn_signature(score: np.ndarray, train: np.ndarray) -> tuple[Any, ...]:
+    """The argument types the fused rollout calls ``learn_state`` with, for these AW.SCORE_* / AW.TRAIN_* tags.
+
+    Only dtypes, dimensions and layouts make a numba signature, so small arrays stand in for a
+    robot's (the types of :class:`~wisardq.sim.rollout.AgentArrays` rows and the rollout's scratch).
+    """
+    i64 = np.zeros(3, dtype=np.int64)
+    args = (score, train, np.zeros((1, 1, 1), dtype=np.uint32), i64, i64, np.zeros((1, 1), dtype=np.int64),
+            np.zeros(N_PAR), np.zeros(N_IPAR, dtype=np.int64), np.zeros(PATTERN_BITS, dtype=np.uint8),
+            np.zeros(1, dtype=np.uint64), i64, i64)  # fmt: skip
+    return tuple(numba.typeof(a) for a in args)
+
+
+def body_signature(index: GridIndex, arrays: AgentArrays) -> tuple[Any, ...]:
+    """The argument types the fused rollout of ``arrays`` in this world calls ``body_cycle`` with."""
+    a = arrays
+    args = (sense_tag(index, a.par, a.ipar), index, int(a.ipar[0, I_KIND]), a.poses[0], 0, 0, a.par[0], a.rewards[0],
+            new_fan(), np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
+    return tuple(numba.typeof(x) for x in args)
+
+
+def learn_step_cached() -> bool:
+    """Does numba's cache hold a learn step compiled from the current source? (a fresh, non-empty index)"""
+    try:
+        dispatcher: Any = learn_state  # numba's own index check (source stamp and version)
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # a numba without this layout: behave as if warm, start nothing
+        return True
+
+
+@dataclass
+class LearnAhead:
+    """The child process compiling the learn step, or nothing to wait for (``process`` None)."""
+
+    process: subprocess.Popen[bytes] | None = None
+
+    def finish(self, index: GridIndex, arrays: AgentArrays | None) -> None:
+        """Compile the body for this batch while the child works, then wait for the child."""
+        if self.process is None:
+            return
+        if arrays is not None:
+            body_cycle.compile(body_signature(index, arrays))
+        try:
+            self.process.wait(timeout=WAIT_S)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.process = None
+
+
+def start(score: str, training: str, *, fused: bool = True) -> LearnAhead:
+    """Launch the child that compiles the learn step for ``score`` (fired/relative) and ``training``
+    (full/partial), unless there is nothing to gain (see the module's docstring)."""
+    if not fused or (score, training) not in TAGS or os.environ.get("WISARDQ_COMPILE_AHEAD") == "0":
+        return LearnAhead()
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1" or learn_step_cached():
+        return LearnAhead()
+    cmd = [sys.executable, "-m", "wisardq.sim.compile_ahead", score, training]
+    try:
+        child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except OSError:
+        return LearnAhead()
+    return LearnAhead(child)
+
+
+def start_for(config: AgentConfig) -> LearnAhead:
+    """:func:`start` for an agent's configuration: its AutoWiSARD's score and training."""
+    if config.state_maker not in AUTOWISARD_MAKERS or config.learner != "q":
+        return LearnAhead()
+    aw = effective_autowisard_config(config.state_maker, config.autowisard)
+    return start(aw.score, "partial" if aw.partial else "full")
+
+
+def compile_learn_step(score: str, training: str) -> None:
+    """The child's work: compile ``learn_state`` for these tags; numba writes it to its cache."""
+    learn_state.compile(learn_signature(*TAGS[(score, training)]))
+
+
+if __name__ == "__main__":
+    compile_learn_step(sys.argv[1], sys.argv[2])
