@@ -284,7 +284,7 @@ def learn(
                         bits, rng, addr, scratch)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def learn_tagged(
     score: np.ndarray,
     train: np.ndarray,
