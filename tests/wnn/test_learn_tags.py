@@ -9,7 +9,7 @@ from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.autowisard import AutoWiSARD
 
 
-def stream(relative: bool, partial: bool, tagged: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def stream(relative: bool, partial: bool, tagged: bool, mirrored: bool = False) -> tuple[np.ndarray, ...]:
     aw = AutoWiSARD(30, 3, w_min=0.6, w_max=0.9, max_classes=12, partial=partial,
                     score="relative" if relative else "fired", seed=5)  # fmt: skip
     rng = np.random.default_rng(0)
@@ -19,19 +19,23 @@ def stream(relative: bool, partial: bool, tagged: bool) -> tuple[np.ndarray, np.
     addr = np.empty(aw.mapping.shape[0], dtype=np.int64)
     scratch = AW.new_scratch(aw.rams)
     w_min, w_max, theta, part, rel = aw._rule()
-    score = AW.score_tag(relative) if tagged else AW.SCORE_ANY
+    score = AW.score_tag(relative, aw.mapping.shape[0] if mirrored else 0) if tagged else AW.SCORE_ANY
     train = AW.train_tag(partial) if tagged else AW.TRAIN_ANY
+    mirror = AW.new_mirror(aw.rams) if score is AW.SCORE_MIRRORED else AW.NO_MIRROR
     out = np.empty((600, 2), dtype=np.int64)
     for i, x in enumerate(patterns):
-        out[i] = AW.learn_tagged(score, train, aw.rams, aw.counts, aw.meta, aw.mapping, w_min, w_max, theta, part,
-                                 rel, x, aw.rng.state, addr, scratch)  # fmt: skip
+        out[i] = AW.learn_tagged(score, train, aw.rams, mirror, aw.counts, aw.meta, aw.mapping, w_min, w_max, theta,
+                                 part, rel, x, aw.rng.state, addr, scratch)  # fmt: skip
+    if score is AW.SCORE_MIRRORED:  # the mirror the steps kept is the one the RAMs give
+        assert np.array_equal(mirror, AW.new_mirror(aw.rams))
     return out, aw.rams.copy(), aw.counts.copy()
 
 
 @pytest.mark.parametrize("relative", [False, True])
 @pytest.mark.parametrize("partial", [False, True])
-def test_tagged_learn_equals_the_run_time_choice(relative, partial):
-    tagged = stream(relative, partial, tagged=True)
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_tagged_learn_equals_the_run_time_choice(relative, partial, mirrored):
+    tagged = stream(relative, partial, tagged=True, mirrored=mirrored)
     generic = stream(relative, partial, tagged=False)
     for a, b in zip(tagged, generic, strict=True):
         assert np.array_equal(a, b)
@@ -41,11 +45,36 @@ def test_tagged_learn_equals_the_run_time_choice(relative, partial):
 
 def test_batch_tags_are_shared_or_any():
     ipar = np.zeros((3, 10), dtype=np.int64)
-    score, train = learn_tags(ipar)
-    assert score is AW.SCORE_FIRED and train is AW.TRAIN_FULL
+    score, train = learn_tags(ipar, 15)
+    assert score is AW.SCORE_MIRRORED and train is AW.TRAIN_FULL
+    assert learn_tags(ipar, AW.MIRROR_MAX_RAMS + 1)[0] is AW.SCORE_FIRED  # counts that would not fit a byte
     ipar[:, I_RELATIVE] = 1
     ipar[:, I_PARTIAL] = 1
-    score, train = learn_tags(ipar)
+    score, train = learn_tags(ipar, 15)
     assert score is AW.SCORE_RELATIVE and train is AW.TRAIN_PARTIAL
     ipar[0, I_PARTIAL] = 0
-    assert learn_tags(ipar)[1] is AW.TRAIN_ANY
+    assert learn_tags(ipar, 15)[1] is AW.TRAIN_ANY
+
+
+def test_the_mirror_scores_as_the_rams_do():
+    """best_mirrored gives best_fired's class and score on RAMs with many classes, ties included."""
+    rng = np.random.default_rng(3)
+    for k in (1, 7, 8, 9, 27, 64, 100):
+        rams = (rng.random((15, 4, 128)) < 0.4).astype(np.uint32) * rng.integers(1, 5, (15, 4, 128), dtype=np.uint32)
+        rams[:, :, k:] = 0
+        mirror = AW.new_mirror(rams)
+        for _ in range(50):
+            addr = rng.integers(0, 4, 15).astype(np.int64)
+            assert AW.best_mirrored(mirror, k, addr) == AW.best_fired(rams, k, addr, AW.new_scratch(rams))
+
+
+def test_the_fused_rollout_keeps_its_mirror_true_to_its_rams():
+    """After thousands of learn steps in a batch, the mirror the kernels kept is the one the RAMs give."""
+    from wisardq import bench
+    from wisardq.sim.rollout import run_batch
+
+    world = bench.peer_world()
+    arrays = bench.make_arrays(world, 3)
+    out = run_batch(world.index, arrays, 2000)
+    assert (out.events == AW.CREATED).sum() > 3 * 5 and (out.events == AW.TRAINED).any()
+    assert np.array_equal(arrays.mirrors, AW.new_mirror(arrays.rams))

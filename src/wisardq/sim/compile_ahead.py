@@ -34,12 +34,14 @@ from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, effective_autowisard_config
 
 WAIT_S = 120.0  # a child slower than this is stopped; the rollout compiles the learn step itself
-# the learn step's tags (AW.SCORE_*, AW.TRAIN_*) by the AutoWiSARD's score and training
-TAGS: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {
-    (score, training): (AW.score_tag(score == "relative"), AW.train_tag(training == "partial"))
-    for score in ("fired", "relative")
-    for training in ("full", "partial")
-}
+SCORES = ("fired", "relative")
+TRAININGS = ("full", "partial")
+
+
+def learn_step_tags(score: str, training: str, n_rams: int) -> tuple[np.ndarray, np.ndarray]:
+    """The learn step's tags (AW.SCORE_*, AW.TRAIN_*) for an AutoWiSARD's score, training and RAM count,
+    as the rollout's ``learn_tags`` picks them."""
+    return AW.score_tag(score == "relative", n_rams), AW.train_tag(training == "partial")
 
 
 def learn_signature(score: np.ndarray, train: np.ndarray) -> tuple[Any, ...]:
@@ -49,9 +51,10 @@ def learn_signature(score: np.ndarray, train: np.ndarray) -> tuple[Any, ...]:
     robot's (the types of :class:`~wisardq.sim.rollout.AgentArrays` rows and the rollout's scratch).
     """
     i64 = np.zeros(3, dtype=np.int64)
-    args = (score, train, np.zeros((1, 1, 1), dtype=np.uint32), i64, i64, np.zeros((1, 1), dtype=np.int64),
-            np.zeros(N_PAR), np.zeros(N_IPAR, dtype=np.int64), np.zeros(PATTERN_BITS, dtype=np.uint8),
-            np.zeros(1, dtype=np.uint64), i64, i64)  # fmt: skip
+    rams, mirror = np.zeros((1, 1, 1), dtype=np.uint32), np.zeros((1, 1, 1), dtype=np.uint64)
+    args = (score, train, rams, mirror, i64, i64, np.zeros((1, 1), dtype=np.int64), np.zeros(N_PAR),
+            np.zeros(N_IPAR, dtype=np.int64), np.zeros(PATTERN_BITS, dtype=np.uint8), np.zeros(1, dtype=np.uint64),
+            i64, i64)  # fmt: skip
     return tuple(numba.typeof(a) for a in args)
 
 
@@ -92,14 +95,14 @@ class LearnAhead:
         self.process = None
 
 
-def start(score: str, training: str, *, fused: bool = True) -> LearnAhead:
-    """Launch the child that compiles the learn step for ``score`` (fired/relative) and ``training``
-    (full/partial), unless there is nothing to gain (see the module's docstring)."""
-    if not fused or (score, training) not in TAGS or os.environ.get("WISARDQ_COMPILE_AHEAD") == "0":
+def start(score: str, training: str, n_rams: int, *, fused: bool = True) -> LearnAhead:
+    """Launch the child that compiles the learn step for ``score`` (fired/relative), ``training``
+    (full/partial) and ``n_rams`` RAMs, unless there is nothing to gain (see the module's docstring)."""
+    if not fused or score not in SCORES or training not in TRAININGS or os.environ.get("WISARDQ_COMPILE_AHEAD") == "0":
         return LearnAhead()
     if os.environ.get("NUMBA_DISABLE_JIT") == "1" or learn_step_cached():
         return LearnAhead()
-    cmd = [sys.executable, "-m", "wisardq.sim.compile_ahead", score, training]
+    cmd = [sys.executable, "-m", "wisardq.sim.compile_ahead", score, training, str(n_rams)]
     try:
         child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     except OSError:
@@ -112,13 +115,13 @@ def start_for(config: AgentConfig) -> LearnAhead:
     if config.state_maker not in AUTOWISARD_MAKERS or config.learner != "q":
         return LearnAhead()
     aw = effective_autowisard_config(config.state_maker, config.autowisard)
-    return start(aw.score, "partial" if aw.partial else "full")
+    return start(aw.score, "partial" if aw.partial else "full", aw.rams)
 
 
-def compile_learn_step(score: str, training: str) -> None:
+def compile_learn_step(score: str, training: str, n_rams: int) -> None:
     """The child's work: compile ``learn_state`` for these tags; numba writes it to its cache."""
-    learn_state.compile(learn_signature(*TAGS[(score, training)]))
+    learn_state.compile(learn_signature(*learn_step_tags(score, training, n_rams)))
 
 
 if __name__ == "__main__":
-    compile_learn_step(sys.argv[1], sys.argv[2])
+    compile_learn_step(sys.argv[1], sys.argv[2], int(sys.argv[3]))

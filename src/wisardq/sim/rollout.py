@@ -94,11 +94,14 @@ def reward_tag(intrinsic: bool) -> np.ndarray:
     return REWARD_INTRINSIC if intrinsic else REWARD_TABLE
 
 
-def learn_tags(ipar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """AutoWiSARD's score and training tags (AW.SCORE_*, AW.TRAIN_*) if all robots share them, else *_ANY."""
+def learn_tags(ipar: np.ndarray, n_rams: int) -> tuple[np.ndarray, np.ndarray]:
+    """AutoWiSARD's score and training tags (AW.SCORE_*, AW.TRAIN_*) if all robots share them, else *_ANY.
+
+    The paper's score reads the fired mirror (AW.SCORE_MIRRORED) when its ``n_rams`` fit a byte.
+    """
     relative = set(ipar[:, I_RELATIVE].tolist())
     partial = set(ipar[:, I_PARTIAL].tolist())
-    score = AW.score_tag(bool(relative.pop())) if len(relative) == 1 else AW.SCORE_ANY
+    score = AW.score_tag(bool(relative.pop()), n_rams) if len(relative) == 1 else AW.SCORE_ANY
     train = AW.train_tag(bool(partial.pop())) if len(partial) == 1 else AW.TRAIN_ANY
     return score, train
 
@@ -244,6 +247,7 @@ def learn_state(
     score_tag: np.ndarray,
     train_tag: np.ndarray,
     rams: np.ndarray,
+    mirror: np.ndarray,
     counts: np.ndarray,
     awmeta: np.ndarray,
     mapping: np.ndarray,
@@ -256,7 +260,7 @@ def learn_state(
 ) -> tuple[int, int]:
     """AutoWiSARD.learn, then grow the Q-table to the state (SelfLearningAgent._learn)."""
     s, e = AW.learn_tagged(
-        score_tag, train_tag, rams, counts, awmeta, mapping, ipar[I_WMIN], ipar[I_WMAX], par[P_THETA],
+        score_tag, train_tag, rams, mirror, counts, awmeta, mapping, ipar[I_WMIN], ipar[I_WMAX], par[P_THETA],
         ipar[I_PARTIAL] != 0, ipar[I_RELATIVE] != 0, bits, aw_rng, addr, scratch,
     )  # fmt: skip
     if s + 1 > ipar[I_QSTATES]:
@@ -273,6 +277,7 @@ def rollout_kernel(
     par: np.ndarray,
     ipar: np.ndarray,
     rams: np.ndarray,
+    mirror: np.ndarray,
     counts: np.ndarray,
     awmeta: np.ndarray,
     mapping: np.ndarray,
@@ -310,8 +315,8 @@ def rollout_kernel(
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     if ipar[I_STATE] < 0:
         sense_for(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
-        e_first = learn_state(tags[1], tags[2], rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr,
-                              scratch)[1]  # fmt: skip
+        e_first = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
+                              addr, scratch)[1]  # fmt: skip
     else:
         e_first = -1
     if record:
@@ -328,7 +333,8 @@ def rollout_kernel(
         r, hit, last_spin = body_cycle(tags[0], index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf,
                                         bits)  # fmt: skip
         ipar[I_LAST_SPIN] = last_spin
-        s1, e = learn_state(tags[1], tags[2], rams, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr, scratch)
+        s1, e = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr,
+                            scratch)  # fmt: skip
         r = reward_for(tags[3], r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
         Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
         if record:
@@ -352,6 +358,7 @@ def batch_rollout_kernel(
     par: np.ndarray,
     ipar: np.ndarray,
     rams: np.ndarray,
+    mirrors: np.ndarray,
     counts: np.ndarray,
     awmeta: np.ndarray,
     mappings: np.ndarray,
@@ -375,7 +382,8 @@ def batch_rollout_kernel(
     odo, keys, habit, last, imeta, weights = intrinsic
     for b in prange(poses.shape[0]):
         rollout_kernel(
-            tags, index, poses[b], par[b], ipar[b], rams[b], counts[b], awmeta[b], mappings[b], aw_rng[b], tables[b],
+            tags, index, poses[b], par[b], ipar[b], rams[b], mirrors[b], counts[b], awmeta[b], mappings[b], aw_rng[b],
+            tables[b],
             q_rng[b], rewards[b],
             (odo[b], keys[b], habit[b], last[b], imeta[b], weights[b]), cycles,
             out_states[b], out_events[b], out_classes[b], out_actions[b], out_hits[b], out_rewards[b],
@@ -391,6 +399,9 @@ class AgentArrays:
     par: np.ndarray  # (B, N_PAR) float64, columns P_*
     ipar: np.ndarray  # (B, N_IPAR) int64, columns I_*
     rams: np.ndarray  # (B, N, 2**n, K) uint32
+    # AutoWiSARD's fired mirror (AW.new_mirror, (B, N, 2**n, ceil(K / 8)) uint64): derived from the RAMs
+    # here, kept by the learn steps that write them (AW.SCORE_MIRRORED), never written back
+    mirrors: np.ndarray
     counts: np.ndarray  # (B, K)
     awmeta: np.ndarray  # (B, 3)
     mappings: np.ndarray  # (B, N, n)
@@ -440,7 +451,8 @@ class AgentArrays:
             poses=np.stack([rb.pose_array for rb in robots]).copy(),
             par=par,
             ipar=ipar,
-            rams=np.stack([a.autowisard.rams for a in agents]),
+            rams=(rams := np.stack([a.autowisard.rams for a in agents])),
+            mirrors=AW.new_mirror(rams),
             counts=np.stack([a.autowisard.counts for a in agents]),
             awmeta=np.stack([a.autowisard.meta for a in agents]),
             mappings=np.stack([a.autowisard.mapping for a in agents]),
@@ -520,19 +532,22 @@ def run_batch(world_index: GridIndex, arrays: AgentArrays, cycles: int, record: 
     """
     out = BatchTrace.empty(arrays.size, cycles, record)
     a = arrays
-    tags = (sense_tag(world_index, a.par, a.ipar), *learn_tags(a.ipar), reward_tag(a.intrinsic_mode))
+    score, train = learn_tags(a.ipar, a.rams.shape[1])
+    tags = (sense_tag(world_index, a.par, a.ipar), score, train, reward_tag(a.intrinsic_mode))
     serial: Any = rollout_kernel  # numba's Dispatcher stubs cannot type the world_index call
     parallel: Any = batch_rollout_kernel
     if a.size == 1:  # one robot: the serial kernel on row 0's views
         serial(
-            tags, world_index, a.poses[0], a.par[0], a.ipar[0], a.rams[0], a.counts[0], a.awmeta[0], a.mappings[0],
+            tags, world_index, a.poses[0], a.par[0], a.ipar[0], a.rams[0], a.mirrors[0], a.counts[0], a.awmeta[0],
+            a.mappings[0],
             a.aw_rng[0], a.tables[0], a.q_rng[0], a.rewards[0], tuple(x[0] for x in a.intrinsic), cycles,
             out.states[0], out.events[0],
             out.n_classes[0], out.actions[0], out.hits[0], out.rewards[0], out.poses[0], out.scores[0], record,
         )  # fmt: skip
     else:
         parallel(
-            tags, world_index, a.poses, a.par, a.ipar, a.rams, a.counts, a.awmeta, a.mappings, a.aw_rng, a.tables,
+            tags, world_index, a.poses, a.par, a.ipar, a.rams, a.mirrors, a.counts, a.awmeta, a.mappings, a.aw_rng,
+            a.tables,
             a.q_rng, a.rewards, a.intrinsic, cycles, out.states, out.events, out.n_classes, out.actions, out.hits,
             out.rewards,
             out.poses, out.scores, record,

@@ -121,6 +121,53 @@ def best_relative(rams: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarra
     return best, best_r
 
 
+# The fired mirror: "cell > 0" of every RAM cell as one byte per class, eight classes to a uint64
+# word, shape (N, 2**n, ceil(K_max / 8)). The paper's score counts the RAMs whose addressed cell
+# is set, so a step adds the N addressed words (eight class counts per 64-bit add, no carry while
+# N <= MIRROR_MAX_RAMS) instead of comparing and widening N rows of uint32 counters (issue 17: the
+# learn step was a third of a batch cycle). It is derived from the RAMs and kept by the learn step
+# that writes them, never saved: the RAMs stay the one state (the fused rollout's AgentArrays
+# derive it from the RAMs they stack).
+MIRROR_MAX_RAMS = 255
+BYTE = np.uint64(0xFF)
+
+
+def new_mirror(rams: np.ndarray) -> np.ndarray:
+    """The fired mirror of ``rams`` (..., N, 2**n, K) as (..., N, 2**n, ceil(K / 8)) uint64 words.
+
+    In numpy, once per batch (classes past the last created one are all zero, as in the RAMs).
+    """
+    fired = rams > 0
+    words = (fired.shape[-1] + 7) // 8
+    padded = np.zeros((*fired.shape[:-1], 8 * words), dtype=np.uint64)
+    padded[..., : fired.shape[-1]] = fired
+    shifts = np.arange(8, dtype=np.uint64) * np.uint64(8)  # class 8w + i is byte i of word w
+    return np.bitwise_or.reduce(padded.reshape(*fired.shape[:-1], words, 8) << shifts, axis=-1)
+
+
+@njit(cache=True, inline="always")
+def mirror_class(mirror: np.ndarray, rams: np.ndarray, addr: np.ndarray, c: int) -> None:
+    """Copy class c's addressed cells into the mirror after a step wrote them."""
+    bit = np.uint64(1) << np.uint64(8 * (c & 7))
+    for j in range(addr.shape[0]):
+        if rams[j, addr[j], c] > 0:
+            mirror[j, addr[j], c >> 3] |= bit
+
+
+@njit(cache=True, inline="always")
+def best_mirrored(mirror: np.ndarray, k: int, addr: np.ndarray) -> tuple[int, float]:
+    """:func:`best_fired` from the fired mirror: the same class (ties to the lowest) and score."""
+    key = -1  # response << 16 | (65535 - class): the largest key is the best class, ties to the lowest
+    for w in range((k + 7) >> 3):
+        total = np.uint64(0)
+        for j in range(addr.shape[0]):
+            total += mirror[j, addr[j], w]
+        for i in range(min(8, k - 8 * w)):
+            v = np.int64((total >> np.uint64(8 * i)) & BYTE)
+            key = max(key, (v << 16) | (65535 - (8 * w + i)))
+    return 65535 - (key & 65535), float(key >> 16)
+
+
 @njit(cache=True, inline="always")
 def needed_response(w_min: int, n: int, count: int, theta: float) -> float:
     """The learning-control function: min(N, W_min + N * count / theta) (autowisard.md #1).
@@ -213,13 +260,20 @@ def train_partial(
 SCORE_ANY = np.empty(0, dtype=np.int64)
 SCORE_FIRED = np.empty(0, dtype=np.uint8)
 SCORE_RELATIVE = np.empty(0, dtype=np.uint16)
+SCORE_MIRRORED = np.empty(0, dtype=np.uint32)  # the paper's score, read from the fired mirror
 TRAIN_ANY = np.empty(0, dtype=np.int64)
 TRAIN_FULL = np.empty(0, dtype=np.uint8)
 TRAIN_PARTIAL = np.empty(0, dtype=np.uint16)
 
 
-def score_tag(relative: bool) -> np.ndarray:
-    return SCORE_RELATIVE if relative else SCORE_FIRED
+NO_MIRROR = np.zeros((0, 0, 0), dtype=np.uint64)  # for the scores that read the RAMs
+
+
+def score_tag(relative: bool, n_rams: int = 0) -> np.ndarray:
+    """The score's tag; the paper's score reads the fired mirror when given ``n_rams`` it can count."""
+    if relative:
+        return SCORE_RELATIVE
+    return SCORE_MIRRORED if 0 < n_rams <= MIRROR_MAX_RAMS else SCORE_FIRED
 
 
 def train_tag(partial: bool) -> np.ndarray:
@@ -227,19 +281,33 @@ def train_tag(partial: bool) -> np.ndarray:
 
 
 def best_for(
-    tag: np.ndarray, rams: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarray, relative: bool
-) -> tuple[int, float]:
+    tag: np.ndarray, rams: np.ndarray, mirror: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarray,
+    relative: bool,
+) -> tuple[int, float]:  # fmt: skip
     """:func:`best_class` with the score fixed by ``tag`` when the kernel is compiled."""
     return best_class(rams, k, addr, scratch, relative)
 
 
 @overload(best_for, inline="always")
-def _best_for(tag, rams, k, addr, scratch, relative):
+def _best_for(tag, rams, mirror, k, addr, scratch, relative):
     if tag.dtype == types.uint8:
-        return lambda tag, rams, k, addr, scratch, relative: best_fired(rams, k, addr, scratch)
+        return lambda tag, rams, mirror, k, addr, scratch, relative: best_fired(rams, k, addr, scratch)
     if tag.dtype == types.uint16:
-        return lambda tag, rams, k, addr, scratch, relative: best_relative(rams, k, addr, scratch)
-    return lambda tag, rams, k, addr, scratch, relative: best_class(rams, k, addr, scratch, relative)
+        return lambda tag, rams, mirror, k, addr, scratch, relative: best_relative(rams, k, addr, scratch)
+    if tag.dtype == types.uint32:
+        return lambda tag, rams, mirror, k, addr, scratch, relative: best_mirrored(mirror, k, addr)
+    return lambda tag, rams, mirror, k, addr, scratch, relative: best_class(rams, k, addr, scratch, relative)
+
+
+def mirror_for(tag: np.ndarray, mirror: np.ndarray, rams: np.ndarray, addr: np.ndarray, c: int) -> None:
+    """:func:`mirror_class` when ``tag`` is SCORE_MIRRORED; nothing (no mirror is kept) for the other scores."""
+
+
+@overload(mirror_for, inline="always")
+def _mirror_for(tag, mirror, rams, addr, c):
+    if tag.dtype == types.uint32:
+        return lambda tag, mirror, rams, addr, c: mirror_class(mirror, rams, addr, c)
+    return lambda tag, mirror, rams, addr, c: None
 
 
 def train_for(
@@ -280,8 +348,8 @@ def learn(
     scratch: np.ndarray,
 ) -> tuple[int, int]:
     """One online AutoWiSARD step, score and training chosen at run time (:func:`learn_tagged`)."""
-    return learn_tagged(SCORE_ANY, TRAIN_ANY, rams, counts, meta, mapping, w_min, w_max, theta, partial, relative,
-                        bits, rng, addr, scratch)  # fmt: skip
+    return learn_tagged(SCORE_ANY, TRAIN_ANY, rams, NO_MIRROR, counts, meta, mapping, w_min, w_max, theta, partial,
+                        relative, bits, rng, addr, scratch)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -289,6 +357,7 @@ def learn_tagged(
     score: np.ndarray,
     train: np.ndarray,
     rams: np.ndarray,
+    mirror: np.ndarray,
     counts: np.ndarray,
     meta: np.ndarray,
     mapping: np.ndarray,
@@ -311,14 +380,17 @@ def learn_tagged(
 
     When the class cap is reached, "create" becomes "train the best" and is counted in meta[1].
     ``score`` and ``train`` are SCORE_* and TRAIN_* tags; with the *_ANY tags ``relative`` and
-    ``partial`` choose, else the tags do (and must agree with the flags).
+    ``partial`` choose, else the tags do (and must agree with the flags). ``mirror`` is the fired
+    mirror (:func:`new_mirror`) that SCORE_MIRRORED reads and keeps; the other scores ignore it.
     """
     addresses(mapping, bits, addr)
     k = meta[META_CLASSES]
     if k == 0:
         meta[META_LAST_SCORE] = -1
-        return create_class(rams, counts, meta, addr), CREATED
-    b, r = best_for(score, rams, k, addr, scratch, relative)
+        c = create_class(rams, counts, meta, addr)
+        mirror_for(score, mirror, rams, addr, c)
+        return c, CREATED
+    b, r = best_for(score, rams, mirror, k, addr, scratch, relative)
     meta[META_LAST_SCORE] = math.floor(r)
     if r >= w_max:
         return b, RECOGNIZED
@@ -326,10 +398,13 @@ def learn_tagged(
     create = r <= w_min or r < needed_response(w_min, n, counts[b], theta)
     if create:
         if k < rams.shape[2]:
-            return create_class(rams, counts, meta, addr), CREATED
+            c = create_class(rams, counts, meta, addr)
+            mirror_for(score, mirror, rams, addr, c)
+            return c, CREATED
         if meta[META_CAP_EVENTS] < COUNT_MAX:
             meta[META_CAP_EVENTS] += 1
     train_for(train, rams, counts, b, addr, w_max, partial, rng, scratch)
+    mirror_for(score, mirror, rams, addr, b)
     return b, TRAINED
 
 
