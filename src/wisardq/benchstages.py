@@ -22,7 +22,7 @@ from numba import njit
 from wisardq.encoding import PATTERN_BITS, TABLE1_IS_LE, TABLE1_SENSOR, encode_sonar13_kernel
 from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import move_kernel, new_fan, sonar13_rays_fan
+from wisardq.sim.robot import NO_FAN, move_kernel, new_fan, sonar13_rays_fan
 from wisardq.sim.rollout import (
     I_PARTIAL,
     I_RELATIVE,
@@ -65,7 +65,7 @@ def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, par: np
     for b in range(actions.shape[0]):
         for c in range(actions.shape[1]):
             pose[:] = poses[b, c]
-            hits += move_kernel(index, pose, actions[b, c], par[b, P_STEP], par[b, P_SPIN], par[b, P_RADIUS])
+            hits += move_kernel(index, pose, actions[b, c], par[b, P_STEP], par[b, P_SPIN], par[b, P_RADIUS], NO_FAN)
     return hits
 
 

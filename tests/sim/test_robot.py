@@ -10,7 +10,7 @@ import pytest
 from wisardq.rng import SplitMix64
 from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome, SonarReading
 from wisardq.sim.geometry import cast_ray
-from wisardq.sim.robot import SimRobot, move_kernel, sonar13_kernel, sonar13_offsets_deg
+from wisardq.sim.robot import NO_FAN, SimRobot, move_kernel, sonar13_kernel, sonar13_offsets_deg
 from wisardq.sim.world import World, free_pose, load_world, world_from_dict
 
 R = 0.15  # sonar13 default radius
@@ -126,7 +126,7 @@ def test_custom_spin_and_step() -> None:
 def test_move_kernel_shares_the_pose_array() -> None:
     world = room()
     robot = SimRobot(world, pose=(1.0, 1.0, 0.0))
-    hit = move_kernel(world.index, robot.pose_array, FORWARD, 0.25, 15.0, R)
+    hit = move_kernel(world.index, robot.pose_array, FORWARD, 0.25, 15.0, R, NO_FAN)
     assert not hit and robot.pose == (1.25, 1.0, 0.0)
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 from wisardq.rng import SplitMix64
 from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome
-from wisardq.sim.robot import SimRobot, move_kernel
+from wisardq.sim.robot import NO_FAN, SimRobot, move_kernel
 
 
 @dataclass(frozen=True)
@@ -88,7 +88,7 @@ class RealisticEV3:
         share = 1.0 - self.params.slip * self.rng.random()
         r = self.robot
         step, spin = r.step_m * share, r.spin_deg * share
-        hit = bool(move_kernel(r.world.index, r.pose_array, int(action), step, spin, r.radius_m))
+        hit = bool(move_kernel(r.world.index, r.pose_array, int(action), step, spin, r.radius_m, NO_FAN))
         turned = spin if action == SPIN_LEFT else -spin if action == SPIN_RIGHT else 0.0
         return Outcome(hit=hit, moved_m=step if action == FORWARD and not hit else 0.0, turned_deg=turned)
 

@@ -73,6 +73,7 @@ DEG = math.pi / 180.0
 SONAR13_COUNT = 13
 SONAR13_FIRST_DEG = 90.0  # S0, to the left
 SONAR13_SPACING_DEG = 15.0  # S_k at FIRST - k * SPACING
+SONAR13_AHEAD = 6  # S6 points along the heading (FIRST - 6 * SPACING = 0)
 EV3_US_OFFSETS_DEG = (-10.0, 0.0, 10.0)
 EV3_BUMPER_FROM_DEG = 5.0
 EV3_BUMPER_TO_DEG = 60.0
@@ -94,12 +95,23 @@ def move_kernel(
     step_m: float,
     spin_deg: float,
     radius_m: float,
+    fan: np.ndarray,
 ) -> bool:
-    """Apply ``action`` to ``pose`` in place; True when a forward move was blocked (and undone)."""
+    """Apply ``action`` to ``pose`` in place; True when a forward move was blocked (and undone).
+
+    ``fan`` is the sonars' direction cache (:func:`new_fan`; :data:`NO_FAN` when there is none):
+    S6 looks straight ahead, so a forward move after a reading takes its direction from there.
+    """
     if action == FORWARD:
-        a = pose[2] * DEG
-        x = pose[0] + step_m * math.cos(a)
-        y = pose[1] + step_m * math.sin(a)
+        if fan[0] == pose[2]:  # cos/sin of (heading + 0) * DEG: the same values (the y step of a -0 sine is 0)
+            dx = fan[1 + SONAR13_AHEAD]
+            dy = fan[1 + SONAR13_COUNT + SONAR13_AHEAD]
+        else:
+            a = pose[2] * DEG
+            dx = math.cos(a)
+            dy = math.sin(a)
+        x = pose[0] + step_m * dx
+        y = pose[1] + step_m * dy
         if disc_collides(index, x, y, radius_m):
             return True  # the pose is left as it was: the move is undone
         pose[0] = x
@@ -175,6 +187,7 @@ def sonar13_cones(
 # keeps the heading, so the fused rollout computes the 26 sines and cosines only after a spin
 # (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13].
 FAN_SIZE = 1 + 2 * SONAR13_COUNT
+NO_FAN = np.full(FAN_SIZE, math.nan)  # for a move with no sonar reading to take its direction from (only read)
 
 
 @njit(cache=True, inline="always")
@@ -363,7 +376,7 @@ class SimRobot:
         if isinstance(action, bool) or not isinstance(action, int | np.integer) or int(action) not in (0, 1, 2):
             raise ValueError(f"action must be 0 (forward), 1 (spin left) or 2 (spin right), got {action!r}")
         a = int(action)
-        hit = bool(move_kernel(self.world.index, self._pose, a, self.step_m, self.spin_deg, self.radius_m))
+        hit = bool(move_kernel(self.world.index, self._pose, a, self.step_m, self.spin_deg, self.radius_m, NO_FAN))
         turned = self.spin_deg if a == SPIN_LEFT else -self.spin_deg if a == SPIN_RIGHT else 0.0
         return Outcome(hit=hit, moved_m=self.step_m if a == FORWARD and not hit else 0.0, turned_deg=turned)
 

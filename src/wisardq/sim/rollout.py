@@ -199,7 +199,7 @@ def body_cycle(
     Returns (reward, hit, the remembered spin direction). Shared by the fused rollout and the
     Gymnasium environments (wisardq.envs.kernels); ``tag`` is a SENSE_* array (:func:`sense_for`).
     """
-    hit = move_kernel(index, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS])
+    hit = move_kernel(index, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS], fan)
     r = reward(rewards, action, last_spin, hit and action == FORWARD)
     sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits)
     return r, hit, next_last_spin(action, last_spin)
