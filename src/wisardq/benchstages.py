@@ -3,7 +3,8 @@
 A batch of B paper-sim robots first runs ``cycles`` recorded cycles in the peer world. Then each
 stage runs again by itself over what was recorded, in a compiled loop over robots and cycles: the
 13 rays (``sonar13_rays_fan``), the Table 1 encoder, the move and collision test, AutoWiSARD's
-learn step on the patterns the robots saw (a fresh learner per robot, as in the batch), and the
+learn step on the patterns the robots saw (a fresh learner per robot, as in the batch, with the rollout's
+score and training tags and its fired mirror), and the
 Q-learner's act and update on the recorded transitions. Everything runs on one thread, the whole
 fused cycle too, so the stages add up to something comparable with it; what is left over is the
 fused loop's own bookkeeping and the memory traffic of switching between stages. The stages reuse
@@ -22,12 +23,8 @@ from numba import njit
 from wisardq.encoding import PATTERN_BITS, TABLE1_IS_LE, TABLE1_SENSOR, encode_sonar13_kernel
 from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import NO_FAN, move_kernel, new_fan, sonar13_rays_fan
+from wisardq.sim.robot import move_kernel, new_fan, sonar13_directions, sonar13_rays_fan
 from wisardq.sim.rollout import (
-    I_PARTIAL,
-    I_RELATIVE,
-    I_WMAX,
-    I_WMIN,
     P_ALPHA,
     P_EPS,
     P_GAMMA,
@@ -35,8 +32,9 @@ from wisardq.sim.rollout import (
     P_RANGE,
     P_SPIN,
     P_STEP,
-    P_THETA,
     P_THRESHOLD,
+    learn_state,
+    learn_tags,
     run_batch,
 )
 from wisardq.wnn import autowisard_kernels as AW
@@ -63,10 +61,27 @@ def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, par: np
     hits = 0
     pose = np.empty(3)
     for b in range(actions.shape[0]):
+        fan = new_fan()  # a forward move takes its direction from the last reading's, as in the rollout
         for c in range(actions.shape[1]):
             pose[:] = poses[b, c]
-            hits += move_kernel(index, pose, actions[b, c], par[b, P_STEP], par[b, P_SPIN], par[b, P_RADIUS], NO_FAN)
+            sonar13_directions(pose[2], fan)  # recomputed only after a spin (the rays stage pays that too)
+            hits += move_kernel(index, pose, actions[b, c], par[b, P_STEP], par[b, P_SPIN], par[b, P_RADIUS], fan)
     return hits
+
+
+@njit(cache=True)
+def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors: np.ndarray, counts: np.ndarray,
+                awmeta: np.ndarray, mappings: np.ndarray, par: np.ndarray, ipar: np.ndarray, bits: np.ndarray,
+                aw_rng: np.ndarray) -> int:  # fmt: skip
+    """The rollout's learn step (its tags, the fired mirror) over each robot's recorded patterns."""
+    total = 0
+    for b in range(bits.shape[0]):
+        addr = np.empty(mappings.shape[1], dtype=np.int64)
+        scratch = AW.new_scratch(rams[b])
+        for c in range(bits.shape[1]):
+            total += learn_state(score, train, rams[b], mirrors[b], counts[b], awmeta[b], mappings[b], par[b], ipar[b],
+                                 bits[b, c], aw_rng[b], addr, scratch)[0]  # fmt: skip
+    return total
 
 
 @njit(cache=True)
@@ -124,14 +139,9 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         stages["move and collision"] = ns(lambda: move_stage(world.index, before, tr.actions, warm.par))
 
         def learn_all() -> None:
-            fresh = make_arrays(world, batch, first_seed=0)
-            states = np.empty(cycles, dtype=np.int64)
-            events = np.empty(cycles, dtype=np.int64)
-            for b in range(batch):
-                ip = fresh.ipar[b]
-                AW.learn_many(fresh.rams[b], fresh.counts[b], fresh.awmeta[b], fresh.mappings[b], int(ip[I_WMIN]),
-                              int(ip[I_WMAX]), float(fresh.par[b, P_THETA]), bool(ip[I_PARTIAL]),
-                              bool(ip[I_RELATIVE]), bits[b], fresh.aw_rng[b], states, events)  # fmt: skip
+            a = make_arrays(world, batch, first_seed=0)
+            learn_stage(*learn_tags(a.ipar, a.rams.shape[1]), a.rams, a.mirrors, a.counts, a.awmeta, a.mappings, a.par,
+                        a.ipar, bits, a.aw_rng)  # fmt: skip
 
         stages["AutoWiSARD learn"] = {"ns": (_best_of(repeats, learn_all) - _best_of(repeats, setup_only)) / n * 1e9}
         tables = warm.tables.copy()
