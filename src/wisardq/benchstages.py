@@ -148,8 +148,8 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         rng = warm.q_rng.copy()
         stages["Q act and update"] = ns(lambda: q_stage(tables, tr.states, tr.actions, tr.rewards, warm.par, rng))
         per_robot = {name: int(getattr(warm, name).nbytes // batch) for name in
-                     ("poses", "par", "ipar", "rams", "counts", "awmeta", "mappings", "aw_rng", "tables", "q_rng",
-                      "rewards")}  # fmt: skip
+                     ("poses", "par", "ipar", "rams", "mirrors", "counts", "awmeta", "mappings", "aw_rng", "tables",
+                      "q_rng", "rewards")}  # fmt: skip
     finally:
         numba.set_num_threads(threads)
     return {
@@ -163,5 +163,6 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         "note": (f"One thread, {batch:,} paper-sim robots x {cycles:,} cycles in the peer world, best of {repeats}. "
                  "Each stage runs alone over the recorded data with the rollout's own kernels "
                  "(wisardq.benchstages); the whole cycle is the fused rollout on the same robots. A robot's "
-                 f"state is {sum(per_robot.values()):,} bytes, {per_robot['rams']:,} of them AutoWiSARD's RAMs."),
+                 f"state is {sum(per_robot.values()):,} bytes: {per_robot['rams']:,} of AutoWiSARD's RAMs, "
+                 f"{per_robot['mirrors']:,} of their fired mirror."),
     }
