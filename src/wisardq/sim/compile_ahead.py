@@ -66,11 +66,12 @@ def body_signature(index: GridIndex, arrays: AgentArrays) -> tuple[Any, ...]:
     return tuple(numba.typeof(x) for x in args)
 
 
-def learn_step_cached() -> bool:
-    """Does numba's cache hold a learn step compiled from the current source? (a fresh, non-empty index)"""
+def learn_step_cached(signature: tuple[Any, ...]) -> bool:
+    """Does numba's cache hold the learn step for ``signature``, compiled from the current source?"""
     try:
-        dispatcher: Any = learn_state  # numba's own index check (source stamp and version)
-        return bool(dispatcher._cache._cache_file._load_index())
+        dispatcher: Any = learn_state  # numba's own index: empty when stale (source stamp, version)
+        index = dispatcher._cache._cache_file._load_index()
+        return any(key[0] == signature for key in index)  # keys are (signature, target, bytecode)
     except Exception:  # a numba without this layout: behave as if warm, start nothing
         return True
 
@@ -100,7 +101,9 @@ def start(score: str, training: str, n_rams: int, *, fused: bool = True) -> Lear
     (full/partial) and ``n_rams`` RAMs, unless there is nothing to gain (see the module's docstring)."""
     if not fused or score not in SCORES or training not in TRAININGS or os.environ.get("WISARDQ_COMPILE_AHEAD") == "0":
         return LearnAhead()
-    if os.environ.get("NUMBA_DISABLE_JIT") == "1" or learn_step_cached():
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return LearnAhead()
+    if learn_step_cached(learn_signature(*learn_step_tags(score, training, n_rams))):
         return LearnAhead()
     cmd = [sys.executable, "-m", "wisardq.sim.compile_ahead", score, training, str(n_rams)]
     try:
