@@ -2,33 +2,17 @@
 the raw JSON in docs/bench/, and the command that rewrites them keeps them so."""
 
 import json
-import re
 import shutil
 from pathlib import Path
 
 import pytest
 
+from doc_figures import NUMBER, json_numbers
 from wisardq import benchreport
 from wisardq.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "docs" / "bench"
-NUMBER = re.compile(r"(?<![\w.])\d[\d,]*(?:\.\d+)?")
-
-
-def json_numbers(node: object) -> list[float]:
-    """Every number in a JSON document, including those written inside its strings (a date)."""
-    if isinstance(node, bool):
-        return []
-    if isinstance(node, int | float):
-        return [float(node)]
-    if isinstance(node, str):
-        return [float(t) for t in re.findall(r"\d+(?:\.\d+)?", node)]
-    if isinstance(node, dict):
-        return [v for x in node.values() for v in json_numbers(x)] + [v for k in node for v in json_numbers(k)]
-    if isinstance(node, list):
-        return [v for x in node for v in json_numbers(x)]
-    return []
 
 
 def appears_in(token: str, values: list[float]) -> bool:

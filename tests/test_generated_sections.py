@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
+from doc_figures import benchmark_script
 from wisardq import docsection
 from wisardq.errors import UsageError
 from wisardq.experiments.navigation import Cell
@@ -16,19 +15,11 @@ from wisardq.experiments.navigation import Cell
 ROOT = Path(__file__).parents[1]
 
 
-def benchmark(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_readme_learning_summary_is_the_benchmarks_raw_data():
     cells = [Cell(**c) for c in json.loads((ROOT / "docs/learning/learning.json").read_text())["cells"]]
     body = docsection.body_of((ROOT / "README.md").read_text(), "learning-summary")
     assert body is not None
-    assert body == "\n".join(benchmark("learning").summary(cells)) + "\n"
+    assert body == "\n".join(benchmark_script("learning").summary(cells)) + "\n"
 
 
 @pytest.mark.parametrize("doc", ["README.md", "docs/rewards.md"])
@@ -36,7 +27,7 @@ def test_intrinsic_summary_is_the_benchmarks_raw_data(doc):
     raw = json.loads((ROOT / "docs/learning/intrinsic.json").read_text())
     body = docsection.body_of((ROOT / doc).read_text(), "intrinsic-summary")
     assert body is not None
-    assert body == "\n".join(benchmark("intrinsic").summary(raw["comparison"])) + "\n"
+    assert body == "\n".join(benchmark_script("intrinsic").summary(raw["comparison"])) + "\n"
 
 
 def test_readme_paper_summary_is_the_reports_raw_rows():
@@ -89,4 +80,4 @@ def test_a_name_is_not_the_start_of_a_longer_one():
 def test_benchmarks_wnn_table_is_the_raw_json():
     raw = json.loads((ROOT / "docs/bench_wnn.json").read_text())
     body = docsection.body_of((ROOT / "docs/benchmarks.md").read_text(), "wnn")
-    assert body is not None and body == benchmark("bench_wnn").markdown(raw)
+    assert body is not None and body == benchmark_script("bench_wnn").markdown(raw)

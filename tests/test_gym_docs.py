@@ -2,35 +2,22 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import re
 import shlex
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
+from doc_figures import NUMBER, benchmark_script, json_numbers
 from wisardq import docsection
 from wisardq.commands.gym import CURVE_WINDOW, _config, _pairs
 
 ROOT = Path(__file__).parents[1]
 DOC = ROOT / "docs" / "gym.md"
 RAW = ROOT / "docs" / "gym"
-NUMBER = re.compile(r"(?<![\w.])\d[\d,]*(?:\.\d+)?")
 
 
-def gym_docs_module() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("gym_docs", ROOT / "benchmarks" / "gym_docs.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod  # its dataclass looks its module up there
-    spec.loader.exec_module(mod)
-    return mod
-
-
-GD = gym_docs_module()
+GD = benchmark_script("gym_docs")
 RAWS = GD.load(RAW)
 
 
@@ -66,21 +53,7 @@ def test_the_frozenlake_optimum_is_recomputed_the_same():
 
 def raw_numbers() -> list[float]:
     """Every number in the raw files (in strings too: the commands), except the commit hash's digits."""
-
-    def walk(node: object) -> list[float]:
-        if isinstance(node, bool):
-            return []
-        if isinstance(node, int | float):
-            return [float(node)]
-        if isinstance(node, str):
-            return [float(t) for t in re.findall(r"\d+(?:\.\d+)?", node)]
-        if isinstance(node, dict):
-            return [v for k, x in node.items() if k != "commit" for v in walk(x)]
-        if isinstance(node, list):
-            return [v for x in node for v in walk(x)]
-        return []
-
-    return walk(list(RAWS.values()))
+    return json_numbers(list(RAWS.values()), skip=("commit",))
 
 
 def in_raw(token: str, values: list[float]) -> bool:

@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
+from doc_figures import benchmark_script
 from wisardq import docsection
 from wisardq.sweep import load_spec
 
@@ -17,16 +15,7 @@ ROOT = Path(__file__).parents[1]
 EXAMPLES = ROOT / "src" / "wisardq" / "sweep" / "examples"
 
 
-def summary_module() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("pairings_summary", ROOT / "benchmarks" / "pairings_summary.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod  # its dataclasses look their module up there
-    spec.loader.exec_module(mod)
-    return mod
-
-
-PS = summary_module()
+PS = benchmark_script("pairings_summary")
 
 
 @pytest.mark.parametrize(

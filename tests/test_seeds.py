@@ -5,6 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
+from doc_figures import benchmark_script
 from wisardq.cli import main
 from wisardq.experiments import seeds
 from wisardq.experiments.common import judge, mean_ci, median_ci
@@ -19,14 +20,7 @@ def test_seed_sets_are_disjoint():
 
 
 def test_calibration_uses_the_calibration_seeds():
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).parents[1] / "benchmarks" / "calibration.py"
-    spec = importlib.util.spec_from_file_location("calibration", path)
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = benchmark_script("calibration")
     assert list(seeds.CALIBRATION_SEEDS) == mod.SEEDS
     assert list(seeds.CALIBRATION_LEARNING_SEEDS) == mod.LEARN_SEEDS
 

@@ -1,27 +1,19 @@
 """docs/state-makers.md's table is benchmarks/state_makers.py's raw output, and describes every maker."""
 
-import importlib.util
 import json
 from pathlib import Path
 
+from doc_figures import benchmark_script
 from wisardq import docsection
 from wisardq.wnn.state_makers import STATE_MAKERS
 
 ROOT = Path(__file__).parents[2]
 
 
-def benchmark():
-    spec = importlib.util.spec_from_file_location("state_makers_bench", ROOT / "benchmarks" / "state_makers.py")
-    assert spec is not None and spec.loader is not None
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_the_table_is_the_raw_json():
     raw = json.loads((ROOT / "docs/state-makers.json").read_text())
     text = (ROOT / "docs/state-makers.md").read_text()
-    assert docsection.body_of(text, "state-makers") == benchmark().markdown(raw)
+    assert docsection.body_of(text, "state-makers") == benchmark_script("state_makers").markdown(raw)
     assert f"by `{raw['command']}`" in text
     assert {r["maker"] for r in raw["rows"]} == set(STATE_MAKERS)
     for r in raw["rows"]:
