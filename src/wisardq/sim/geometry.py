@@ -125,10 +125,43 @@ FAN_BRUTE_MAX_ITEMS = 64
 FAN_CULL_M = 1e-6  # how far behind a fan an item must lie to be skipped (cast_fan_brute)
 
 
+# Coordinates and directions for which a segment's side tests need no division (cast_fan_brute's
+# one_division). The brute test divides twice per ray and item, s = ns / d and t = nt / d, and the
+# vector divider is what the rays wait on (issue 17). For d != 0 the signs and bounds of the two
+# rounded quotients follow from ns, nt and d without dividing: fl(ns / d) <= 1 exactly when ns <= d
+# (for d > 0; no double lies between d and d (1 + 2^-53), the largest quotient rounding to 1), and
+# fl(q) >= 0 exactly when q >= 0 - unless q underflows to -0, i.e. 0 < |ns| <= |d| 2^-1075. That
+# cannot happen when every coordinate (segment ends, the robot) is 0 or has a magnitude in
+# [2^-400, 2^100] and every direction component is 0 or at least 2^-400: then a coordinate
+# difference is 0 or at least 2^-452, a product 0 or at least 2^-852, a nonzero ns at least 2^-904
+# and a nonzero nt at least 2^-956, while |d| 2^-1075 stays below 2^-970. So under these bounds the
+# division-free tests give the same hits, and only t is divided, as before: the same ranges to the
+# bit (tests/sim/test_fan_one_division.py). Outside them, cast_fan_brute divides twice.
+SIDES_MIN = 2.0**-400
+SIDES_MAX = 2.0**100
+
+
+@njit(cache=True, inline="always")
+def sides_exact(v: float) -> bool:
+    """Is ``v`` a coordinate or direction component the division-free side tests are exact for?"""
+    a = abs(v)
+    return a == 0.0 or (a >= SIDES_MIN and a <= SIDES_MAX)
+
+
+@njit(cache=True, inline="always")
+def segments_sides_exact(segments: np.ndarray) -> bool:
+    """:func:`sides_exact` for every segment end (once per world and rollout, not per cast)."""
+    for k in range(segments.shape[0]):
+        for c in range(4):
+            if not sides_exact(segments[k, c]):
+                return False
+    return True
+
+
 @njit(cache=True, error_model="numpy")
 def cast_fan_brute(
     segments: np.ndarray, circles: np.ndarray, x: float, y: float, dxs: np.ndarray, dys: np.ndarray,
-    max_range: float, out: np.ndarray,
+    max_range: float, out: np.ndarray, one_division: bool = False,
 ) -> None:  # fmt: skip
     """:func:`cast_ray_brute` for R rays from one point (unit directions dxs, dys) into ``out``.
 
@@ -136,7 +169,8 @@ def cast_fan_brute(
     vectorise it. Each value is computed with the same expressions as :func:`ray_segment` and
     :func:`ray_circle`, and a miss (a division by zero or a root of a negative number included,
     hence ``error_model="numpy"``) becomes inf: the results are those of the per-ray functions,
-    to the last bit.
+    to the last bit. ``one_division`` tests a segment's sides without dividing; the caller
+    passes it only when the segments, (x, y) and the directions are all :func:`sides_exact`.
     """
     n = dxs.shape[0]
     out[:] = INF
@@ -167,6 +201,16 @@ def cast_fan_brute(
             continue
         ex = segments[k, 2] - x0
         ey = segments[k, 3] - y0
+        if one_division:
+            nt = wx * ey - wy * ex  # t's numerator, the same for every ray
+            for r in range(n):
+                denom = dxs[r] * ey - dys[r] * ex
+                ns = wx * dys[r] - wy * dxs[r]
+                pos = denom > 0.0  # the side tests of s in [0, 1] and t >= 0, without dividing
+                s_in = ((ns >= 0.0) & (ns <= denom)) if pos else ((ns <= 0.0) & (ns >= denom))
+                hit = (denom != 0.0) & s_in & ((nt >= 0.0) if pos else (nt <= 0.0))
+                out[r] = min(out[r], nt / denom if hit else INF)
+            continue
         for r in range(n):
             dx = dxs[r]
             dy = dys[r]

@@ -32,7 +32,15 @@ from numba import njit
 from wisardq.rng import SplitMix64
 from wisardq.robot import FORWARD, NO_ECHO_CM, SPIN_LEFT, SPIN_RIGHT, EV3Reading, Outcome, SonarReading
 from wisardq.sim.cone import cast_cones, cast_cones_brute
-from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS, cast_fan_brute, cast_ray, disc_collides, normalize_deg
+from wisardq.sim.geometry import (
+    FAN_BRUTE_MAX_ITEMS,
+    cast_fan_brute,
+    cast_ray,
+    disc_collides,
+    normalize_deg,
+    segments_sides_exact,
+    sides_exact,
+)
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.params import (
     EV3_RADIUS_M,
@@ -185,16 +193,21 @@ def sonar13_cones(
 
 # The 13 sonar directions of a heading, cached with the heading they belong to: a forward move
 # keeps the heading, so the fused rollout computes the 26 sines and cosines only after a spin
-# (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13].
-FAN_SIZE = 1 + 2 * SONAR13_COUNT
+# (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13,
+# directions sides-exact, world sides-exact] (the last two 1.0 / 0.0: geometry.sides_exact; the
+# world's is NaN until the first cast has checked it).
+FAN_DIRS_EXACT = 1 + 2 * SONAR13_COUNT
+FAN_WORLD_EXACT = FAN_DIRS_EXACT + 1
+FAN_SIZE = FAN_WORLD_EXACT + 1
 NO_FAN = np.full(FAN_SIZE, math.nan)  # for a move with no sonar reading to take its direction from (only read)
 
 
 @njit(cache=True, inline="always")
 def new_fan() -> np.ndarray:
-    """An empty direction cache (its NaN heading matches none)."""
+    """An empty direction cache (its NaN heading matches none; its world is not checked yet)."""
     fan = np.empty(FAN_SIZE)
     fan[0] = math.nan
+    fan[FAN_WORLD_EXACT] = math.nan
     return fan
 
 
@@ -203,10 +216,13 @@ def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
     """Fill ``fan`` with the unit directions of the 13 sonars at ``heading_deg``, unless it holds them."""
     if fan[0] == heading_deg:
         return
+    exact = True
     for k in range(SONAR13_COUNT):
         a = (heading_deg + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)) * DEG
         fan[1 + k] = math.cos(a)
         fan[1 + SONAR13_COUNT + k] = math.sin(a)
+        exact = exact and sides_exact(fan[1 + k]) and sides_exact(fan[1 + SONAR13_COUNT + k])
+    fan[FAN_DIRS_EXACT] = 1.0 if exact else 0.0
     fan[0] = heading_deg
 
 
@@ -217,12 +233,17 @@ def sonar13_rays_fan(
 ) -> None:  # fmt: skip
     """The paper's exact rays in a small world: every item against all 13 rays at once.
 
-    ``fan`` is a direction cache (:func:`new_fan`), kept from call to call by the fused rollout.
+    ``fan`` is a direction cache (:func:`new_fan`), kept from call to call by the fused rollout;
+    it also remembers whether the world's segments allow the division-free side tests.
     """
     reach = max_range_m + radius_m
     sonar13_directions(pose[2], fan)
-    cast_fan_brute(segments, circles, pose[0], pose[1], fan[1 : 1 + SONAR13_COUNT], fan[1 + SONAR13_COUNT :], reach,
-                   out13)  # fmt: skip
+    if math.isnan(fan[FAN_WORLD_EXACT]):
+        fan[FAN_WORLD_EXACT] = 1.0 if segments_sides_exact(segments) else 0.0
+    one_division = (fan[FAN_WORLD_EXACT] == 1.0 and fan[FAN_DIRS_EXACT] == 1.0 and sides_exact(pose[0])
+                    and sides_exact(pose[1]))  # fmt: skip
+    cast_fan_brute(segments, circles, pose[0], pose[1], fan[1 : 1 + SONAR13_COUNT],
+                   fan[1 + SONAR13_COUNT : 1 + 2 * SONAR13_COUNT], reach, out13, one_division)  # fmt: skip
     for k in range(SONAR13_COUNT):
         out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
 
