@@ -198,6 +198,8 @@ def body_cycle(
 
     Returns (reward, hit, the remembered spin direction). Shared by the fused rollout and the
     Gymnasium environments (wisardq.envs.kernels); ``tag`` is a SENSE_* array (:func:`sense_for`).
+    ``fan`` is the sonar direction cache (:func:`~wisardq.sim.robot.new_fan`): the fused rollout
+    keeps one from cycle to cycle; a caller without one passes a fresh one.
     """
     hit = move_kernel(index, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS], fan)
     r = reward(rewards, action, last_spin, hit and action == FORWARD)
@@ -303,6 +305,7 @@ def rollout_kernel(
     the first cycle of this call) and C rows for actions/hits/rewards. ``out_scores`` is the winning
     score of each learn step in whole RAMs (-1 when there was no class yet). ``tags`` are the
     sensor model's, the score's, the training's and the reward's (:func:`run_batch` picks them);
+    ``mirror`` is AutoWiSARD's fired mirror (:attr:`AgentArrays.mirrors`, kept up to date here);
     ``intrinsic`` is the intrinsic reward's (odometry, cell keys, habituation, last visit, table meta,
     weights: :class:`~wisardq.rl.intrinsic.IntrinsicState` and ``IntrinsicConfig.as_array``).
     """
