@@ -5,8 +5,6 @@ import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.io.IOException;
-import java.nio.charset.StandardCharsets;
-import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.ArrayList;
 import java.util.List;
@@ -38,15 +36,8 @@ class KnowledgeRefusalsTest {
 
     @TestFactory
     List<DynamicTest> everyCaseIsRefusedNamingItsKey() {
-        List<Object> cases = Vectors.list(VECTOR.get("cases"));
-        assertTrue(cases.size() >= 30, "at least 30 cases");
-        List<DynamicTest> tests = new ArrayList<DynamicTest>();
-        for (Object o : cases) {
-            final Map<String, Object> c = Vectors.obj(o);
-            final String name = (String) c.get("name");
-            tests.add(DynamicTest.dynamicTest(name, () -> refused(name, (String) c.get("text"), (String) c.get("key"))));
-        }
-        return tests;
+        assertTrue(Vectors.list(VECTOR.get("cases")).size() >= 30, "at least 30 cases");
+        return Vectors.perRefusal(VECTOR.get("cases"), this::refused);
     }
 
     /** The other side of each bound: a file with one value exactly at it loads, and that value is written back. */
@@ -136,25 +127,14 @@ class KnowledgeRefusalsTest {
                 text = (String) Vectors.obj(o).get("text");
             }
         }
-        Path k = tmp.resolve("steps-at-max.json");
-        Files.write(k, text.getBytes(StandardCharsets.UTF_8));
-        Path out = tmp.resolve("out.json");
-        MainTest.Run r = MainTest.main("--knowledge-in", k.toString(), "--knowledge-out", out.toString(),
-                "--cycles", "3");
-        assertEquals(2, r.code, r.err);
+        MainTest.Run r = MainTest.refusedAtLoad(tmp, "steps-at-max", text);
+        String k = tmp.resolve("steps-at-max.json").toString();
         assertTrue(r.err.startsWith(Main.PROG + ": error: " + k + ": qlearning.steps is at 4611686018427387904"), r.err);
-        assertFalse(Files.exists(out), "nothing written");
     }
 
     private void refused(String name, String text, String key) throws IOException {
-        Path bad = tmp.resolve(name + ".json");
-        Files.write(bad, text.getBytes(StandardCharsets.UTF_8));
-        Path out = tmp.resolve(name + "-out.json");
-        MainTest.Run r = MainTest.main("--knowledge-in", bad.toString(), "--knowledge-out", out.toString(),
-                "--cycles", "3");
-        assertEquals(2, r.code, r.err);
-        assertTrue(r.err.contains(key) && r.err.contains(bad.toString()), name + ": " + r.err);
+        MainTest.Run r = MainTest.refusedAtLoad(tmp, name, text);
+        assertTrue(r.err.contains(key) && r.err.contains(tmp.resolve(name + ".json").toString()), name + ": " + r.err);
         assertTrue(r.err.startsWith(Main.PROG + ": error: "), r.err);
-        assertFalse(Files.exists(out), "nothing written");
     }
 }

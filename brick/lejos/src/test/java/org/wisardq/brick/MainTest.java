@@ -38,6 +38,20 @@ class MainTest {
         return mainWithEnv(Collections.<String, String>emptyMap(), args);
     }
 
+    /**
+     * A knowledge file the controller must refuse: written to {@code dir/NAME.json} and run for 3 cycles;
+     * asserts exit code 2 and that no knowledge was written, and returns the run for its message.
+     */
+    static Run refusedAtLoad(Path dir, String name, String text) throws IOException {
+        Path in = dir.resolve(name + ".json");
+        Files.write(in, text.getBytes(StandardCharsets.UTF_8));
+        Path out = dir.resolve(name + "-out.json");
+        Run r = main("--knowledge-in", in.toString(), "--knowledge-out", out.toString(), "--cycles", "3");
+        assertEquals(2, r.code, r.err);
+        assertFalse(Files.exists(out), name + ": nothing written");
+        return r;
+    }
+
     static Run mainWithEnv(Map<String, String> env, String... args) {
         ByteArrayOutputStream o = new ByteArrayOutputStream(), e = new ByteArrayOutputStream();
         Run r = new Run();

@@ -1,14 +1,9 @@
 package org.wisardq.brick;
 
-import static org.junit.jupiter.api.Assertions.assertEquals;
-import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.io.IOException;
-import java.nio.charset.StandardCharsets;
-import java.nio.file.Files;
 import java.nio.file.Path;
-import java.util.ArrayList;
 import java.util.HashMap;
 import java.util.List;
 import java.util.Map;
@@ -39,29 +34,17 @@ class PairingRefusalsTest {
 
     @TestFactory
     List<DynamicTest> everyOtherPairingIsRefusedNamingItsKey() {
-        List<Object> cases = Vectors.list(VECTOR.get("cases"));
-        assertTrue(cases.size() >= 5, "the intrinsic reward, two state makers, two learners");
-        List<DynamicTest> tests = new ArrayList<DynamicTest>();
-        for (Object o : cases) {
-            final Map<String, Object> c = Vectors.obj(o);
-            final String name = (String) c.get("name");
-            tests.add(DynamicTest.dynamicTest(name, () -> refused(name, (String) c.get("text"), (String) c.get("key"))));
-        }
-        return tests;
+        assertTrue(Vectors.list(VECTOR.get("cases")).size() >= 5, "the intrinsic reward, two state makers, two learners");
+        return Vectors.perRefusal(VECTOR.get("cases"), this::refused);
     }
 
     private void refused(String name, String text, String key) throws IOException, Json.JsonException {
-        Path k = tmp.resolve(name + ".json");
-        Files.write(k, text.getBytes(StandardCharsets.UTF_8));
-        Path out = tmp.resolve(name + "-out.json");
-        MainTest.Run r = MainTest.main("--knowledge-in", k.toString(), "--knowledge-out", out.toString(),
-                "--cycles", "3");
-        assertEquals(2, r.code, r.err);
+        MainTest.Run r = MainTest.refusedAtLoad(tmp, name, text);
         Object value = Vectors.obj(Json.parse(text)).get(key);
-        String said = k + ": " + key + ": " + Json.quote((String) value) + " is not run on this brick (it runs ";
+        String said = tmp.resolve(name + ".json") + ": " + key + ": " + Json.quote((String) value)
+                + " is not run on this brick (it runs ";
         // the clear refusal, not the generic unknown-key one
         assertTrue(r.err.startsWith(Main.PROG + ": error: " + said), r.err);
         assertTrue(r.err.contains(RUNS.get(key)) && !r.err.contains("unknown"), r.err);
-        assertFalse(Files.exists(out), "nothing written");
     }
 }

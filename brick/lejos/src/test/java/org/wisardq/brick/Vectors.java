@@ -17,6 +17,8 @@ import java.util.List;
 import java.util.Map;
 import java.util.TreeSet;
 
+import org.junit.jupiter.api.DynamicTest;
+
 /** Reads the conformance vectors (system property conformance.dir, set by the pom) and compares parsed JSON values. */
 final class Vectors {
     private Vectors() {}
@@ -51,6 +53,22 @@ final class Vectors {
         }
         Collections.sort(names);
         return names;
+    }
+
+    /** A check of one refusal case: its name, its file's text and the key the message must name. */
+    interface RefusalCheck {
+        void check(String name, String text, String key) throws Exception;
+    }
+
+    /** One dynamic test per case of a refusal vector's {@code cases} list ({name, text, key} each). */
+    static List<DynamicTest> perRefusal(Object cases, RefusalCheck check) {
+        List<DynamicTest> tests = new ArrayList<DynamicTest>();
+        for (Object o : list(cases)) {
+            final Map<String, Object> c = obj(o);
+            final String name = (String) c.get("name");
+            tests.add(DynamicTest.dynamicTest(name, () -> check.check(name, (String) c.get("text"), (String) c.get("key"))));
+        }
+        return tests;
     }
 
     @SuppressWarnings("unchecked")
