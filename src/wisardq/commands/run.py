@@ -161,6 +161,16 @@ def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
     return out
 
 
+def given_settings(args: argparse.Namespace) -> S.Setting:
+    """The run's ``--set`` and ``--reward`` as one setting (ValueError naming a wrong key or value)."""
+    return S.parse_assignments(S.with_reward(args.settings, args.reward), args.robot)
+
+
+def preset_name(args: argparse.Namespace) -> str:
+    """The preset the run names, or its robot's paper preset."""
+    return str(args.preset or DEFAULT_PRESET[args.robot])
+
+
 def resolve_settings(
     args: argparse.Namespace, world: World
 ) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:
@@ -169,10 +179,10 @@ def resolve_settings(
     Raises UsageError (or KnowledgeError) naming the key and what was expected, before any work.
     """
     try:
-        given = S.parse_assignments(S.with_reward(args.settings, args.reward), args.robot)
+        given = given_settings(args)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    name = args.preset or DEFAULT_PRESET[args.robot]
+    name = preset_name(args)
     if PRESETS[name].robot != args.robot:
         raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {args.robot!r}")
     if args.knowledge is None:
@@ -216,8 +226,7 @@ def compile_ahead_for(args: argparse.Namespace) -> compile_ahead.LearnAhead:
     if args.knowledge is not None:
         return compile_ahead.LearnAhead()
     try:
-        given = S.parse_assignments(S.with_reward(args.settings, args.reward), args.robot)
-        config = S.agent_config(PRESETS[args.preset or DEFAULT_PRESET[args.robot]], given)
+        config = S.agent_config(PRESETS[preset_name(args)], given_settings(args))
     except (ValueError, KeyError):
         return compile_ahead.LearnAhead()
     return compile_ahead.start_for(config)
