@@ -155,7 +155,9 @@ def sonar13_kernel(
     if beam_deg > 0.0:
         sonar13_cones(index, pose, radius_m, max_range_m, beam_deg, out13)
     elif brute:
-        sonar13_rays_fan(index.segments, index.circles, pose, radius_m, max_range_m, new_fan(), out13)
+        fan = new_fan()
+        fan[FAN_WORLD_EXACT] = 0.0  # one cast: checking the world's bounds would cost what one division saves
+        sonar13_rays_fan(index.segments, index.circles, pose, radius_m, max_range_m, fan, out13)
     else:
         sonar13_rays_grid(index, pose, radius_m, max_range_m, out13)
 
