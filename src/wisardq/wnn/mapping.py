@@ -47,8 +47,9 @@ def addresses(mapping: np.ndarray, bits: np.ndarray, out: np.ndarray) -> None:
     for j in range(mapping.shape[0]):
         a = 0
         for k in range(mapping.shape[1]):
-            if bits[mapping[j, k]] != 0:
-                a |= 1 << k
+            # no branch: a sensor bit is hard to predict, and a mispredicted branch costs more
+            # than the shift and the or (issue 17)
+            a |= int(bits[mapping[j, k]] != 0) << k
         out[j] = a
 
 
