@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wisardq.sim.geometry import SIDES_MAX, SIDES_MIN, cast_fan_brute, segments_sides_exact, sides_exact
+from wisardq.sim.geometry import SIDES_MAX, SIDES_MIN, cast_fan_brute, fan_front, segments_sides_exact, sides_exact
 from wisardq.sim.robot import FAN_DIRS_EXACT, FAN_WORLD_EXACT, new_fan, sonar13_rays_fan
 
 NO_CIRCLES = np.zeros((0, 3))
@@ -18,8 +18,8 @@ NO_CIRCLES = np.zeros((0, 3))
 
 def both(segments: np.ndarray, x: float, y: float, dxs: np.ndarray, dys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     two, one = np.empty(dxs.shape[0]), np.empty(dxs.shape[0])
-    cast_fan_brute(segments, NO_CIRCLES, x, y, dxs, dys, 9.0, two, False)
-    cast_fan_brute(segments, NO_CIRCLES, x, y, dxs, dys, 9.0, one, True)
+    cast_fan_brute(segments, NO_CIRCLES, x, y, dxs, dys, fan_front(dxs, dys), 9.0, two, False)
+    cast_fan_brute(segments, NO_CIRCLES, x, y, dxs, dys, fan_front(dxs, dys), 9.0, one, True)
     return two, one
 
 
@@ -98,5 +98,5 @@ def test_the_sonar_fan_divides_twice_outside_the_bounds() -> None:
         assert fan[FAN_WORLD_EXACT] == world_exact and fan[FAN_DIRS_EXACT] == 1.0
         dxs, dys = fan[1:14], fan[14:27]
         ref = np.empty(13)
-        cast_fan_brute(segs, NO_CIRCLES, 2.5, 2.5, dxs, dys, 5.0, ref, False)
+        cast_fan_brute(segs, NO_CIRCLES, 2.5, 2.5, dxs, dys, fan_front(dxs, dys), 5.0, ref, False)
         assert np.array_equal(out, np.minimum(np.maximum(ref - 0.2, 0.0), 4.8))

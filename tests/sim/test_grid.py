@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wisardq.rng import SplitMix64
-from wisardq.sim.geometry import cast_fan_brute, cast_ray, cast_ray_brute, disc_collides, disc_collides_brute
+from wisardq.sim.geometry import cast_fan_brute, cast_ray, cast_ray_brute, disc_collides, disc_collides_brute, fan_front
 from wisardq.sim.grid import MAX_CELLS, build_grid, choose_cell_size
 
 # Coordinates on and off cell borders: multiples of 0.5 land exactly on borders of 0.5 / 1.0 cells.
@@ -62,7 +62,7 @@ def test_a_fan_of_rays_equals_one_ray_at_a_time(
     dxs = np.array([math.cos(v) for v in angles])  # the directions cast_ray_brute computes
     dys = np.array([math.sin(v) for v in angles])
     out = np.empty(len(angles))
-    cast_fan_brute(s, c, x, y, dxs, dys, max_range, out)
+    cast_fan_brute(s, c, x, y, dxs, dys, fan_front(dxs, dys), max_range, out)
     assert out.tolist() == [cast_ray_brute(s, c, x, y, v, max_range) for v in angles]
 
 

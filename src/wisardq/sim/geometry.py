@@ -158,10 +158,32 @@ def segments_sides_exact(segments: np.ndarray) -> bool:
     return True
 
 
+@njit(cache=True, inline="always")
+def fan_front(dxs: np.ndarray, dys: np.ndarray) -> tuple[float, float, bool]:
+    """The unit mean direction (hx, hy) of R rays, and whether every ray lies within 90° of it.
+
+    :func:`cast_fan_brute` skips what lies behind the line through the rays' origin across h; a
+    caller whose directions stay the same from cast to cast computes this once for them.
+    """
+    hx = 0.0
+    hy = 0.0
+    for r in range(dxs.shape[0]):
+        hx += dxs[r]
+        hy += dys[r]
+    norm = math.sqrt(hx * hx + hy * hy)
+    ahead = norm > 0.0
+    if ahead:
+        hx /= norm
+        hy /= norm
+        for r in range(dxs.shape[0]):
+            ahead = ahead and dxs[r] * hx + dys[r] * hy >= -1e-12
+    return hx, hy, ahead
+
+
 @njit(cache=True, error_model="numpy")
 def cast_fan_brute(
     segments: np.ndarray, circles: np.ndarray, x: float, y: float, dxs: np.ndarray, dys: np.ndarray,
-    max_range: float, out: np.ndarray, one_division: bool = False,
+    front: tuple[float, float, bool], max_range: float, out: np.ndarray, one_division: bool = False,
 ) -> None:  # fmt: skip
     """:func:`cast_ray_brute` for R rays from one point (unit directions dxs, dys) into ``out``.
 
@@ -169,8 +191,9 @@ def cast_fan_brute(
     vectorise it. Each value is computed with the same expressions as :func:`ray_segment` and
     :func:`ray_circle`, and a miss (a division by zero or a root of a negative number included,
     hence ``error_model="numpy"``) becomes inf: the results are those of the per-ray functions,
-    to the last bit. ``one_division`` tests a segment's sides without dividing; the caller
-    passes it only when the segments, (x, y) and the directions are all :func:`sides_exact`.
+    to the last bit. ``front`` is :func:`fan_front` of the directions. ``one_division`` tests a
+    segment's sides without dividing; the caller passes it only when the segments, (x, y) and the
+    directions are all :func:`sides_exact`.
     """
     n = dxs.shape[0]
     out[:] = INF
@@ -178,23 +201,17 @@ def cast_fan_brute(
     # direction h, a point of a ray (t >= 0) never lies behind the line through (x, y) across h.
     # Items more than FAN_CULL_M behind that line are skipped (a sonar fan skips about half the
     # items); the margin dwarfs every rounding, so the results do not change (issue 17).
-    hx = 0.0
-    hy = 0.0
-    for r in range(n):
-        hx += dxs[r]
-        hy += dys[r]
-    norm = math.sqrt(hx * hx + hy * hy)
-    cull = norm > 0.0
-    if cull:
-        hx /= norm
-        hy /= norm
-        for r in range(n):
-            cull = cull and dxs[r] * hx + dys[r] * hy >= -1e-12
+    hx, hy, cull = front
+    far = max_range + FAN_CULL_M
     for k in range(segments.shape[0]):
         x0 = segments[k, 0]
         y0 = segments[k, 1]
         wx = x0 - x
         wy = y0 - y
+        vx = segments[k, 2] - x
+        vy = segments[k, 3] - y
+        if (min(wx, vx) > far) or (max(wx, vx) < -far) or (min(wy, vy) > far) or (max(wy, vy) < -far):
+            continue
         if cull and wx * hx + wy * hy < -FAN_CULL_M and (segments[k, 2] - x) * hx + (segments[k, 3] - y) * hy < (
             -FAN_CULL_M
         ):
@@ -223,6 +240,8 @@ def cast_fan_brute(
         ox = x - circles[k, 0]
         oy = y - circles[k, 1]
         rr = circles[k, 2]
+        if abs(ox) - rr > far or abs(oy) - rr > far:
+            continue
         if cull and -(ox * hx + oy * hy) + rr < -FAN_CULL_M:
             continue
         c = ox * ox + oy * oy - rr * rr

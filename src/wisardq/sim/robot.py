@@ -37,6 +37,7 @@ from wisardq.sim.geometry import (
     cast_fan_brute,
     cast_ray,
     disc_collides,
+    fan_front,
     normalize_deg,
     segments_sides_exact,
     sides_exact,
@@ -196,9 +197,11 @@ def sonar13_cones(
 # The 13 sonar directions of a heading, cached with the heading they belong to: a forward move
 # keeps the heading, so the fused rollout computes the 26 sines and cosines only after a spin
 # (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13,
-# directions sides-exact, world sides-exact] (the last two 1.0 / 0.0: geometry.sides_exact; the
-# world's is NaN until the first cast has checked it).
-FAN_DIRS_EXACT = 1 + 2 * SONAR13_COUNT
+# the fan's front (geometry.fan_front: hx, hy, 1.0 / 0.0), directions sides-exact, world
+# sides-exact] (the last two 1.0 / 0.0: geometry.sides_exact; the world's is NaN until the first
+# cast has checked it).
+FAN_FRONT = 1 + 2 * SONAR13_COUNT
+FAN_DIRS_EXACT = FAN_FRONT + 3
 FAN_WORLD_EXACT = FAN_DIRS_EXACT + 1
 FAN_SIZE = FAN_WORLD_EXACT + 1
 NO_FAN = np.full(FAN_SIZE, math.nan)  # for a move with no sonar reading to take its direction from (only read)
@@ -224,6 +227,10 @@ def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
         fan[1 + k] = math.cos(a)
         fan[1 + SONAR13_COUNT + k] = math.sin(a)
         exact = exact and sides_exact(fan[1 + k]) and sides_exact(fan[1 + SONAR13_COUNT + k])
+    hx, hy, ahead = fan_front(fan[1 : 1 + SONAR13_COUNT], fan[1 + SONAR13_COUNT : 1 + 2 * SONAR13_COUNT])
+    fan[FAN_FRONT] = hx
+    fan[FAN_FRONT + 1] = hy
+    fan[FAN_FRONT + 2] = 1.0 if ahead else 0.0
     fan[FAN_DIRS_EXACT] = 1.0 if exact else 0.0
     fan[0] = heading_deg
 
@@ -245,7 +252,9 @@ def sonar13_rays_fan(
     one_division = (fan[FAN_WORLD_EXACT] == 1.0 and fan[FAN_DIRS_EXACT] == 1.0 and sides_exact(pose[0])
                     and sides_exact(pose[1]))  # fmt: skip
     cast_fan_brute(segments, circles, pose[0], pose[1], fan[1 : 1 + SONAR13_COUNT],
-                   fan[1 + SONAR13_COUNT : 1 + 2 * SONAR13_COUNT], reach, out13, one_division)  # fmt: skip
+                   fan[1 + SONAR13_COUNT : 1 + 2 * SONAR13_COUNT],
+                   (fan[FAN_FRONT], fan[FAN_FRONT + 1], fan[FAN_FRONT + 2] == 1.0), reach, out13,
+                   one_division)  # fmt: skip
     for k in range(SONAR13_COUNT):
         out13[k] = min(max(out13[k] - radius_m, 0.0), max_range_m)
 
