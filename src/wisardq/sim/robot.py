@@ -196,22 +196,33 @@ def sonar13_cones(
 
 # The 13 sonar directions of a heading, cached with the heading they belong to: a forward move
 # keeps the heading, so the fused rollout computes the 26 sines and cosines only after a spin
-# (issue 17: they were a sixth of a batch cycle). Layout: [heading_deg, cos x 13, sin x 13,
-# the fan's front (geometry.fan_front: hx, hy, 1.0 / 0.0), directions sides-exact, world
-# sides-exact] (the last two 1.0 / 0.0: geometry.sides_exact; the world's is NaN until the first
-# cast has checked it).
+# (issue 17: they were a sixth of a batch cycle). Layout of the current entry: [heading_deg,
+# cos x 13, sin x 13, the fan's front (geometry.fan_front: hx, hy, 1.0 / 0.0), directions
+# sides-exact, world sides-exact] (the last two 1.0 / 0.0: geometry.sides_exact; the world's is
+# NaN until the first cast has checked it).
 FAN_FRONT = 1 + 2 * SONAR13_COUNT
 FAN_DIRS_EXACT = FAN_FRONT + 3
 FAN_WORLD_EXACT = FAN_DIRS_EXACT + 1
 FAN_SIZE = FAN_WORLD_EXACT + 1
 NO_FAN = np.full(FAN_SIZE, math.nan)  # for a move with no sonar reading to take its direction from (only read)
+# A spin turns the robot to a heading it has mostly held before: headings are start + k spin
+# (mod 360), 12 of them at the paper's 30°. After the current entry the cache keeps FAN_SLOTS
+# more, one per 360 / FAN_SLOTS degree sector, so a spin back to a held heading copies its
+# directions instead of computing them (issue 17: the sines and cosines after a spin were a
+# fifth of the rays). Spins of at least 22.5° never share a sector; smaller ones only recompute
+# more often. A slot holds an entry only with its heading, so the values are always those the
+# heading gives.
+FAN_SLOTS = 16
+FAN_SLOT_DEG = 360.0 / FAN_SLOTS
+FAN_CACHE_SIZE = FAN_SIZE * (1 + FAN_SLOTS)
 
 
 @njit(cache=True, inline="always")
 def new_fan() -> np.ndarray:
-    """An empty direction cache (its NaN heading matches none; its world is not checked yet)."""
-    fan = np.empty(FAN_SIZE)
-    fan[0] = math.nan
+    """An empty direction cache (its NaN headings match none; its world is not checked yet)."""
+    fan = np.empty(FAN_CACHE_SIZE)
+    for slot in range(1 + FAN_SLOTS):
+        fan[FAN_SIZE * slot] = math.nan
     fan[FAN_WORLD_EXACT] = math.nan
     return fan
 
@@ -220,6 +231,12 @@ def new_fan() -> np.ndarray:
 def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
     """Fill ``fan`` with the unit directions of the 13 sonars at ``heading_deg``, unless it holds them."""
     if fan[0] == heading_deg:
+        return
+    # the slot of the heading's sector (none for a heading outside [0, 360): a pose's never is)
+    kept = FAN_SIZE * (1 + int(heading_deg / FAN_SLOT_DEG)) if 0.0 <= heading_deg < 360.0 else 0
+    if kept > 0 and fan[kept] == heading_deg:
+        for i in range(FAN_WORLD_EXACT):  # the world's flag stays
+            fan[i] = fan[kept + i]
         return
     exact = True
     for k in range(SONAR13_COUNT):
@@ -233,6 +250,9 @@ def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
     fan[FAN_FRONT + 2] = 1.0 if ahead else 0.0
     fan[FAN_DIRS_EXACT] = 1.0 if exact else 0.0
     fan[0] = heading_deg
+    if kept > 0:
+        for i in range(FAN_WORLD_EXACT):
+            fan[kept + i] = fan[i]
 
 
 @njit(cache=True, inline="always")
