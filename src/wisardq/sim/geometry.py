@@ -180,7 +180,7 @@ def fan_front(dxs: np.ndarray, dys: np.ndarray) -> tuple[float, float, bool]:
     return hx, hy, ahead
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def cast_fan_brute(
     segments: np.ndarray, circles: np.ndarray, x: float, y: float, dxs: np.ndarray, dys: np.ndarray,
     front: tuple[float, float, bool], max_range: float, out: np.ndarray, one_division: bool = False,
@@ -189,11 +189,9 @@ def cast_fan_brute(
 
     Every item is tested against all rays in one loop without early exits, so the compiler can
     vectorise it. Each value is computed with the same expressions as :func:`ray_segment` and
-    :func:`ray_circle`, and a miss becomes inf: the results are those of the per-ray functions,
-    to the last bit. No lane divides by zero (a parallel ray divides by 1.0 and misses) and a
-    root of a negative number is NaN that a select drops, so the loop needs no error model: it
-    is inlined into the sensing kernels, whatever theirs (issue 17: as a call it cost a fifth of
-    a cast). ``front`` is :func:`fan_front` of the directions. ``one_division`` tests a
+    :func:`ray_circle`, and a miss (a division by zero or a root of a negative number included,
+    hence ``error_model="numpy"``) becomes inf: the results are those of the per-ray functions,
+    to the last bit. ``front`` is :func:`fan_front` of the directions. ``one_division`` tests a
     segment's sides without dividing; the caller passes it only when the segments, (x, y) and the
     directions are all :func:`sides_exact`.
     """
@@ -228,16 +226,14 @@ def cast_fan_brute(
                 pos = denom > 0.0  # the side tests of s in [0, 1] and t >= 0, without dividing
                 s_in = ((ns >= 0.0) & (ns <= denom)) if pos else ((ns <= 0.0) & (ns >= denom))
                 hit = (denom != 0.0) & s_in & ((nt >= 0.0) if pos else (nt <= 0.0))
-                t = nt / (denom if hit else 1.0)
-                out[r] = min(out[r], t if hit else INF)
+                out[r] = min(out[r], nt / denom if hit else INF)
             continue
         for r in range(n):
             dx = dxs[r]
             dy = dys[r]
             denom = dx * ey - dy * ex
-            d = denom if denom != 0.0 else 1.0
-            s = (wx * dy - wy * dx) / d
-            t = (wx * ey - wy * ex) / d
+            s = (wx * dy - wy * dx) / denom
+            t = (wx * ey - wy * ex) / denom
             hit = denom != 0.0 and s >= 0.0 and s <= 1.0 and t >= 0.0
             out[r] = min(out[r], t if hit else INF)
     for k in range(circles.shape[0]):
