@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wisardq.sim.robot import FAN_SIZE, FAN_SLOT_DEG, FAN_WORLD_EXACT, new_fan, sonar13_directions
+from wisardq.sim.robot import FAN_SIZE, FAN_SLOT_DEG, FAN_SLOTS, FAN_WORLD_EXACT, new_fan, sonar13_directions
 
 
 def fresh(heading: float) -> np.ndarray:
@@ -54,5 +54,5 @@ def test_headings_outside_a_turn_are_computed_not_kept() -> None:
     fan = new_fan()
     sonar13_directions(-30.0, fan)
     sonar13_directions(390.0, fan)
-    assert all(np.isnan(fan[FAN_SIZE * s]) for s in range(1, fan.shape[0] // FAN_SIZE))
+    assert all(np.isnan(fan[FAN_SIZE * s]) for s in range(1, 1 + FAN_SLOTS))
     assert fan[:FAN_WORLD_EXACT].tobytes() == fresh(390.0).tobytes()

@@ -49,7 +49,7 @@ def sense_one(
     bits: np.ndarray,
 ) -> None:
     """The reading after a reset: sense and encode only."""
-    sense_encode(index, kind, pose, par, sensors, bits)
+    sense_encode(index, kind, pose, par, new_fan(), sensors, bits)
 
 
 @njit(cache=True, parallel=True)

@@ -149,7 +149,7 @@ def tabular_rollout_kernel(
     out_states[0] = -1
     out_created[0] = False
     if ipar[I_STATE] < 0:
-        sense_encode(index, kind, pose, par, sensor_buf, bits)
+        sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
         s0, c0 = tabular_state(keys, vals, ipar, bits)
         ipar[I_STATE] = s0
         out_states[0] = s0

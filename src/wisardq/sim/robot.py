@@ -152,12 +152,20 @@ def sonar13_kernel(
     Small worlds test every item against all rays (or cones) at once; large ones walk the grid.
     Both give the same ranges to the last bit (tests/sim/test_grid.py, tests/sim/test_cone.py).
     """
-    brute = index.segments.shape[0] + index.circles.shape[0] <= FAN_BRUTE_MAX_ITEMS
+    fan = new_fan()
+    fan[FAN_WORLD_EXACT] = 0.0  # one cast: checking the world's bounds would cost what one division saves
+    sonar13_sense(index, pose, radius_m, max_range_m, beam_deg, fan, out13)
+
+
+@njit(cache=True, inline="always")
+def sonar13_sense(
+    index: GridIndex, pose: np.ndarray, radius_m: float, max_range_m: float, beam_deg: float, fan: np.ndarray,
+    out13: np.ndarray,
+) -> None:  # fmt: skip
+    """:func:`sonar13_kernel` with the caller's direction cache and scratch (:func:`new_fan`): allocates nothing."""
     if beam_deg > 0.0:
-        sonar13_cones(index, pose, radius_m, max_range_m, beam_deg, out13)
-    elif brute:
-        fan = new_fan()
-        fan[FAN_WORLD_EXACT] = 0.0  # one cast: checking the world's bounds would cost what one division saves
+        sonar13_cones(index, pose, radius_m, max_range_m, beam_deg, cone_edges(fan), out13)
+    elif index.segments.shape[0] + index.circles.shape[0] <= FAN_BRUTE_MAX_ITEMS:
         sonar13_rays_fan(index.segments, index.circles, pose, radius_m, max_range_m, fan, out13)
     else:
         sonar13_rays_grid(index, pose, radius_m, max_range_m, out13)
@@ -174,12 +182,16 @@ def sonar13_cones(
     radius_m: float,
     max_range_m: float,
     beam_deg: float,
+    edges: np.ndarray,
     out13: np.ndarray,
 ) -> None:
-    """Beam sonars (``beam_deg`` > 0): the nearest obstacle point inside each sonar's cone."""
+    """Beam sonars (``beam_deg`` > 0): the nearest obstacle point inside each sonar's cone.
+
+    ``edges`` (13, 4) is scratch for the cones' edge directions (:func:`cone_edges` of a fan), so
+    sensing allocates nothing.
+    """
     reach = max_range_m + radius_m
     half = 0.5 * beam_deg
-    edges = np.empty((SONAR13_COUNT, 4))
     for k in range(SONAR13_COUNT):
         a = pose[2] + (SONAR13_FIRST_DEG - SONAR13_SPACING_DEG * k)
         edges[k, 0] = math.cos((a - half) * DEG)
@@ -214,7 +226,10 @@ NO_FAN = np.full(FAN_SIZE, math.nan)  # for a move with no sonar reading to take
 # heading gives.
 FAN_SLOTS = 16
 FAN_SLOT_DEG = 360.0 / FAN_SLOTS
-FAN_CACHE_SIZE = FAN_SIZE * (1 + FAN_SLOTS)
+# Last, scratch for the beam cones' edges (cone_edges), so that the sensing kernels allocate
+# nothing and can run without numba's reference counting (rollout.body_cycle).
+FAN_EDGES = FAN_SIZE * (1 + FAN_SLOTS)
+FAN_CACHE_SIZE = FAN_EDGES + 4 * SONAR13_COUNT
 
 
 @njit(cache=True, inline="always")
@@ -225,6 +240,12 @@ def new_fan() -> np.ndarray:
         fan[FAN_SIZE * slot] = math.nan
     fan[FAN_WORLD_EXACT] = math.nan
     return fan
+
+
+@njit(cache=True, inline="always")
+def cone_edges(fan: np.ndarray) -> np.ndarray:
+    """The fan's scratch for :func:`sonar13_cones`' edges, a (13, 4) view."""
+    return fan[FAN_EDGES : FAN_EDGES + 4 * SONAR13_COUNT].reshape((SONAR13_COUNT, 4))
 
 
 @njit(cache=True, inline="always")

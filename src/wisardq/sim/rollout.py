@@ -37,15 +37,29 @@ from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import (
     SimRobot,
+    cone_edges,
     ev3_sense_kernel,
     move_kernel,
     new_fan,
     sonar13_cones,
-    sonar13_kernel,
     sonar13_rays_fan,
     sonar13_rays_grid,
+    sonar13_sense,
 )
 from wisardq.wnn import autowisard_kernels as AW
+
+
+def borrowing_kernel(fn: Any) -> Any:
+    """``njit(cache=True)`` without numba's reference counting, for a kernel called every cycle.
+
+    Such a kernel allocates nothing and only borrows arrays its caller keeps alive, so counting
+    references to them buys nothing. With counting, numba increfed and decrefed each array
+    argument on entry and on every return: in a perf profile of a batch, those calls were second
+    only to the rays (issue 17; docs/benchmarks.md). A kernel that allocated would fail to compile,
+    not misbehave.
+    """
+    return njit(cache=True, _nrt=False)(fn)  # type: ignore[call-overload]  # numba's option, not in its stubs
+
 
 KIND_CODES = {"sonar13": 0, "ev3": 1}
 
@@ -112,12 +126,14 @@ def sense_encode(
     kind: int,
     pose: np.ndarray,
     par: np.ndarray,
+    fan: np.ndarray,
     sensor_buf: np.ndarray,
     bits: np.ndarray,
 ) -> None:
-    """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``."""
+    """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``; ``fan`` is a direction cache
+    and scratch (:func:`~wisardq.sim.robot.new_fan`), so that it allocates nothing."""
     if kind == 0:
-        sonar13_kernel(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], sensor_buf)
+        sonar13_sense(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], fan, sensor_buf)
         encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
     else:
         ev3_sense_kernel(index, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH], sensor_buf)
@@ -138,7 +154,7 @@ def sense_for(
 
     ``fan`` is the sonar direction cache (:func:`~wisardq.sim.robot.new_fan`) that SENSE_RAYS_FAN keeps.
     """
-    sense_encode(index, kind, pose, par, sensor_buf, bits)
+    sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
 
 
 @overload(sense_for)  # compiled once per tag, shared by the first reading and body_cycle
@@ -161,7 +177,7 @@ def _sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits):
     if dtype == types.uint32:
 
         def cones(tag, index, kind, pose, par, fan, sensor_buf, bits):
-            sonar13_cones(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], sensor_buf)
+            sonar13_cones(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], cone_edges(fan), sensor_buf)
             encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return cones
@@ -175,12 +191,22 @@ def _sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits):
         return ev3
 
     def any_model(tag, index, kind, pose, par, fan, sensor_buf, bits):
-        sense_encode(index, kind, pose, par, sensor_buf, bits)
+        sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
 
     return any_model
 
 
-@njit(cache=True)
+@borrowing_kernel
+def first_reading(
+    tag: np.ndarray, index: GridIndex, kind: int, pose: np.ndarray, par: np.ndarray, fan: np.ndarray,
+    sensor_buf: np.ndarray, bits: np.ndarray,
+) -> None:  # fmt: skip
+    """:func:`sense_for` for the rollout's first reading, compiled as :func:`body_cycle` is (without
+    reference counting), so that both share one compile of the sensor model."""
+    sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits)
+
+
+@borrowing_kernel
 def body_cycle(
     tag: np.ndarray,
     index: GridIndex,
@@ -244,7 +270,7 @@ def choose_action(table: np.ndarray, s: int, par: np.ndarray, ipar: np.ndarray, 
     return a
 
 
-@njit(cache=True)
+@borrowing_kernel
 def learn_state(
     score_tag: np.ndarray,
     train_tag: np.ndarray,
@@ -317,7 +343,7 @@ def rollout_kernel(
     fan = new_fan()
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     if ipar[I_STATE] < 0:
-        sense_for(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
+        first_reading(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
         e_first = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
                               addr, scratch)[1]  # fmt: skip
     else:
