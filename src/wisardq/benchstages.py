@@ -78,9 +78,13 @@ def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors:
     for b in range(bits.shape[0]):
         addr = np.empty(mappings.shape[1], dtype=np.int64)
         scratch = AW.new_scratch(rams[b])
+        # one robot's arrays taken once, as the batch hands them to its rollout (a view per call
+        # would time numba's reference counting of nine views, not the learn step)
+        ram, mirror, count, meta, mapping = rams[b], mirrors[b], counts[b], awmeta[b], mappings[b]
+        row, irow, rng, patterns = par[b], ipar[b], aw_rng[b], bits[b]
         for c in range(bits.shape[1]):
-            total += learn_state(score, train, rams[b], mirrors[b], counts[b], awmeta[b], mappings[b], par[b], ipar[b],
-                                 bits[b, c], aw_rng[b], addr, scratch)[0]  # fmt: skip
+            total += learn_state(score, train, ram, mirror, count, meta, mapping, row, irow, patterns[c], rng, addr,
+                                 scratch)[0]  # fmt: skip
     return total
 
 

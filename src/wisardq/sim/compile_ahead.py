@@ -28,7 +28,7 @@ import numpy as np
 from wisardq.encoding import PATTERN_BITS
 from wisardq.presets import AgentConfig
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import new_fan
+from wisardq.sim.robot import FAN_CACHE_SIZE
 from wisardq.sim.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag
 from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, effective_autowisard_config
@@ -62,7 +62,7 @@ def body_signature(index: GridIndex, arrays: AgentArrays) -> tuple[Any, ...]:
     """The argument types the fused rollout of ``arrays`` in this world calls ``body_cycle`` with."""
     a = arrays
     args = (sense_tag(index, a.par, a.ipar), index, int(a.ipar[0, I_KIND]), a.poses[0], 0, 0, a.par[0], a.rewards[0],
-            new_fan(), np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
+            np.empty(FAN_CACHE_SIZE), np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
     return tuple(numba.typeof(x) for x in args)
 
 

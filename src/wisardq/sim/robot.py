@@ -423,7 +423,7 @@ class SimRobot:
             pose = free_pose(self.world, self.radius_m, self.rng)
         self._pose[0] = float(pose[0])
         self._pose[1] = float(pose[1])
-        self._pose[2] = float(normalize_deg(float(pose[2])))
+        self._pose[2] = float(normalize_deg.py_func(float(pose[2])))  # a one-off: not worth a compile
         return self.pose
 
     @property

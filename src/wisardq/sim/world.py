@@ -363,7 +363,8 @@ def world_from_dict(
     solid_start = np.cumsum([0] + [len(pts) for pts in solids]).astype(np.int64)
     start = None
     if spec.start is not None:
-        start = (spec.start[0], spec.start[1], float(normalize_deg(spec.start[2])))
+        # the rule itself, run by Python: a one-off need not compile it (cold start, issue 17)
+        start = (spec.start[0], spec.start[1], float(normalize_deg.py_func(spec.start[2])))
     world = World(
         name=spec.name if spec.name is not None else default_name,
         size=(w, h),
