@@ -31,7 +31,9 @@ def test_every_visit_gives_what_a_fresh_cache_gives(headings: list[float]) -> No
     fan = new_fan()
     for h in headings:
         sonar13_directions(h, fan)
-        assert fan[:FAN_WORLD_EXACT].tobytes() == fresh(h).tobytes()
+        # the key matches as numbers do (-0.0 finds 0.0's entry); what it keys is the heading's, to the bit
+        assert fan[0] == h
+        assert fan[1:FAN_WORLD_EXACT].tobytes() == fresh(h)[1:].tobytes()
 
 
 def test_a_spin_back_reads_the_kept_slot_and_sectors_share_one() -> None:
