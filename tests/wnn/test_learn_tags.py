@@ -59,13 +59,16 @@ def test_batch_tags_are_shared_or_any():
 def test_the_mirror_scores_as_the_rams_do():
     """best_mirrored gives best_fired's class and score on RAMs with many classes, ties included."""
     rng = np.random.default_rng(3)
-    for k in (1, 7, 8, 9, 27, 64, 100):
-        rams = (rng.random((15, 4, 128)) < 0.4).astype(np.uint32) * rng.integers(1, 5, (15, 4, 128), dtype=np.uint32)
+    # a cap of 1 or 3 classes too: the mirror's last word then holds classes past the cap
+    for k_max, k in ((1, 1), (3, 2), (3, 3), *((128, k) for k in (1, 7, 8, 9, 27, 64, 100))):
+        shape = (15, 4, k_max)
+        rams = (rng.random(shape) < 0.4).astype(np.uint32) * rng.integers(1, 5, shape, dtype=np.uint32)
         rams[:, :, k:] = 0
         mirror = AW.new_mirror(rams)
         for _ in range(50):
             addr = rng.integers(0, 4, 15).astype(np.int64)
-            assert AW.best_mirrored(mirror, k, addr) == AW.best_fired(rams, k, addr, AW.new_scratch(rams))
+            mirrored = AW.best_mirrored(mirror, k, addr, AW.new_scratch(rams))
+            assert mirrored == AW.best_fired(rams, k, addr, AW.new_scratch(rams))
 
 
 def test_the_fused_rollout_keeps_its_mirror_true_to_its_rams():
@@ -78,3 +81,13 @@ def test_the_fused_rollout_keeps_its_mirror_true_to_its_rams():
     out = run_batch(world.index, arrays, 2000)
     assert (out.events == AW.CREATED).sum() > 3 * 5 and (out.events == AW.TRAINED).any()
     assert np.array_equal(arrays.mirrors, AW.new_mirror(arrays.rams))
+
+
+def test_the_scratch_holds_every_class_count_of_the_mirrors_words():
+    # best_mirrored writes 8 counts per mirror word: with 2 RAMs and a cap of 1 class that is 8 > 2 N, 2 K
+    for n_rams, k_max in ((2, 1), (1, 3), (15, 128), (3, 9)):
+        rams = np.zeros((n_rams, 4, k_max), dtype=np.uint32)
+        assert AW.new_scratch(rams).shape[0] >= 8 * AW.new_mirror(rams).shape[-1]
+        rams[:, 0, k_max - 1] = 1
+        assert AW.best_mirrored(AW.new_mirror(rams), k_max, np.zeros(n_rams, dtype=np.int64), AW.new_scratch(rams)) == (
+            k_max - 1, float(n_rams))

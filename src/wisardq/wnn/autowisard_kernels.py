@@ -53,8 +53,9 @@ def bump_cell(rams: np.ndarray, j: int, a: int, c: int) -> None:
 
 @njit(cache=True, inline="always")
 def new_scratch(rams: np.ndarray) -> np.ndarray:
-    """Scratch for one step: class scores (2 K_max) and, later, the idle RAMs of partial training (N)."""
-    return np.empty(max(rams.shape[0], 2 * rams.shape[2]), dtype=np.int64)
+    """Scratch for one step: class scores (2 K_max, or the mirror's whole words of them) and, later, the
+    idle RAMs of partial training (N)."""
+    return np.empty(max(rams.shape[0], 2 * rams.shape[2], 8 * ((rams.shape[2] + 7) // 8)), dtype=np.int64)
 
 
 @njit(cache=True, inline="always")
@@ -155,17 +156,26 @@ def mirror_class(mirror: np.ndarray, rams: np.ndarray, addr: np.ndarray, c: int)
 
 
 @njit(cache=True, inline="always")
-def best_mirrored(mirror: np.ndarray, k: int, addr: np.ndarray) -> tuple[int, float]:
-    """:func:`best_fired` from the fired mirror: the same class (ties to the lowest) and score."""
-    key = -1  # response << 16 | (65535 - class): the largest key is the best class, ties to the lowest
+def best_mirrored(mirror: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarray) -> tuple[int, float]:
+    """:func:`best_fired` from the fired mirror: the same class (ties to the lowest) and score.
+
+    The class counts go to ``scratch`` (:func:`new_scratch`), then the best count is an integer
+    max over them and the class the first that has it: two loops the compiler vectorises or cuts
+    short, instead of one serial chain of comparisons through every class (issue 17).
+    """
     for w in range((k + 7) >> 3):
         total = np.uint64(0)
         for j in range(addr.shape[0]):
             total += mirror[j, addr[j], w]
-        for i in range(min(8, k - 8 * w)):
-            v = np.int64((total >> np.uint64(8 * i)) & BYTE)
-            key = max(key, (v << 16) | (65535 - (8 * w + i)))
-    return 65535 - (key & 65535), float(key >> 16)
+        for i in range(8):
+            scratch[8 * w + i] = np.int64((total >> np.uint64(8 * i)) & BYTE)
+    best = np.int64(0)
+    for c in range(k):
+        best = max(best, scratch[c])
+    c = 0
+    while scratch[c] != best:
+        c += 1
+    return c, float(best)
 
 
 @njit(cache=True, inline="always")
@@ -295,7 +305,7 @@ def _best_for(tag, rams, mirror, k, addr, scratch, relative):
     if tag.dtype == types.uint16:
         return lambda tag, rams, mirror, k, addr, scratch, relative: best_relative(rams, k, addr, scratch)
     if tag.dtype == types.uint32:
-        return lambda tag, rams, mirror, k, addr, scratch, relative: best_mirrored(mirror, k, addr)
+        return lambda tag, rams, mirror, k, addr, scratch, relative: best_mirrored(mirror, k, addr, scratch)
     return lambda tag, rams, mirror, k, addr, scratch, relative: best_class(rams, k, addr, scratch, relative)
 
 
