@@ -104,3 +104,14 @@ def test_history_runs_keep_their_raw_data():
     hist = BENCH / "history"
     for md in hist.glob("*.md"):
         assert md.with_suffix(".json").exists(), f"{md} has no raw JSON beside it"
+
+
+def test_the_perf_section_comes_from_perf_md_and_its_absence_is_named(tmp_path, capsys):
+    doc = tmp_path / "doc.md"
+    doc.write_text("<!-- generated:bench-perf -->\nold\n<!-- /generated:bench-perf -->\n")
+    assert main(["bench", "--render", str(tmp_path), "--into", str(doc)]) == 2
+    assert f"{tmp_path / benchreport.PERF}: no such file" in capsys.readouterr().err
+    assert "old" in doc.read_text()  # nothing written
+    shutil.copy(BENCH / benchreport.PERF, tmp_path / benchreport.PERF)
+    assert main(["bench", "--render", str(tmp_path), "--into", str(doc)]) == 0
+    assert (BENCH / benchreport.PERF).read_text() in doc.read_text()

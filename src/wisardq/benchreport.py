@@ -30,6 +30,7 @@ from wisardq.errors import UsageError
 RAW = "bench.json"
 TABLE = "bench.md"
 SCALE = "scale.json"
+PERF = "perf.md"  # written by benchmarks/perf_profile.py (with perf.json, its raw data)
 HISTORY = "history"
 
 PREFIX = "bench-"  # the docsection names of the bench's sections
@@ -256,6 +257,18 @@ def write_run(res: dict[str, Any], out: Path) -> list[Path]:
     return [out / RAW, out / TABLE]
 
 
+def perf_table(folder: Path) -> str:
+    """The perf profile's table (``benchmarks/perf_profile.py`` writes it beside its raw JSON)."""
+    path = folder / PERF
+    try:
+        return path.read_text()
+    except FileNotFoundError:
+        raise UsageError(f"{path}: no such file (write it with: python benchmarks/perf_profile.py --out {folder})"
+                         ) from None  # fmt: skip
+    except OSError as e:
+        raise UsageError(f"{path}: cannot read ({e.strerror})") from None
+
+
 def sections(folder: Path) -> dict[str, Callable[[], str]]:
     """Every section name and how to draw it from the raw JSON in ``folder``."""
 
@@ -278,6 +291,7 @@ def sections(folder: Path) -> dict[str, Callable[[], str]]:
         "scale-world": scale("world_table"),
         "scale-robots": scale("robots_table"),
         "scale-ray": scale("ray_estimate"),
+        "perf": lambda: perf_table(folder),
     }
 
 
