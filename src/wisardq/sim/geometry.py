@@ -122,7 +122,7 @@ def cast_ray_brute(
 # at once (vectorised) instead of walking the grid once per ray. Measured for 13 rays in random
 # 10 x 10 m worlds: 3x faster at 20 items, 1.4x at 68, even at about 100, slower beyond.
 FAN_BRUTE_MAX_ITEMS = 64
-FAN_CULL_M = 1e-6  # how far behind a fan an item must lie to be skipped (cast_fan_brute)
+FAN_CULL_M = 1e-6  # how far behind a fan or past its range an item must lie to be skipped (cast_fan_brute)
 
 
 # Coordinates and directions for which a segment's side tests need no division (cast_fan_brute's
@@ -202,6 +202,10 @@ def cast_fan_brute(
     # Items more than FAN_CULL_M behind that line are skipped (a sonar fan skips about half the
     # items); the margin dwarfs every rounding, so the results do not change (issue 17).
     hx, hy, cull = front
+    # Items wholly beyond the range on x or on y cannot give a range below it either: a hit at t
+    # lies t from (x, y), and the cast clips every range to max_range. Items more than FAN_CULL_M
+    # past it are skipped (the far side of a world larger than the reach); the same margin argument
+    # as above, and the grid's cell walk tests no item beyond the range either.
     far = max_range + FAN_CULL_M
     for k in range(segments.shape[0]):
         x0 = segments[k, 0]

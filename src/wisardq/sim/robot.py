@@ -254,7 +254,7 @@ def sonar13_directions(heading_deg: float, fan: np.ndarray) -> None:
     if fan[0] == heading_deg:
         return
     # the slot of the heading's sector (none for a heading outside [0, 360): a pose's never is)
-    kept = FAN_SIZE * (1 + int(heading_deg / FAN_SLOT_DEG)) if 0.0 <= heading_deg < 360.0 else 0
+    kept = FAN_SIZE * (1 + min(int(heading_deg / FAN_SLOT_DEG), FAN_SLOTS - 1)) if 0.0 <= heading_deg < 360.0 else 0
     if kept > 0 and fan[kept] == heading_deg:
         for i in range(FAN_WORLD_EXACT):  # the world's flag stays
             fan[i] = fan[kept + i]
