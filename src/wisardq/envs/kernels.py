@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import new_fan
+from wisardq.sim.robot import one_cast_fan
 from wisardq.sim.rollout import SENSE_ANY, body_cycle, sense_encode
 
 
@@ -33,8 +33,8 @@ def step_one(
     bits: np.ndarray,
 ) -> tuple[float, bool]:
     """One cycle: act, reward (Tables 2/5), sense and encode (Tables 1/4). Returns (reward, hit)."""
-    # SENSE_ANY computes the sonar directions each time: the fan cache is the fused rollout's
-    r, hit, last_spin[0] = body_cycle(SENSE_ANY, index, kind, pose, action, last_spin[0], par, rewards, new_fan(),
+    # one cycle per call, so its fan serves one cast (a fused rollout keeps one instead)
+    r, hit, last_spin[0] = body_cycle(SENSE_ANY, index, kind, pose, action, last_spin[0], par, rewards, one_cast_fan(),
                                       sensors, bits)  # fmt: skip
     return r, hit
 
@@ -49,7 +49,7 @@ def sense_one(
     bits: np.ndarray,
 ) -> None:
     """The reading after a reset: sense and encode only."""
-    sense_encode(index, kind, pose, par, new_fan(), sensors, bits)
+    sense_encode(index, kind, pose, par, one_cast_fan(), sensors, bits)
 
 
 @njit(cache=True, parallel=True)

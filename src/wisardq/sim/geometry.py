@@ -216,9 +216,7 @@ def cast_fan_brute(
         vy = segments[k, 3] - y
         if (min(wx, vx) > far) or (max(wx, vx) < -far) or (min(wy, vy) > far) or (max(wy, vy) < -far):
             continue
-        if cull and wx * hx + wy * hy < -FAN_CULL_M and (segments[k, 2] - x) * hx + (segments[k, 3] - y) * hy < (
-            -FAN_CULL_M
-        ):
+        if cull and wx * hx + wy * hy < -FAN_CULL_M and vx * hx + vy * hy < -FAN_CULL_M:
             continue
         ex = segments[k, 2] - x0
         ey = segments[k, 3] - y0

@@ -152,9 +152,7 @@ def sonar13_kernel(
     Small worlds test every item against all rays (or cones) at once; large ones walk the grid.
     Both give the same ranges to the last bit (tests/sim/test_grid.py, tests/sim/test_cone.py).
     """
-    fan = new_fan()
-    fan[FAN_WORLD_EXACT] = 0.0  # one cast: checking the world's bounds would cost what one division saves
-    sonar13_sense(index, pose, radius_m, max_range_m, beam_deg, fan, out13)
+    sonar13_sense(index, pose, radius_m, max_range_m, beam_deg, one_cast_fan(), out13)
 
 
 @njit(cache=True, inline="always")
@@ -239,6 +237,16 @@ def new_fan() -> np.ndarray:
     for slot in range(1 + FAN_SLOTS):
         fan[FAN_SIZE * slot] = math.nan
     fan[FAN_WORLD_EXACT] = math.nan
+    return fan
+
+
+@njit(cache=True, inline="always")
+def one_cast_fan() -> np.ndarray:
+    """:func:`new_fan` for a caller that casts once and drops it (a step-by-step reading, a gym step):
+    its world counts as unchecked-exact, so the cast divides twice instead of checking the world's
+    bounds, which would cost what one division saves."""
+    fan = new_fan()
+    fan[FAN_WORLD_EXACT] = 0.0
     return fan
 
 
