@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import gc
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -122,6 +123,18 @@ class FakeSysfs:
 
     def set_state(self, port: str, state: str) -> None:
         (self.motor_dir[port] / "state").write_text(state + "\n")
+
+    def unplug(self, port: str) -> None:
+        """Remove the port's device folder in one step, as the kernel drops a sysfs device.
+
+        A bare rmtree deletes file by file, so a controller scanning at that moment can see the
+        folder with its driver_name already gone ("found a device"); a rename out of the class
+        folder is atomic, and the rmtree afterwards is out of the controller's sight.
+        """
+        d = self.sensor_dir.get(port) or self.motor_dir[port]
+        gone = self.root / f".unplugged-{d.name}"
+        d.rename(gone)
+        shutil.rmtree(gone)
 
     def set_driver(self, port: str, driver: str) -> None:
         d = self.sensor_dir.get(port) or self.motor_dir[port]
@@ -338,9 +351,7 @@ def test_a_wrong_device_on_a_port_is_refused_naming_the_port(brick: ModuleType, 
 
 
 def test_a_missing_device_is_refused_naming_the_port(brick: ModuleType, sysfs: FakeSysfs):
-    import shutil
-
-    shutil.rmtree(sysfs.motor_dir["outD"])
+    sysfs.unplug("outD")
     with pytest.raises(brick.HardwareFault) as e:
         brick.EV3Robot()
     assert str(e.value) == "port D: expected the right wheel's large motor (lego-ev3-l-motor), found nothing"

@@ -2,7 +2,7 @@
 
 Run with the real python-ev3dev2 library over the fake sysfs tree of test_hardware.py. Unplugging
 a device on ev3dev removes its folder under /sys/class (and the library's open attribute files
-then fail with ENODEV); here the folder is removed with shutil.rmtree while the controller runs.
+then fail with ENODEV); here the folder is removed (FakeSysfs.unplug) while the controller runs.
 On a plain file system the library's cached open files keep reading the old values, so it is the
 adapter's own check - does the device folder still exist? - that must notice.
 """
@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -46,15 +45,10 @@ WHAT = {"in1": "port S1: expected the front-left touch sensor (lego-ev3-touch)",
         "outD": "port D: expected the right wheel's large motor (lego-ev3-l-motor)"}  # fmt: skip
 
 
-def _unplug(fake: FakeSysfs, port: str) -> None:
-    d = fake.sensor_dir.get(port) or fake.motor_dir[port]
-    shutil.rmtree(d)
-
-
 @pytest.mark.parametrize("port", ["in1", "in2", "in4", "outA", "outD"])
 def test_unplugged_device_is_a_robot_error_naming_it(brick: ModuleType, ev3, fake: FakeSysfs, port: str):
     ev3.sense()
-    _unplug(fake, port)
+    fake.unplug(port)
     with pytest.raises(brick.HardwareFault) as e:
         ev3.sense()
     assert str(e.value) == f"{WHAT[port]}, found nothing" and e.value.code == 3
@@ -118,7 +112,7 @@ def test_loop_failure_leaves_the_agent_as_the_last_whole_cycle(brick: ModuleType
 
         def on_cycle(i: int, *rest: object) -> None:
             if i == 6:
-                _unplug(fake, "in4")  # the 8th cycle's act finds it gone
+                fake.unplug("in4")  # the 8th cycle's act finds it gone
 
     else:
         real_act = ev3.act
@@ -132,7 +126,7 @@ def test_loop_failure_leaves_the_agent_as_the_last_whole_cycle(brick: ModuleType
             out = real_act(a)
             acts += 1
             if acts == 8:
-                _unplug(fake, "in4")  # the 8th cycle moved, then its reading fails
+                fake.unplug("in4")  # the 8th cycle moved, then its reading fails
             return out
 
         ev3.act = act
@@ -173,7 +167,7 @@ def test_device_removed_mid_run_stops_saves_and_exits_3(fake: FakeSysfs, tmp_pat
             lines.append(proc.stdout.readline())
             assert lines[-1].startswith("cycle "), lines[-1] + proc.stderr.read()
         fake.clear("command")
-        _unplug(fake, port)
+        fake.unplug(port)
         # not communicate(): it reads the pipe beneath the lines readline() has already buffered
         rest = proc.stdout.read()
         err = proc.stderr.read()
@@ -211,7 +205,7 @@ def test_sensor_missing_at_the_first_reading_writes_nothing(brick: ModuleType, f
 
     def init(self, *a: object, **kw: object) -> None:
         real(self, *a, **kw)
-        _unplug(fake, "in4")  # found at start, gone before the first reading
+        fake.unplug("in4")  # found at start, gone before the first reading
 
     monkeypatch.setattr(brick.EV3Robot, "__init__", init)
     assert brick.main(["--seed", "1", "--knowledge-out", str(out)]) == 3
