@@ -115,3 +115,31 @@ def test_the_perf_section_comes_from_perf_md_and_its_absence_is_named(tmp_path, 
     shutil.copy(BENCH / benchreport.PERF, tmp_path / benchreport.PERF)
     assert main(["bench", "--render", str(tmp_path), "--into", str(doc)]) == 0
     assert (BENCH / benchreport.PERF).read_text() in doc.read_text()
+
+
+@pytest.mark.parametrize(
+    ("section", "raw", "writer", "row", "value"),
+    [
+        ("wheel-start", benchreport.WHEEL_START, "benchmarks/bench_wheel_start.py --out",
+         "| first run (empty numba cache)", lambda res: res["cold_s"]["median"]),
+        ("stack-chunks", benchreport.STACK_CHUNKS, "benchmarks/stack_chunks.py --out",
+         "| 16 KiB anonymous mmaps", lambda res: res["off"]["chunk_maps"]["median"]),
+    ],
+)  # fmt: skip
+def test_a_benchmark_script_section_comes_from_its_json_and_its_absence_names_the_script(
+    tmp_path, capsys, section, raw, writer, row, value
+):
+    doc = tmp_path / "doc.md"
+    doc.write_text(f"<!-- generated:bench-{section} -->\nold\n<!-- /generated:bench-{section} -->\n")
+    assert main(["bench", "--render", str(tmp_path), "--into", str(doc)]) == 2
+    err = capsys.readouterr().err
+    assert f"{tmp_path / raw}: no such file" in err
+    assert writer in err  # the script that writes it, not `wisardq bench`
+    assert "old" in doc.read_text()  # nothing written
+    res = json.loads((BENCH / raw).read_text())
+    shutil.copy(BENCH / raw, tmp_path / raw)
+    assert main(["bench", "--render", str(tmp_path), "--into", str(doc)]) == 0
+    text = doc.read_text()
+    line = next(ln for ln in text.splitlines() if ln.startswith(row))
+    assert benchreport.fmt(value(res)) in line
+    assert res["command"] in text

@@ -16,7 +16,8 @@ Figures (each the median and min-max of ``repeats`` fresh runs, each run after a
 * ``autowisard_step_us`` - one AutoWiSARD learn step in a compiled loop, on the 30-bit patterns the
   robot sees in the peer world (paper-sim preset);
 * ``cold_start_s`` / ``warm_start_s`` - the README's default ``wisardq run`` (env1, paper-sim, 500
-  cycles, figures written) as a process with an empty / a filled ``NUMBA_CACHE_DIR``, and
+  cycles, figures written) as a process of the ``wisardq`` console script (:func:`program`, as
+  ``make run`` runs it) with an empty / a filled ``NUMBA_CACHE_DIR``, and
   ``startup_parts``, where a warm one spends its time;
 * ``profile`` - each stage of a batch cycle timed alone (:mod:`wisardq.benchstages`).
 
@@ -277,6 +278,17 @@ def startup_parts(cmd_args: list[str], env: dict[str, str]) -> dict[str, float]:
     return out
 
 
+# The README's default run (`make run`): 500 cycles on env1 with the paper's simulation preset, four figures.
+DEFAULT_RUN = ("run", "--world", "env1", "--preset", "paper-sim")
+
+
+def program() -> list[str]:
+    """The ``wisardq`` command as a user runs it: the console script beside this interpreter
+    (as ``make run`` does), or ``python -m wisardq`` where there is none."""
+    script = Path(sys.executable).with_name("wisardq")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "wisardq"]
+
+
 def run_process_time(repeats: int) -> tuple[Stat, Stat, dict[str, float]]:
     """Wall time of the README's default run (``wisardq run --world env1 --preset paper-sim``, 500
     cycles, four figures) as a process: with an empty numba cache, then with the cache it filled.
@@ -287,12 +299,11 @@ def run_process_time(repeats: int) -> tuple[Stat, Stat, dict[str, float]]:
     with tempfile.TemporaryDirectory(prefix="wisardq-bench-") as tmp:
 
         def args(k: int | str) -> list[str]:
-            return ["run", "--world", "env1", "--preset", "paper-sim", "--out", str(Path(tmp) / f"run{k}"),
-                    "--overwrite"]  # fmt: skip
+            return [*DEFAULT_RUN, "--out", str(Path(tmp) / f"run{k}"), "--overwrite"]
 
         def once(cache: Path, k: int) -> float:
             env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
-            cmd = [sys.executable, "-m", "wisardq", *args(k)]
+            cmd = [*program(), *args(k)]
             t0 = time.perf_counter()
             p = subprocess.run(cmd, env=env, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             if p.returncode != 0:

@@ -13,7 +13,10 @@ named ``bench-NAME``::
 
 Sections: ``speed`` (README's paragraph), ``table`` (the current table), ``profile`` (where a
 batch cycle goes), ``scale-world``, ``scale-robots`` and ``scale-ray`` (from ``scale.json``, written
-by ``benchmarks/bench_scale.py``). Only the standard library: this runs in the docs' tests.
+by ``benchmarks/bench_scale.py``), ``perf`` (``perf.md``, by ``benchmarks/perf_profile.py``),
+``wheel-start`` (``wheel_start.json``, by ``benchmarks/bench_wheel_start.py``) and ``stack-chunks``
+(``stack_chunks.json``, by ``benchmarks/stack_chunks.py``). Only the standard library: this runs in
+the docs' tests.
 """
 
 from __future__ import annotations
@@ -31,6 +34,10 @@ RAW = "bench.json"
 TABLE = "bench.md"
 SCALE = "scale.json"
 PERF = "perf.md"  # written by benchmarks/perf_profile.py (with perf.json, its raw data)
+WHEEL_START = "wheel_start.json"
+WHEEL_START_WRITER = "python benchmarks/bench_wheel_start.py --out"
+STACK_CHUNKS = "stack_chunks.json"
+STACK_CHUNKS_WRITER = "python benchmarks/stack_chunks.py --out"
 HISTORY = "history"
 
 PREFIX = "bench-"  # the docsection names of the bench's sections
@@ -52,6 +59,10 @@ def ratio(v: float) -> str:
 
 def _stat(d: dict[str, Any]) -> str:
     return f"{fmt(d['median'])} ({fmt(d['min'])}-{fmt(d['max'])})"
+
+
+def _count(d: dict[str, Any]) -> str:
+    return f"{d['median']:,.0f} ({d['min']:,.0f}-{d['max']:,.0f})"
 
 
 def _peer(res: dict[str, Any], name: str, *path: str) -> float | None:
@@ -168,6 +179,37 @@ def startup(res: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def wheel_start(res: dict[str, Any]) -> str:
+    """A ``pip install wisardq`` user's first and second run (``benchmarks/bench_wheel_start.py``)."""
+    lines = [f"| `{res['run']}` from the installed wheel | seconds: median (min-max) | repeats |", "|---|---|---|"]
+    for key, label in (("cold_s", "first run (empty numba cache)"), ("warm_s", "second run"),
+                       ("checkout_cold_s", "beside it: this checkout's cold run, as `wisardq bench` times it"),
+                       ("install_s", "`pip install` of the wheel (not start-up)")):  # fmt: skip
+        lines.append(f"| {label} | {_stat(res[key])} | {res[key]['repeats']} |")
+    lines.append(f"| first run / the checkout's cold run (medians) | {ratio(res['cold_vs_checkout_cold'])} | |")
+    m = res["machine"]
+    pip = "; ".join(", ".join(f"{k} {v}" for k, v in sorted(venv.items())) for venv in res["venvs"])
+    return "\n".join(lines) + (f"\n\n{res['wheel']}, each repeat a fresh venv ({pip}) and HOME; run on {res['date']} "
+                               f"by "
+                               f"`{res['command']}` ({m['cores']} cores, Python {m['python']}, numba {m['numba']}, "
+                               f"1-minute load average {m['loadavg_1min']:.2f} at the start, "
+                               f"{m['loadavg_1min_end']:.2f} at the end).\n")  # fmt: skip
+
+
+def stack_chunks(res: dict[str, Any]) -> str:
+    """A cold run with :mod:`wisardq.roomy_stack` on and off (``benchmarks/stack_chunks.py``)."""
+    lines = [f"| `{res['run']}`, empty numba cache | roomy stack on | off (`WISARDQ_ROOMY_STACK=0`) |", "|---|---|---|"]
+    for key, label in (("wall_s", "wall seconds"), ("user_s", "user CPU seconds, with the compile-ahead child"),
+                       ("sys_s", "system CPU seconds, with the child"),
+                       ("chunk_maps", "16 KiB anonymous mmaps (strace -f), with the child")):  # fmt: skip
+        cell = _count if key == "chunk_maps" else _stat
+        lines.append(f"| {label} | {cell(res['on'][key])} | {cell(res['off'][key])} |")
+    m = res["machine"]
+    return "\n".join(lines) + (f"\n\nMedians (min-max) of {res['on']['wall_s']['repeats']} repeats, on and off "
+                               f"alternating; run on {res['date']} by `{res['command']}` ({m['cores']} cores, "
+                               f"Python {m['python']}, numba {m['numba']}).\n")  # fmt: skip
+
+
 def speed_paragraph(res: dict[str, Any]) -> str:
     """README's speed paragraph: every number in it is a value of the raw JSON (tested)."""
     fig, b, r, m = res["figures"], res["budget"], res.get("ratios", {}), res["machine"]
@@ -218,12 +260,12 @@ def _wrap(text: str, width: int = 100) -> str:
 # ------------------------------------------------------------------------------------------ files
 
 
-def read_json(path: Path) -> dict[str, Any]:
-    """A raw JSON file, or a :class:`UsageError` that names it."""
+def read_json(path: Path, writer: str = "wisardq bench --json --out") -> dict[str, Any]:
+    """A raw JSON file, or a :class:`UsageError` that names it (and the ``writer`` command that makes it)."""
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
-        raise UsageError(f"{path}: no such file (write it with: wisardq bench --json --out {path.parent}/)") from None
+        raise UsageError(f"{path}: no such file (write it with: {writer} {path.parent}/)") from None
     except (OSError, ValueError) as e:
         raise UsageError(f"{path}: not a readable JSON file ({e})") from None
     if not isinstance(data, dict):
@@ -279,7 +321,8 @@ def sections(folder: Path) -> dict[str, Callable[[], str]]:
         def draw() -> str:
             import importlib
 
-            return str(getattr(importlib.import_module("wisardq.scalereport"), part)(read_json(folder / SCALE)))
+            report = importlib.import_module("wisardq.scalereport")
+            return str(getattr(report, part)(read_json(folder / SCALE, "python benchmarks/bench_scale.py --out")))
 
         return draw
 
@@ -292,6 +335,8 @@ def sections(folder: Path) -> dict[str, Callable[[], str]]:
         "scale-robots": scale("robots_table"),
         "scale-ray": scale("ray_estimate"),
         "perf": lambda: perf_table(folder),
+        "wheel-start": lambda: wheel_start(read_json(folder / WHEEL_START, WHEEL_START_WRITER)),
+        "stack-chunks": lambda: stack_chunks(read_json(folder / STACK_CHUNKS, STACK_CHUNKS_WRITER)),
     }
 
 

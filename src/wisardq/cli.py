@@ -83,12 +83,15 @@ def entry() -> int:
     shutdown skips its final collections over some 180,000 numba and matplotlib objects: 0.3-0.4 s
     of a 2 s ``wisardq run`` (docs/benchmarks.md). Exit handlers still run, and every file has been
     closed by then. Only the program does this; tests and library code call :func:`main`. It also
-    starts numba without its SciPy BLAS probe (:mod:`wisardq.numba_start`).
+    starts numba without its SciPy BLAS probe (:mod:`wisardq.numba_start`), and runs :func:`main`
+    with room on CPython's frame stack (:mod:`wisardq.roomy_stack`: numba's compiler recursing
+    across a stack chunk's end cost a cold start up to 0.9 s).
     """
     from wisardq.numba_start import skip_blas_probe
+    from wisardq.roomy_stack import call_with_room
 
     skip_blas_probe()
-    code = main()
+    code = call_with_room(main)
     gc.freeze()
     return code
 

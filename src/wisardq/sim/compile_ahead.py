@@ -127,4 +127,6 @@ def compile_learn_step(score: str, training: str, n_rams: int) -> None:
 
 
 if __name__ == "__main__":
-    compile_learn_step(sys.argv[1], sys.argv[2], int(sys.argv[3]))
+    from wisardq.roomy_stack import call_with_room
+
+    call_with_room(lambda: compile_learn_step(sys.argv[1], sys.argv[2], int(sys.argv[3])))
