@@ -85,7 +85,7 @@ def entry() -> int:
     closed by then. Only the program does this; tests and library code call :func:`main`. It also
     starts numba without its SciPy BLAS probe (:mod:`wisardq.numba_start`), and runs :func:`main`
     with room on CPython's frame stack (:mod:`wisardq.roomy_stack`: numba's compiler recursing
-    across a stack chunk's end cost a cold start up to 0.9 s).
+    back and forth across a stack chunk's end slowed a cold start).
     """
     from wisardq.numba_start import skip_blas_probe
     from wisardq.roomy_stack import call_with_room

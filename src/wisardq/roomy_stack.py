@@ -1,12 +1,13 @@
-"""Run a call with room on CPython's frame stack: a cold start lost up to 0.9 s without it.
+"""Run a call with room on CPython's frame stack, so that numba's compiler does not thrash its chunks.
 
 CPython 3.11 to 3.13 keep a thread's Python frames in chunks of 16 KiB. A call that crosses the
 end of a chunk maps a new one, and its return unmaps it again, so code that recurses back and
 forth across that boundary maps and unmaps a chunk on every crossing (CPython issue gh-142183;
 fixed in 2026 by keeping one spare chunk, in 3.14 and a 3.13 backport). numba's compiler recurses
-deeply and often: on the README's default run with an empty cache, the program made 70,000 to
-150,000 such mmap and munmap calls, 0.3 to 0.9 s of system time, depending only on how deep the
-entry point sits (the ``wisardq`` console script lost more than ``python -m wisardq``).
+deeply and often: on the README's default run with an empty cache, the program made tens of
+thousands of such mmap and munmap calls, how many depending only on how deep the entry point sits
+(the ``wisardq`` console script made more than ``python -m wisardq``); ``benchmarks/stack_chunks.py``
+counts them and times the run.
 
 :func:`call_with_room` runs a call inside one frame of about :data:`ROOM_BYTES`: CPython puts
 that frame at the start of a fresh chunk of twice the size, so every frame the call makes fits in
