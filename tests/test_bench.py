@@ -101,3 +101,41 @@ def test_poly_world_past_the_file_limits_is_the_same_world_shape():
     assert big.segments.shape == (100_004, 4)
     assert big.index.meta[3] * big.index.meta[4] > 200 * 200  # a grid fine enough for the items
     assert np.array_equal(big.segments[:4], bench.poly_world(10).segments[:4])  # the same boundary walls
+
+
+def test_a_paired_ratio_is_the_median_of_the_pairs_ratios():
+    # ours 10, 20, 30 beside the peer's 10, 5, 30: pairs 1, 4, 1 -> 1, where median / median is 2
+    b = {"batch": 4, "big_batch": 8}
+    res = {
+        "budget": b,
+        "figures": {"single_cycles_per_s": {"median": 1.0}, "autowisard_step_us": {"median": 1.0},
+                    "batch_robot_cycles_per_s": {"median": 20.0}, "batch_8_robot_cycles_per_s": {"median": 20.0}},
+        "peers": {"irsim-x": {"batch": {size: {"batch_robot_steps_per_s": 10.0} for size in ("4", "8")}}},
+        "pairs": {"batch4_vs_irsimx_batch4": [1.0, 4.0, 1.0]},
+    }  # fmt: skip
+    r = bench.ratios(res)
+    assert r["batch4_vs_irsimx_batch4"] == 1.0  # the pairs'
+    assert r["batch8_vs_irsimx_batch8"] == 2.0  # no pairs: median over median
+
+
+def test_smoke_paired_batches_without_the_peer_time_ours_alone():
+    b = bench.Budget.quick()
+    figures, peers, pairs = bench.paired_batches(bench.peer_world(), b, None, lambda s: None)
+    assert set(figures) == {"batch_robot_cycles_per_s", f"batch_{b.big_batch}_robot_cycles_per_s",
+                            f"batch_{b.batch}_robot_cycles_per_s_1thread",
+                            f"batch_{b.big_batch}_robot_cycles_per_s_1thread"}  # fmt: skip
+    assert all(len(f.values) == b.repeats and f.median > 0 for f in figures.values())
+    assert peers == {} and pairs == {}
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not (ROOT / "benchmarks/.venv-irsimx/bin/python").exists(), reason="no irsim-x venv")
+def test_smoke_paired_batches_beside_irsim_x():
+    b = bench.Budget(repeats=2, batch=4, batch_cycles=20, big_batch=8)
+    figures, peers, pairs = bench.paired_batches(bench.peer_world(), b, ROOT / "benchmarks", lambda s: None)
+    assert set(peers) == {"irsim-x", "irsim-x-1thread"} and peers["irsim-x-1thread"]["omp_num_threads"] == "1"
+    for size in ("4", "8"):
+        assert len(peers["irsim-x"]["batch"][size]["repeats"]) == 2
+    assert len(pairs) == 4 and all(len(v) == 2 and min(v) > 0 for v in pairs.values())
+    ours, theirs = figures["batch_robot_cycles_per_s"].values, peers["irsim-x"]["batch"]["4"]["repeats"]
+    assert pairs["batch4_vs_irsimx_batch4"] == [o / p for o, p in zip(ours, theirs, strict=True)]

@@ -11,7 +11,8 @@ Figures (each the median and min-max of ``repeats`` fresh runs, each run after a
 
 * ``single_cycles_per_s`` - one robot, fused rollout, every cycle recorded (as ``wisardq run``);
 * ``batch_robot_cycles_per_s`` - B robots in the parallel batched rollout (not recorded), and
-  ``batch_B_robot_cycles_per_s_1thread`` - the same on one thread (beside irsim-x on one);
+  ``batch_B_robot_cycles_per_s_1thread`` - the same on one thread (beside irsim-x on one); each
+  repeat beside one of irsim-x's (:func:`paired_batches`), the ratios the medians of the pairs';
 * ``cycles_per_s_10000_segments`` - one robot in :func:`poly_world` with 10,004 segments;
 * ``autowisard_step_us`` - one AutoWiSARD learn step in a compiled loop, on the 30-bit patterns the
   robot sees in the peer world (paper-sim preset);
@@ -411,6 +412,88 @@ class Budget:
                    aw_patterns=1_000, start_repeats=1, peer_steps=50, profile_cycles=50)  # fmt: skip
 
 
+# The batch pairs: (figure key, ratio key, batch size, one thread each?)
+def _batch_keys(b: Budget) -> list[tuple[str, str, int, bool]]:
+    out = []
+    for one_thread in (False, True):
+        for size in (b.batch, b.big_batch):
+            key = f"batch_{size}_robot_cycles_per_s" + ("_1thread" if one_thread else "")
+            if size == b.batch and not one_thread:
+                key = "batch_robot_cycles_per_s"
+            out.append((key, f"batch{size}_vs_irsimx_batch{size}" + ("_1thread" if one_thread else ""), size,
+                        one_thread))  # fmt: skip
+    return out
+
+
+def _batch_rate(world: World, size: int, cycles: int, threads: int) -> float:
+    """One timed rollout of ``size`` fresh robots on ``threads`` numba threads: robot-cycles/s."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        return rollout_rate(world, size, max(1, cycles), 1, record=False).values[0]
+    finally:
+        numba.set_num_threads(before)
+
+
+Pairs = dict[str, list[float]]
+
+
+def paired_batches(world: World, b: Budget, bench_dir: Path | None,
+                   log: Callable[[str], None]) -> tuple[dict[str, Stat], dict[str, Any], Pairs]:  # fmt: skip
+    """The batch figures, ours and irsim-x's in pairs: each repeat of ours runs right beside the
+    same repeat of the peer (which of the two goes first alternates), so that a pair shares the
+    machine's load of that minute, and a ratio is the median of the pairs' ratios.
+
+    Both sides run two threads, then one thread each (numba's, irsim-x's ``OMP_NUM_THREADS=1``): on
+    a shared machine, two threads that wait for a busy core lose far more than the work of one,
+    so the one-thread pair is the steadier ratio. Without the peer (no ``bench_dir``, no venv, a
+    failed run) ours are timed alone. Returns our figures, the peer's entries for ``res["peers"]``
+    and the pairs' ratios by ratio key.
+    """
+    import numba
+
+    threads = numba.get_num_threads()
+    peer_steps = str(max(10, b.batch_cycles // 10))
+    ours: dict[str, list[float]] = {}
+    theirs: dict[str, list[dict[str, Any]]] = {}
+    skipped: dict[str, Any] = {}
+    for r in range(b.repeats):
+        for key, rkey, size, one_thread in _batch_keys(b):
+            n_threads = 1 if one_thread else threads
+            for side in ("ours", "peer") if r % 2 == 0 else ("peer", "ours"):
+                if side == "ours":
+                    log(f"batch {size}, {n_threads} thread(s), repeat {r + 1}")
+                    ours.setdefault(key, []).append(_batch_rate(world, size, b.batch_cycles * b.batch // size,
+                                                                n_threads))  # fmt: skip
+                elif bench_dir is not None and not skipped:
+                    out = run_peer(bench_dir, "irsim-x", ["--steps", "10", "--repeats", "1", "--batch-sizes", str(size),
+                                                          "--batch-steps", peer_steps, "--batch-repeats", "1"],
+                                   env_extra={"OMP_NUM_THREADS": "1"} if one_thread else None)  # fmt: skip
+                    if "skipped" in out:
+                        skipped.update(out)
+                    else:
+                        theirs.setdefault(rkey, []).append(out)
+    figures = {key: Stat(ours[key], "robot-cycles/s") for key, *_ in _batch_keys(b)}
+    if skipped or not theirs:
+        return figures, ({"irsim-x": {"batch_skipped": skipped["skipped"]}} if skipped else {}), {}
+    entries: dict[str, Any] = {}
+    pairs: dict[str, list[float]] = {}
+    for key, rkey, size, one_thread in _batch_keys(b):
+        runs = theirs[rkey]
+        rates = [float(o["batch"][str(size)]["batch_robot_steps_per_s"]) for o in runs]
+        no_lidar = [float(o["batch"][str(size)]["batch_robot_steps_per_s_no_lidar"]) for o in runs]
+        name = "irsim-x-1thread" if one_thread else "irsim-x"
+        entry = entries.setdefault(name, {"peer": runs[0]["peer"], "version": runs[0]["version"], "batch": {},
+                                          "batch_steps": int(peer_steps), "omp_num_threads": runs[0]["omp_num_threads"],
+                                          "command": runs[0]["command"], "paired": True})  # fmt: skip
+        entry["batch"][str(size)] = {"batch_robot_steps_per_s": statistics.median(rates), "repeats": rates,
+                                     "batch_robot_steps_per_s_no_lidar": statistics.median(no_lidar)}  # fmt: skip
+        pairs[rkey] = [o / p for o, p in zip(ours[key], rates, strict=True)]
+    return figures, entries, pairs
+
+
 def run_all(budget: Budget, *, peers: bool = True, starts: bool = True,
             log: Callable[[str], None] = lambda s: None) -> dict[str, Any]:  # fmt: skip
     """Every figure (ours, then the peers'), as one JSON-able dict."""
@@ -424,24 +507,9 @@ def run_all(budget: Budget, *, peers: bool = True, starts: bool = True,
     fig["single_cycles_per_s"] = rollout_rate(world, 1, b.single_cycles, b.repeats, record=True)
     log("single robot, unrecorded")
     fig["single_cycles_per_s_unrecorded"] = rollout_rate(world, 1, b.single_cycles, b.repeats, record=False)
-    log(f"batch {b.batch} x {b.batch_cycles} cycles")
-    fig["batch_robot_cycles_per_s"] = rollout_rate(world, b.batch, b.batch_cycles, b.repeats, record=False)
-    log(f"batch {b.big_batch}")
-    big_cycles = max(1, b.batch_cycles * b.batch // b.big_batch)
-    fig[f"batch_{b.big_batch}_robot_cycles_per_s"] = rollout_rate(world, b.big_batch, big_cycles, b.repeats,
-                                                                  record=False)  # fmt: skip
-    # One thread each (irsim-x with OMP_NUM_THREADS=1 below): on a shared machine, two OpenMP threads
-    # that wait for a busy core lose far more than the work of one, so this pair is the steadier ratio.
-    import numba
-
-    threads = numba.get_num_threads()
-    numba.set_num_threads(1)
-    try:
-        for size, cyc in ((b.batch, b.batch_cycles), (b.big_batch, big_cycles)):
-            log(f"batch {size}, one thread")
-            fig[f"batch_{size}_robot_cycles_per_s_1thread"] = rollout_rate(world, size, cyc, b.repeats, record=False)
-    finally:
-        numba.set_num_threads(threads)
+    bench_dir = find_benchmarks_dir() if peers else None
+    batch_figs, batch_peers, res["pairs"] = paired_batches(world, b, bench_dir, log)
+    fig.update(batch_figs)
     big = poly_world(10_000)
     log(f"{big.segments.shape[0]} segments")
     fig["cycles_per_s_10000_segments"] = rollout_rate(big, 1, b.segments_cycles, b.repeats, record=True)
@@ -463,20 +531,16 @@ def run_all(budget: Budget, *, peers: bool = True, starts: bool = True,
     res["segments_10000_world"] = int(big.segments.shape[0])
     res["machine"]["loadavg_1min_after_ours"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     res["peers"] = {}
-    bench_dir = find_benchmarks_dir()
     if peers and bench_dir is None:
         res["peers"] = {p: {"skipped": "benchmarks/peers not found (run from the repository)"} for p in PEERS}
     elif peers and bench_dir is not None:
         sim_args = ["--steps", str(b.peer_steps), "--repeats", str(max(1, min(b.repeats, 3)))]
         log("peer ir-sim")
         res["peers"]["ir-sim"] = run_peer(bench_dir, "ir-sim", [*sim_args, "--no-batch"])
-        log("peer irsim-x")
-        bx = ["--batch-sizes", f"{b.batch},{b.big_batch}", "--batch-steps", str(max(10, b.batch_cycles // 10)),
-              "--batch-repeats", str(b.repeats)]  # fmt: skip
-        res["peers"]["irsim-x"] = run_peer(bench_dir, "irsim-x", [*sim_args, *bx])
-        log("peer irsim-x, batches on one thread")
-        res["peers"]["irsim-x-1thread"] = run_peer(bench_dir, "irsim-x", ["--steps", "10", "--repeats", "1", *bx],
-                                                   env_extra={"OMP_NUM_THREADS": "1"})  # fmt: skip
+        log("peer irsim-x, one robot")
+        res["peers"]["irsim-x"] = run_peer(bench_dir, "irsim-x", [*sim_args, "--no-batch"])
+        for name, entry in batch_peers.items():  # its batches ran in pairs with ours (paired_batches)
+            res["peers"][name] = {**res["peers"]["irsim-x"], **entry} if name == "irsim-x" else entry
         log("peer wisardpkg")
         wp_args = ["--only", "cluswisard_online"] + (["--quick"] if b.repeats == 1 else [])
         res["peers"]["wisardpkg"] = run_peer(bench_dir, "wisardpkg", wp_args)
@@ -505,8 +569,12 @@ def ratios(res: dict[str, Any]) -> dict[str, float]:
     b = res["budget"]
     out: dict[str, float] = {}
 
+    paired = res.get("pairs", {})
+
     def put(name: str, ours: float | None, peer: float | None, invert: bool = False) -> None:
-        if ours and peer:
+        if name in paired:  # the median of the pairs' ratios (paired_batches)
+            out[name] = float(statistics.median(paired[name]))
+        elif ours and peer:
             out[name] = peer / ours if invert else ours / peer
 
     single = fig["single_cycles_per_s"]["median"]

@@ -137,6 +137,9 @@ def notes(res: dict[str, Any]) -> str:
         f"The machine is shared: 1-minute load average {fmt(m['loadavg_1min'])} at the start, "
         f"{fmt(m['loadavg_1min_end'])} at the end."
     )
+    if res.get("pairs"):
+        out.append("The batch figures ran in pairs, each repeat of ours right beside one of irsim-x's (which "
+                   "first alternating); a batch ratio is the median of the pairs' ratios.")  # fmt: skip
     versions = [f"{n} {p['version']}" for n, p in res.get("peers", {}).items() if "version" in p]
     skipped = [f"{n} ({p['skipped']})" for n, p in res.get("peers", {}).items() if "skipped" in p]
     if versions:

@@ -41,6 +41,14 @@ def _read_cycles(fd: int, n: int, timeout: float = 60.0) -> str:
     return seen.decode(errors="replace")
 
 
+def _wait_for_a_move(fake: FakeSysfs, timeout: float = 60.0) -> None:
+    """Until the controller has sent a wheel its first command: it has learned a state and acted."""
+    end = time.monotonic() + timeout
+    while not fake.motor("outA", "command"):
+        assert time.monotonic() < end, "the controller sent the motors nothing"
+        time.sleep(0.02)
+
+
 @pytest.mark.parametrize("quiet", [False, True], ids=["per-cycle-lines", "quiet"])
 @pytest.mark.parametrize("stderr_on_tty", [False, True], ids=["stderr-to-file", "stderr-on-the-tty"])
 def test_closed_terminal_then_sighup_saves_and_exits_129(fake: FakeSysfs, tmp_path: Path, quiet: bool,
@@ -59,7 +67,7 @@ def test_closed_terminal_then_sighup_saves_and_exits_129(fake: FakeSysfs, tmp_pa
     os.close(slave)
     try:
         if quiet:
-            time.sleep(1.5)  # it runs cycles silently
+            _wait_for_a_move(fake)  # it runs cycles silently (a loaded machine starts it late)
         else:
             _read_cycles(master, 5)
         os.close(master)  # the ssh connection drops: the terminal is gone
