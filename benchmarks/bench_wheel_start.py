@@ -23,7 +23,6 @@ Each figure is the median and min-max of the repeats, every value kept in the JS
 from __future__ import annotations
 
 import argparse
-import datetime
 import json
 import os
 import shlex
@@ -34,7 +33,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, machine, program
+from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program, run_script, script_raw, write_script_raw
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "wheel_start.json"
@@ -91,12 +90,8 @@ def main() -> None:
                     help="fresh users (venvs) to time (default 3)")  # fmt: skip
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "bench", help="folder (default docs/bench/)")
     args = ap.parse_args()
-    res: dict[str, Any] = {
-        "command": shlex.join(["python", "benchmarks/bench_wheel_start.py", *sys.argv[1:]]),
-        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ"),
-        "machine": machine(),
-        "run": shlex.join(["wisardq", *DEFAULT_RUN]),
-    }
+    res = script_raw("benchmarks/bench_wheel_start.py", sys.argv[1:])
+    res["run"] = shlex.join(["wisardq", *DEFAULT_RUN])
     users = []
     with tempfile.TemporaryDirectory(prefix="wisardq-wheel-") as tmp_s:
         tmp = Path(tmp_s)
@@ -111,15 +106,8 @@ def main() -> None:
         res[key] = Stat([u[key] for u in users], "s").to_dict()
     res["cold_vs_checkout_cold"] = res["cold_s"]["median"] / res["checkout_cold_s"]["median"]
     res["venvs"] = [json.loads(v) for v in sorted({json.dumps(u["venv"], sort_keys=True) for u in users})]
-    res["machine"]["loadavg_1min_end"] = os.getloadavg()[0]
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / OUT_NAME).write_text(json.dumps(res, indent=1) + "\n")
-    print(f"wrote {args.out / OUT_NAME}")
+    write_script_raw(res, args.out, OUT_NAME)
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except ProcessFailed as e:
-        print(f"bench_wheel_start: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    run_script(main, "bench_wheel_start")

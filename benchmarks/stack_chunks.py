@@ -19,8 +19,6 @@ Exits 2 with a message when ``strace`` is missing.
 from __future__ import annotations
 
 import argparse
-import datetime
-import json
 import os
 import shlex
 import shutil
@@ -29,9 +27,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
 
-from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, machine, program
+from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program, run_script, script_raw, write_script_raw
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "stack_chunks.json"
@@ -68,12 +65,8 @@ def main() -> None:
     args = ap.parse_args()
     if shutil.which("strace") is None:
         raise ProcessFailed("strace is not installed (Debian: apt-get install strace)")
-    res: dict[str, Any] = {
-        "command": shlex.join(["python", "benchmarks/stack_chunks.py", *sys.argv[1:]]),
-        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ"),
-        "machine": machine(),
-        "run": shlex.join(["wisardq", *DEFAULT_RUN]),
-    }
+    res = script_raw("benchmarks/stack_chunks.py", sys.argv[1:])
+    res["run"] = shlex.join(["wisardq", *DEFAULT_RUN])
     runs: dict[str, list[dict[str, float]]] = {m: [] for m in MODES}
     with tempfile.TemporaryDirectory(prefix="wisardq-chunks-") as tmp_s:
         tmp = Path(tmp_s)
@@ -97,15 +90,8 @@ def main() -> None:
     for mode, rows in runs.items():
         res[mode] = {key: Stat([row[key] for row in rows], "s" if key.endswith("_s") else "maps").to_dict()
                      for key in ("wall_s", "user_s", "sys_s", "chunk_maps")}  # fmt: skip
-    res["machine"]["loadavg_1min_end"] = os.getloadavg()[0]
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / OUT_NAME).write_text(json.dumps(res, indent=1) + "\n")
-    print(f"wrote {args.out / OUT_NAME}")
+    write_script_raw(res, args.out, OUT_NAME)
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except ProcessFailed as e:
-        print(f"stack_chunks: error: {e}", file=sys.stderr)
-        sys.exit(2)
+    run_script(main, "stack_chunks")
