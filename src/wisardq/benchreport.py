@@ -193,8 +193,7 @@ def wheel_start(res: dict[str, Any]) -> str:
     m = res["machine"]
     pip = "; ".join(", ".join(f"{k} {v}" for k, v in sorted(venv.items())) for venv in res["venvs"])
     return "\n".join(lines) + (f"\n\n{res['wheel']}, each repeat a fresh venv ({pip}) and HOME; run on {res['date']} "
-                               f"by "
-                               f"`{res['command']}` ({m['cores']} cores, Python {m['python']}, numba {m['numba']}, "
+                               f"by `{res['command']}` ({m['cores']} cores, Python {m['python']}, numba {m['numba']}, "
                                f"1-minute load average {m['loadavg_1min']:.2f} at the start, "
                                f"{m['loadavg_1min_end']:.2f} at the end).\n")  # fmt: skip
 
