@@ -128,6 +128,14 @@ def test_smoke_paired_batches_without_the_peer_time_ours_alone():
     assert peers == {} and pairs == {}
 
 
+def test_smoke_paired_batches_with_the_peer_missing_say_why_and_pair_nothing(tmp_path):
+    (tmp_path / "peers").mkdir()  # a benchmarks folder without the peers' venvs
+    b = bench.Budget.quick()
+    figures, peers, pairs = bench.paired_batches(bench.peer_world(), b, tmp_path, lambda s: None)
+    assert all(len(f.values) == b.repeats for f in figures.values())
+    assert "no venv" in peers["irsim-x"]["batch_skipped"] and pairs == {}
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(not (ROOT / "benchmarks/.venv-irsimx/bin/python").exists(), reason="no irsim-x venv")
 def test_smoke_paired_batches_beside_irsim_x():
