@@ -33,7 +33,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program, run_script, script_raw, write_script_raw
+from raw_json import run_script, script_raw, write_script_raw
+
+from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "wheel_start.json"

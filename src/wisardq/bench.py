@@ -279,32 +279,6 @@ def startup_parts(cmd_args: list[str], env: dict[str, str]) -> dict[str, float]:
     return out
 
 
-# ------------------------------------------------------------------------ benchmark scripts' raw JSON
-
-
-def script_raw(script: str, argv: list[str]) -> dict[str, Any]:
-    """The start of a benchmark script's raw JSON: its command, the date and the machine."""
-    date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-    return {"command": shlex.join(["python", script, *argv]), "date": date, "machine": machine()}
-
-
-def write_script_raw(res: dict[str, Any], out: Path, name: str) -> None:
-    """Write a benchmark script's raw JSON ``out/name`` (the load average at its end added)."""
-    res["machine"]["loadavg_1min_end"] = os.getloadavg()[0]
-    out.mkdir(parents=True, exist_ok=True)
-    (out / name).write_text(json.dumps(res, indent=1) + "\n")
-    print(f"wrote {out / name}")
-
-
-def run_script(main: Callable[[], None], name: str) -> None:
-    """A benchmark script's ``main``: a process that fails is one line naming it, and exit 2."""
-    try:
-        main()
-    except ProcessFailed as e:
-        print(f"{name}: error: {e}", file=sys.stderr)
-        sys.exit(2)
-
-
 # The README's default run (`make run`): 500 cycles on env1 with the paper's simulation preset, four figures.
 DEFAULT_RUN = ("run", "--world", "env1", "--preset", "paper-sim")
 
