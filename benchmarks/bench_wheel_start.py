@@ -29,25 +29,20 @@ import shlex
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
-from raw_json import run_script, script_raw, write_script_raw
+from raw_json import run_script, script_raw, timed, write_script_raw
 
-from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program
+from wisardq.bench import DEFAULT_RUN, Stat, program
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "wheel_start.json"
 
 
 def run(cmd: list[str], *, env: dict[str, str] | None = None, cwd: Path | None = None) -> float:
-    """Wall seconds of ``cmd``; :class:`ProcessFailed` with its stderr if it fails."""
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, env=env, cwd=cwd, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        raise ProcessFailed(f"{shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()[-600:]}")
-    return time.perf_counter() - t0
+    """Wall seconds of ``cmd`` (:func:`raw_json.timed`)."""
+    return timed(cmd, env, cwd)["wall_s"]
 
 
 def build_wheel(into: Path) -> Path:

@@ -25,10 +25,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
-from raw_json import run_script, script_raw, write_script_raw
+from raw_json import run_script, script_raw, timed, write_script_raw
 
 from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program
 
@@ -36,18 +35,6 @@ ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "stack_chunks.json"
 CHUNK_MAP = "16384, PROT_READ|PROT_WRITE, MAP_PRIVATE|MAP_ANONYMOUS"  # how strace prints a chunk's mmap
 MODES = {"on": "1", "off": "0"}
-
-
-def timed(cmd: list[str], env: dict[str, str]) -> dict[str, float]:
-    """Wall, user and system seconds of ``cmd`` and its children."""
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    err = proc.stderr.read().decode() if proc.stderr else ""
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise ProcessFailed(f"{shlex.join(cmd)} failed: {err.strip()[-600:]}")
-    return {"wall_s": wall, "user_s": usage.ru_utime, "sys_s": usage.ru_stime}
 
 
 def chunk_maps(cmd: list[str], env: dict[str, str], trace: Path) -> int:

@@ -455,7 +455,7 @@ def paired_batches(world: World, b: Budget, bench_dir: Path | None,
     import numba
 
     threads = numba.get_num_threads()
-    peer_steps = str(max(10, b.batch_cycles // 10))
+    batch_steps = max(10, b.batch_cycles // 10)
     ours: dict[str, list[float]] = {}
     theirs: dict[str, list[dict[str, Any]]] = {}
     skipped: dict[str, Any] = {}
@@ -469,7 +469,7 @@ def paired_batches(world: World, b: Budget, bench_dir: Path | None,
                                                                 n_threads))  # fmt: skip
                 elif bench_dir is not None and not skipped:
                     out = run_peer(bench_dir, "irsim-x", ["--steps", "10", "--repeats", "1", "--batch-sizes", str(size),
-                                                          "--batch-steps", peer_steps, "--batch-repeats", "1"],
+                                                          "--batch-steps", str(batch_steps), "--batch-repeats", "1"],
                                    env_extra={"OMP_NUM_THREADS": "1"} if one_thread else None)  # fmt: skip
                     if "skipped" in out:
                         skipped.update(out)
@@ -486,7 +486,7 @@ def paired_batches(world: World, b: Budget, bench_dir: Path | None,
         no_lidar = [float(o["batch"][str(size)]["batch_robot_steps_per_s_no_lidar"]) for o in runs]
         name = "irsim-x-1thread" if one_thread else "irsim-x"
         entry = entries.setdefault(name, {"peer": runs[0]["peer"], "version": runs[0]["version"], "batch": {},
-                                          "batch_steps": int(peer_steps), "omp_num_threads": runs[0]["omp_num_threads"],
+                                          "batch_steps": batch_steps, "omp_num_threads": runs[0]["omp_num_threads"],
                                           "command": runs[0]["command"], "paired": True})  # fmt: skip
         entry["batch"][str(size)] = {"batch_robot_steps_per_s": statistics.median(rates), "repeats": rates,
                                      "batch_robot_steps_per_s_no_lidar": statistics.median(no_lidar)}  # fmt: skip
