@@ -234,3 +234,47 @@ def test_a_run_folder_is_a_folder_of_its_own(tmp_path, monkeypatch, capsys, targ
     assert main(["run", "--cycles", "50", "--out", target, "--overwrite", "--quiet"]) == 2
     assert "a run needs a folder of its own" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_the_staging_folder_is_gone_before_the_checkpoint_is(tmp_path, monkeypatch, capsys, reference):
+    """A kill after the checkpoint is cleared leaves a finished run, which nothing resumes: nothing
+    hidden may be left beside it then (a crash-safety trial once found ``.run.staging`` there)."""
+    from wisardq import checkpoint
+
+    clear = checkpoint.clear
+    seen = []
+
+    def clearing(folder):
+        seen.append(sorted(p.name for p in tmp_path.iterdir()))
+        clear(folder)
+
+    monkeypatch.setattr(checkpoint, "clear", clearing)
+    out = tmp_path / "run"
+    assert main(["run", "--cycles", CYCLES, "--seed", "3", "--checkpoint-every", "20000", "--out", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    assert seen == [["run"]]
+    assert (out / "knowledge.json").read_bytes() == (reference / "knowledge.json").read_bytes()
+
+
+def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, monkeypatch):
+    """Killed while it is removed, a temporary folder must still be one the next run may remove."""
+    from wisardq import runfolder
+
+    d = runfolder.owned_folder(tmp_path / ".run.staging")
+    for name in ("a.tmp", "b.tmp", "zz.tmp"):
+        (d / name).write_text("{}")
+    (d / "sub").mkdir()
+    (d / "sub" / "c").write_text("x")
+    owner_there = []
+    unlink = Path.unlink
+
+    def unlinking(self, missing_ok=False):
+        owner_there.append((self.name, (d / OWNER).exists()))
+        unlink(self, missing_ok=missing_ok)
+
+    monkeypatch.setattr(Path, "unlink", unlinking)
+    runfolder.remove_owned(d)
+    assert not d.exists()
+    assert owner_there[-1] == (OWNER, True)
+    assert all(there for _, there in owner_there)  # every other file went while the owner record stayed
+    assert sorted(n for n, _ in owner_there) == sorted([OWNER, "a.tmp", "b.tmp", "zz.tmp"])

@@ -25,7 +25,7 @@ import re
 import shutil
 import tempfile
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 from wisardq.errors import UsageError
@@ -95,7 +95,7 @@ def clean_stale(out: Path) -> list[Path]:
         return removed
     for f in parent.glob(f".{out.name}.*"):
         if f.is_dir() and not f.is_symlink() and _owner_alive(f) is False:
-            shutil.rmtree(f, ignore_errors=True)
+            remove_owned(f)
             removed.append(f)
     return removed
 
@@ -105,6 +105,28 @@ def owned_folder(path: Path) -> Path:
     path.mkdir(parents=True, exist_ok=True)
     (path / OWNER).write_text(json.dumps({"pid": os.getpid()}), encoding="utf-8")
     return path
+
+
+def remove_owned(folder: Path) -> None:
+    """Remove a temporary folder made by :func:`owned_folder`, its owner record last.
+
+    ``shutil.rmtree`` deletes in directory order, so a kill midway could take the owner record first
+    and leave a folder that no later run may remove. Here a kill leaves the folder still owned.
+    """
+    try:
+        entries = list(folder.iterdir())
+    except OSError:
+        return
+    for f in entries:
+        if f.name == OWNER:
+            continue
+        if f.is_dir() and not f.is_symlink():
+            shutil.rmtree(f, ignore_errors=True)
+        else:
+            f.unlink(missing_ok=True)
+    (folder / OWNER).unlink(missing_ok=True)
+    with suppress(OSError):
+        folder.rmdir()
 
 
 def prepare(out: Path, overwrite: bool) -> Path:
@@ -148,14 +170,14 @@ def commit(tmp: Path, out: Path) -> None:
     os.chmod(tmp, 0o755)
     if out.exists() and exchange(tmp, out):
         owned_folder(tmp)  # now the old folder: if killed before it is removed, the next run removes it
-        shutil.rmtree(tmp, ignore_errors=True)
+        remove_owned(tmp)
         return
     if out.exists():
         trash = out.with_name(f".{out.name}.old-{os.getpid()}")
         os.replace(out, trash)
         owned_folder(trash)  # if killed before it is removed, the next run removes it
         os.replace(tmp, out)
-        shutil.rmtree(trash, ignore_errors=True)
+        remove_owned(trash)
     else:
         os.replace(tmp, out)
 
@@ -188,7 +210,7 @@ class Place:
 
     def discard_tmp(self) -> None:
         if self.tmp is not None:
-            shutil.rmtree(self.tmp, ignore_errors=True)
+            remove_owned(self.tmp)
             self.tmp = None
 
 
@@ -204,5 +226,5 @@ def run_folder(out: Path, overwrite: bool = False) -> Iterator[Path]:
         yield tmp
         commit(tmp, out)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        remove_owned(tmp)
         raise

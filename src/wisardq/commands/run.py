@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import shutil
 import sys
 import time
 from collections import Counter
@@ -46,6 +45,7 @@ from wisardq.runfolder import (
     commit,
     default_run_folder,
     owned_folder,
+    remove_owned,
     replacing_folder,
 )
 from wisardq.runner import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
@@ -294,7 +294,7 @@ def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[
                 os.replace(place.tmp / trace_stream.FOLDER, place.work / trace_stream.FOLDER)
             place.discard_tmp()
             checkpoint.save(place.work, session, saved, place.staging)
-            shutil.rmtree(place.staging, ignore_errors=True)
+            remove_owned(place.staging)
             echo(f"wisardq run: {stop.name}: stopped after {session.done:,} of {session.cycles:,} cycles; checkpoint "
                  f"saved, continue with: wisardq run --resume {place.out}", file=sys.stderr)  # fmt: skip
             return exit_code(stop.signum or 0)
@@ -333,10 +333,10 @@ def finish(session: Session, place: Place, m: dict[str, Any]) -> None:
         return
     owned_folder(place.staging)
     write_run_folder(place.work, session, m, place.staging)
+    remove_owned(place.staging)  # before the checkpoint goes: a run killed here is resumed, and that cleans up
     checkpoint.clear(place.work)
     if place.work != place.out:
         commit(place.work, place.out)  # the old folder is replaced only now
-    shutil.rmtree(place.staging, ignore_errors=True)
 
 
 def resume(args: argparse.Namespace) -> int:
