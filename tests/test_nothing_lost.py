@@ -278,3 +278,26 @@ def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, monkeypatch):
     assert owner_there[-1] == (OWNER, True)
     assert all(there for _, there in owner_there)  # every other file went while the owner record stayed
     assert sorted(n for n, _ in owner_there) == sorted([OWNER, "a.tmp", "b.tmp", "zz.tmp"])
+
+
+def test_a_run_stopped_while_it_cleared_its_checkpoint_resumes_to_a_clean_finished_folder(
+        tmp_path, monkeypatch, capsys, reference):  # fmt: skip
+    from wisardq import checkpoint
+
+    def killed_midway(folder):  # clear() removes the tally first; the kill comes before checkpoint.json goes
+        for f in folder.glob("tally-*.npz"):
+            f.unlink()
+
+    monkeypatch.setattr(checkpoint, "clear", killed_midway)
+    out = tmp_path / "run"
+    assert main(["run", "--cycles", CYCLES, "--seed", "3", "--checkpoint-every", "20000", "--out", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    assert (out / "checkpoint.json").exists() and not list(out.glob("tally-*.npz"))
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert main(["run", "--resume", str(out)]) == 0
+    assert "stopped while it cleared its checkpoint" in capsys.readouterr().err
+    assert not (out / "checkpoint.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+    assert (out / "knowledge.json").read_bytes() == (reference / "knowledge.json").read_bytes()
+    assert read_without_timing(out / "metrics.json") == read_without_timing(reference / "metrics.json")

@@ -243,7 +243,16 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
 
 
 def clear(folder: Path) -> None:
-    """Remove the checkpoint files once the run's results are written."""
-    (folder / CHECKPOINT).unlink(missing_ok=True)
+    """Remove the checkpoint files once the run's results are written.
+
+    The tally goes first and ``checkpoint.json`` last: a kill in between leaves a checkpoint without
+    its tally (:func:`cleared_in_part`), never a finished folder with a stray tally nothing removes.
+    """
     for f in folder.glob("tally-*.npz"):
         f.unlink(missing_ok=True)
+    (folder / CHECKPOINT).unlink(missing_ok=True)
+
+
+def cleared_in_part(folder: Path) -> bool:
+    """Whether :func:`clear` began in ``folder`` and was cut short: the checkpoint is there, no tally is."""
+    return exists(folder) and not any(folder.glob("tally-*.npz"))

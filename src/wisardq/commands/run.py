@@ -353,11 +353,24 @@ def resume(args: argparse.Namespace) -> int:
                 raise UsageError(f"--resume {out}: the run is already finished")
             raise UsageError(f"--resume {out}: no checkpoint there (start runs with --checkpoint-every N)")
         work = out
+    if checkpoint.cleared_in_part(work) and (work / "metrics.json").exists():
+        return finish_clearing(out, work)
     session, saved = checkpoint.load(work)
     clean_stale(out)  # e.g. the staging folder of the killed run
     place = Place(out, work, None)
     place.begin_checkpoints()
     return drive(args, session, place, saved)
+
+
+def finish_clearing(out: Path, work: Path) -> int:
+    """Complete a run killed while it cleared its checkpoint: its results were whole before that began."""
+    clean_stale(out)
+    checkpoint.clear(work)
+    if work != out:
+        commit(work, out)
+    echo(f"wisardq run --resume {out}: the run had finished and was stopped while it cleared its checkpoint; "
+         "cleared it", file=sys.stderr)  # fmt: skip
+    return 0
 
 
 def progress_bar(args: argparse.Namespace, cycles: int) -> tqdm:
