@@ -174,14 +174,8 @@ def _tally(folder: Path, doc: _Checkpoint, empty: RunTally, path: Path) -> RunTa
     return t
 
 
-def load(folder: Path) -> tuple[Session, dict[str, Any]]:
-    """Rebuild the session saved in ``folder``; returns it with the run's arguments.
-
-    Everything is validated before any compiled code sees it: the schema, then every index the
-    kernels use (the loop's state, the start-of-run state count, the pose) against the knowledge
-    the checkpoint carries and the world it names. Any problem: :class:`UsageError` naming the file
-    and the key.
-    """
+def _document(folder: Path) -> tuple[Path, _Checkpoint]:
+    """``checkpoint.json`` read as untrusted input: its schema and its own consistency."""
     path = folder / CHECKPOINT
     if not path.exists():
         raise UsageError(f"--resume {folder}: no {CHECKPOINT} there (was the run started with --checkpoint-every?)")
@@ -204,6 +198,18 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
         raise UsageError(f"{path}: cycles: {doc.cycles} differs from args.cycles {doc.args.cycles}")
     if doc.tally != f"tally-{doc.done}.npz":
         raise UsageError(f"{path}: tally: expected 'tally-{doc.done}.npz' (the tally of the {doc.done} cycles done)")
+    return path, doc
+
+
+def load(folder: Path) -> tuple[Session, dict[str, Any]]:
+    """Rebuild the session saved in ``folder``; returns it with the run's arguments.
+
+    Everything is validated before any compiled code sees it: the schema, then every index the
+    kernels use (the loop's state, the start-of-run state count, the pose) against the knowledge
+    the checkpoint carries and the world it names. Any problem: :class:`UsageError` naming the file
+    and the key.
+    """
+    path, doc = _document(folder)
     agent = knowledge.from_dict(doc.knowledge, f"{path}: knowledge")
     if agent.config.robot != doc.args.robot:
         raise UsageError(f"{path}: knowledge.robot: {agent.config.robot!r}, but args.robot is {doc.args.robot!r}")
@@ -254,5 +260,11 @@ def clear(folder: Path) -> None:
 
 
 def cleared_in_part(folder: Path) -> bool:
-    """Whether :func:`clear` began in ``folder`` and was cut short: the checkpoint is there, no tally is."""
-    return exists(folder) and not any(folder.glob("tally-*.npz"))
+    """Whether :func:`clear` began in ``folder`` and was cut short: a sound checkpoint is there, no tally is.
+
+    A damaged ``checkpoint.json`` is a :class:`UsageError`, as :func:`load` would raise.
+    """
+    if not exists(folder) or any(folder.glob("tally-*.npz")):
+        return False
+    _document(folder)
+    return True
