@@ -25,6 +25,7 @@ from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import move_kernel, new_fan, sonar13_directions, sonar13_rays_fan
 from wisardq.sim.rollout import (
+    NOT_RECOGNIZED,
     P_ALPHA,
     P_EPS,
     P_GAMMA,
@@ -35,6 +36,8 @@ from wisardq.sim.rollout import (
     P_THRESHOLD,
     learn_state,
     learn_tags,
+    recognized_again,
+    remember,
     run_batch,
 )
 from wisardq.wnn import autowisard_kernels as AW
@@ -72,20 +75,32 @@ def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, par: np
 @njit(cache=True)
 def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors: np.ndarray, counts: np.ndarray,
                 awmeta: np.ndarray, mappings: np.ndarray, par: np.ndarray, ipar: np.ndarray, bits: np.ndarray,
-                aw_rng: np.ndarray) -> int:  # fmt: skip
-    """The rollout's learn step (its tags, the fired mirror) over each robot's recorded patterns."""
+                aw_rng: np.ndarray) -> tuple[int, int]:  # fmt: skip
+    """The rollout's learn step (its tags, the fired mirror) over each robot's recorded patterns.
+
+    As in the rollout, a pattern the last step recognized is not learned again
+    (:func:`~wisardq.sim.rollout.recognized_again`). Returns (a sum of the states, the steps skipped so).
+    """
     total = 0
+    skipped = 0
     for b in range(bits.shape[0]):
         addr = np.empty(mappings.shape[1], dtype=np.int64)
         scratch = AW.new_scratch(rams[b])
+        last_bits = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)
+        s = 0
         # one robot's arrays taken once, as the batch hands them to its rollout (a view per call
         # would time numba's reference counting of nine views, not the learn step)
         ram, mirror, count, meta, mapping = rams[b], mirrors[b], counts[b], awmeta[b], mappings[b]
         row, irow, rng, patterns = par[b], ipar[b], aw_rng[b], bits[b]
         for c in range(bits.shape[1]):
-            total += learn_state(score, train, ram, mirror, count, meta, mapping, row, irow, patterns[c], rng, addr,
-                                 scratch)[0]  # fmt: skip
-    return total
+            if recognized_again(patterns[c], last_bits):
+                skipped += 1
+            else:
+                s, e = learn_state(score, train, ram, mirror, count, meta, mapping, row, irow, patterns[c], rng, addr,
+                                   scratch)  # fmt: skip
+                remember(patterns[c], e, last_bits)
+            total += s
+    return total, skipped
 
 
 @njit(cache=True)
@@ -142,10 +157,12 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         stages["Table 1 encoding"] = ns(lambda: encode_stage(ranges, warm.par, bits))
         stages["move and collision"] = ns(lambda: move_stage(world.index, before, tr.actions, warm.par))
 
+        skipped = [0]
+
         def learn_all() -> None:
             a = make_arrays(world, batch, first_seed=0)
-            learn_stage(*learn_tags(a.ipar, a.rams.shape[1]), a.rams, a.mirrors, a.counts, a.awmeta, a.mappings, a.par,
-                        a.ipar, bits, a.aw_rng)  # fmt: skip
+            skipped[0] = learn_stage(*learn_tags(a.ipar, a.rams.shape[1]), a.rams, a.mirrors, a.counts, a.awmeta,
+                                     a.mappings, a.par, a.ipar, bits, a.aw_rng)[1]  # fmt: skip
 
         stages["AutoWiSARD learn"] = {"ns": (_best_of(repeats, learn_all) - _best_of(repeats, setup_only)) / n * 1e9}
         tables = warm.tables.copy()
@@ -164,9 +181,11 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         "whole_ns": whole_s / n * 1e9,
         "bytes_per_robot": per_robot,
         "bytes_per_robot_total": sum(per_robot.values()),
+        "learn_steps_skipped": skipped[0] / n,  # recognized repeats (rollout.recognized_again)
         "note": (f"One thread, {batch:,} paper-sim robots x {cycles:,} cycles in the peer world, best of {repeats}. "
                  "Each stage runs alone over the recorded data with the rollout's own kernels "
                  "(wisardq.benchstages); the whole cycle is the fused rollout on the same robots. A robot's "
                  f"state is {sum(per_robot.values()):,} bytes: {per_robot['rams']:,} of AutoWiSARD's RAMs, "
-                 f"{per_robot['mirrors']:,} of their fired mirror."),
+                 f"{per_robot['mirrors']:,} of their fired mirror. {skipped[0] / n:.1%} of the learn steps were "
+                 "patterns the step before had recognized, which the rollout does not learn again."),
     }

@@ -79,3 +79,56 @@ def test_winning_scores_are_recorded_and_agree_with_the_events():
     assert np.all(s[1:][e[1:] == 0] <= cfg.w_min_count)
     trained = s[e == 1]
     assert np.all((trained > cfg.w_min_count) & (trained < cfg.w_max_count))
+
+
+def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
+    """The rollout skips the learn step when the pattern is the one the last step recognized
+    (rollout.recognized_again). Over a long run, where most steps are such repeats, the fused
+    rollout still equals the step-by-step agent, which learns every cycle."""
+    from wisardq.benchstages import encode_stage, rays_stage
+    from wisardq.wnn.autowisard_kernels import RECOGNIZED
+
+    w, seed, cycles = resolve_world("env1"), 6, 4000
+    fused_agent = SelfLearningAgent(preset("paper-sim").with_seed(seed))
+    fused_robot = SimRobot(w, "sonar13", seed=seed)
+    arrays = AgentArrays.stack([fused_agent], [fused_robot])
+    trace = run_batch(w.index, arrays, cycles, record=True)
+    arrays.unstack([fused_agent], [fused_robot])
+    agent = SelfLearningAgent(preset("paper-sim").with_seed(seed))
+    robot = SimRobot(w, "sonar13", seed=seed)
+    steps = agent.run(robot, cycles)
+    assert [c.next_state for c in steps] == trace.states[0, 1:].tolist()
+    assert [c.action for c in steps] == trace.actions[0].tolist()
+    assert np.array_equal(agent.autowisard.rams, fused_agent.autowisard.rams)
+    assert np.array_equal(agent.q.q_values(), fused_agent.q.q_values())
+    names = {0: "created", 1: "trained", 2: "recognized"}  # the kernels' event codes
+    assert [c.event for c in steps] == [names[e] for e in trace.events[0, 1:].tolist()]
+    # the patterns the fused robot read, from its poses: most steps were skipped repeats
+    poses = np.ascontiguousarray(trace.poses)
+    ranges = np.empty((1, cycles + 1, 13))
+    bits = np.empty((1, cycles + 1, 30), dtype=np.uint8)
+    rays_stage(w.index.segments, w.index.circles, poses, arrays.par, ranges)
+    encode_stage(ranges, arrays.par, bits)
+    repeats = (bits[0, 1:] == bits[0, :-1]).all(axis=1) & (trace.events[0, :-1] == RECOGNIZED)
+    assert repeats.mean() > 0.5, repeats.mean()
+
+
+def test_a_repeat_is_recognized_only_for_the_very_same_pattern_after_a_recognized_step():
+    from wisardq.encoding import PATTERN_BITS
+    from wisardq.sim.rollout import NOT_RECOGNIZED, recognized_again, remember
+    from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
+
+    rng = np.random.default_rng(0)
+    bits = rng.integers(0, 2, PATTERN_BITS).astype(np.uint8)
+    last = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)
+    assert not recognized_again(bits, last)  # nothing learned yet in this call
+    remember(bits, RECOGNIZED, last)
+    assert recognized_again(bits, last) and recognized_again(bits.copy(), last)
+    for j in range(PATTERN_BITS):  # any one bit differing is another pattern
+        other = bits.copy()
+        other[j] ^= 1
+        assert not recognized_again(other, last), j
+    for written in (CREATED, TRAINED):  # a step that wrote: the RAMs changed, so nothing is repeated
+        remember(bits, RECOGNIZED, last)
+        remember(bits, written, last)
+        assert not recognized_again(bits, last)

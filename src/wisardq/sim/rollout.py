@@ -297,6 +297,32 @@ def learn_state(
     return s, e
 
 
+NOT_RECOGNIZED = 2  # last_bits[0] when the last learn step wrote something: no pattern bit is 2
+
+
+@njit(cache=True, inline="always")
+def recognized_again(bits: np.ndarray, last_bits: np.ndarray) -> bool:
+    """Whether ``bits`` is the pattern the last learn step recognized (``last_bits``, see :func:`remember`).
+
+    A recognized step writes nothing (Figure 6: W_max <= r_best), and only this robot's learn
+    steps write its AutoWiSARD. So the same pattern again meets the same RAMs: the step would give
+    the same state with the same score, and writes nothing again. Skipping it is exact.
+    """
+    differ = 0
+    for j in range(bits.shape[0]):  # no early exit, so it compiles to a few vector operations
+        differ |= bits[j] ^ last_bits[j]
+    return differ == 0
+
+
+@njit(cache=True, inline="always")
+def remember(bits: np.ndarray, e: int, last_bits: np.ndarray) -> None:
+    """Keep the pattern of a learn step that recognized it; forget the last one after any other step."""
+    if e == AW.RECOGNIZED:
+        last_bits[:] = bits
+    else:
+        last_bits[0] = NOT_RECOGNIZED
+
+
 @njit(cache=True)
 def rollout_kernel(
     tags: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
@@ -341,11 +367,13 @@ def rollout_kernel(
     scratch = AW.new_scratch(rams)
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
     fan = new_fan()
-    bits = np.empty(PATTERN_BITS, dtype=np.uint8)
+    bits = np.zeros(PATTERN_BITS, dtype=np.uint8)  # zeros: a sensor model with fewer bits leaves the rest equal
+    last_bits = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)  # no learn step yet in this call
     if ipar[I_STATE] < 0:
         first_reading(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
         e_first = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
                               addr, scratch)[1]  # fmt: skip
+        remember(bits, e_first, last_bits)
     else:
         e_first = -1
     if record:
@@ -362,8 +390,12 @@ def rollout_kernel(
         r, hit, last_spin = body_cycle(tags[0], index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf,
                                         bits)  # fmt: skip
         ipar[I_LAST_SPIN] = last_spin
-        s1, e = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng, addr,
-                            scratch)  # fmt: skip
+        if recognized_again(bits, last_bits):  # about 9 in 10 cycles of a robot that has learned (docs/benchmarks.md)
+            s1, e = s, AW.RECOGNIZED
+        else:
+            s1, e = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
+                                addr, scratch)  # fmt: skip
+            remember(bits, e, last_bits)
         r = reward_for(tags[3], r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
         Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
         if record:
