@@ -25,7 +25,6 @@ from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import move_kernel, new_fan, sonar13_directions, sonar13_rays_fan
 from wisardq.sim.rollout import (
-    NOT_RECOGNIZED,
     P_ALPHA,
     P_EPS,
     P_GAMMA,
@@ -36,6 +35,7 @@ from wisardq.sim.rollout import (
     P_THRESHOLD,
     learn_state,
     learn_tags,
+    no_pattern_recognized,
     recognized_again,
     remember,
     run_batch,
@@ -86,7 +86,7 @@ def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors:
     for b in range(bits.shape[0]):
         addr = np.empty(mappings.shape[1], dtype=np.int64)
         scratch = AW.new_scratch(rams[b])
-        last_bits = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)
+        last_bits = no_pattern_recognized()
         s = 0
         # one robot's arrays taken once, as the batch hands them to its rollout (a view per call
         # would time numba's reference counting of nine views, not the learn step)

@@ -115,12 +115,12 @@ def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
 
 def test_a_repeat_is_recognized_only_for_the_very_same_pattern_after_a_recognized_step():
     from wisardq.encoding import PATTERN_BITS
-    from wisardq.sim.rollout import NOT_RECOGNIZED, recognized_again, remember
+    from wisardq.sim.rollout import no_pattern_recognized, recognized_again, remember
     from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 
     rng = np.random.default_rng(0)
     bits = rng.integers(0, 2, PATTERN_BITS).astype(np.uint8)
-    last = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)
+    last = no_pattern_recognized()
     assert not recognized_again(bits, last)  # nothing learned yet in this call
     remember(bits, RECOGNIZED, last)
     assert recognized_again(bits, last) and recognized_again(bits.copy(), last)

@@ -315,10 +315,19 @@ def recognized_again(bits: np.ndarray, last_bits: np.ndarray) -> bool:
 
 
 @njit(cache=True, inline="always")
+def no_pattern_recognized() -> np.ndarray:
+    """The ``last_bits`` of a rollout call before its first learn step."""
+    last_bits = np.zeros(PATTERN_BITS, dtype=np.uint8)
+    last_bits[0] = NOT_RECOGNIZED
+    return last_bits
+
+
+@njit(cache=True, inline="always")
 def remember(bits: np.ndarray, e: int, last_bits: np.ndarray) -> None:
     """Keep the pattern of a learn step that recognized it; forget the last one after any other step."""
     if e == AW.RECOGNIZED:
-        last_bits[:] = bits
+        for j in range(bits.shape[0]):  # a loop: a slice assignment costs two seconds of a cold start's compile
+            last_bits[j] = bits[j]
     else:
         last_bits[0] = NOT_RECOGNIZED
 
@@ -368,7 +377,7 @@ def rollout_kernel(
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
     fan = new_fan()
     bits = np.zeros(PATTERN_BITS, dtype=np.uint8)  # zeros: a sensor model with fewer bits leaves the rest equal
-    last_bits = np.full(PATTERN_BITS, NOT_RECOGNIZED, dtype=np.uint8)  # no learn step yet in this call
+    last_bits = no_pattern_recognized()
     if ipar[I_STATE] < 0:
         first_reading(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
         e_first = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
