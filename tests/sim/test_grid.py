@@ -128,7 +128,7 @@ def test_many_rays_in_a_dense_world_match_brute_force() -> None:
 def test_csr_lists_every_item_in_the_cells_of_its_points() -> None:
     segs, circs = _random_world(500, seed=1)
     index = build_grid(segs, circs)
-    gx0, gy0, size, nx, ny = index.meta
+    gx0, gy0, size, nx, ny = index.meta[:5]
     nx, ny = int(nx), int(ny)
     assert index.cell_start.shape == (nx * ny + 1,)
     assert index.cell_start[0] == 0 and index.cell_start[-1] == index.cell_items.size

@@ -351,6 +351,17 @@ def _exit_x(gx0: float, cell: float, i: int, x: float, dx: float) -> float:
 
 
 @njit(cache=True, inline="always")
+def clear_of(index: GridIndex, x: float, y: float, radius: float) -> bool:
+    """Does the clearance map prove that the disc (x, y, radius) touches nothing? (False: not proved.)"""
+    cell = index.meta[5]
+    fx = (x - index.meta[0]) / cell
+    fy = (y - index.meta[1]) / cell
+    if not (fx >= 0.0 and fy >= 0.0 and fx < index.meta[6] and fy < index.meta[7] and radius >= 0.0):  # also NaN
+        return False  # (a negative radius "collides" by the exact tests' squares: left to them)
+    return index.clear[int(fy) * int(index.meta[6]) + int(fx)] > radius
+
+
+@njit(cache=True, inline="always")
 def cells_around(meta: np.ndarray, x: float, y: float, radius: float) -> tuple[int, int, int, int]:
     """(i0, i1, j0, j1): the grid cells the square of half-side ``radius`` around (x, y) touches."""
     gx0 = meta[0]
@@ -374,7 +385,12 @@ def disc_collides(
     y: float,
     radius: float,
 ) -> bool:
-    """Does the disc (x, y, radius) overlap any segment or circle? Checks only the cells it covers."""
+    """Does the disc (x, y, radius) overlap any segment or circle? Checks only the cells it covers.
+
+    Where the clearance map proves the disc free (:func:`clear_of`), nothing is tested.
+    """
+    if clear_of(index, x, y, radius):
+        return False
     nx = int(index.meta[3])
     i0, i1, j0, j1 = cells_around(index.meta, x, y, radius)
     for j in range(j0, j1 + 1):

@@ -1,13 +1,16 @@
 """A uniform-grid spatial index over segments and circles, stored as CSR arrays.
 
-The index is five arrays in one :class:`GridIndex`, passed as one argument to every compiled kernel
+The index is six arrays in one :class:`GridIndex`, passed as one argument to every compiled kernel
 (DESIGN §3; numba types it as a named tuple of arrays)::
 
     segments   (M, 4) float64   x0, y0, x1, y1
     circles    (C, 3) float64   cx, cy, r (solid discs)
-    meta       (5,)   float64   gx0, gy0, cell, nx, ny   (grid origin, cell size in metres, cell counts)
+    meta       (8,)   float64   gx0, gy0, cell, nx, ny   (grid origin, cell size in metres, cell counts),
+                                then the clearance map's cell size, nx and ny (same origin)
     cell_start (nx*ny + 1,) int64   items of cell c are cell_items[cell_start[c]:cell_start[c+1]]
     cell_items (K,)   int64    item k < M is segments[k], item k >= M is circles[k - M]
+    clear      (nx*ny,) float64  the clearance map (:mod:`wisardq.sim.clearance`): per fine cell, a
+                                lower bound of the distance from its points to the nearest item
 
 Cell (i, j) covers ``[gx0 + i*cell, gx0 + (i+1)*cell) x [gy0 + j*cell, ...)`` and has index
 ``c = j*nx + i``. An item is listed in every cell it touches, cells grown by a tiny margin, so a
@@ -27,6 +30,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from wisardq.sim.clearance import clearance_map
+
 TARGET_ITEMS_PER_CELL = 2.0
 MAX_CELLS = 1 << 20
 # Grid cells are grown by MARGIN_REL * (extent + 1) metres when items are registered: far above
@@ -42,6 +47,7 @@ class GridIndex(NamedTuple):
     meta: np.ndarray
     cell_start: np.ndarray
     cell_items: np.ndarray
+    clear: np.ndarray
 
     @property
     def cell_size(self) -> float:
@@ -179,8 +185,10 @@ def build_grid(segments: np.ndarray, circles: np.ndarray, cell_size: float | Non
     ny = max(1, math.ceil(h / cell))
     if nx * ny > 4 * MAX_CELLS:
         raise ValueError(f"cell_size {cell} gives {nx}x{ny} cells, more than {4 * MAX_CELLS}")
-    meta = np.array([lox, loy, cell, float(nx), float(ny)], dtype=np.float64)
+    clear, clear_cell, clear_nx, clear_ny = clearance_map(segs, circs, lox, loy, nx * cell, ny * cell)
+    meta = np.array([lox, loy, cell, float(nx), float(ny), clear_cell, float(clear_nx), float(clear_ny)],
+                    dtype=np.float64)  # fmt: skip
     cells, items = memberships(segs, circs, meta, margin)
     cell_start = np.zeros(nx * ny + 1, dtype=np.int64)
     np.cumsum(np.bincount(cells, minlength=nx * ny), out=cell_start[1:])
-    return GridIndex(segs, circs, meta, cell_start, np.ascontiguousarray(items, dtype=np.int64))
+    return GridIndex(segs, circs, meta, cell_start, np.ascontiguousarray(items, dtype=np.int64), clear)
