@@ -317,9 +317,16 @@ def recognized_again(bits: np.ndarray, last_bits: np.ndarray) -> bool:
 @njit(cache=True, inline="always")
 def no_pattern_recognized() -> np.ndarray:
     """The ``last_bits`` of a rollout call before its first learn step."""
-    last_bits = np.zeros(PATTERN_BITS, dtype=np.uint8)
-    last_bits[0] = NOT_RECOGNIZED
-    return last_bits
+    return filled_bits(NOT_RECOGNIZED)
+
+
+@njit(cache=True, inline="always")
+def filled_bits(value: int) -> np.ndarray:
+    """A pattern buffer of ``value``s. np.empty and a loop: np.zeros cost a cold start 0.4 s of compile."""
+    bits = np.empty(PATTERN_BITS, dtype=np.uint8)
+    for j in range(PATTERN_BITS):
+        bits[j] = value
+    return bits
 
 
 @njit(cache=True, inline="always")
@@ -376,7 +383,7 @@ def rollout_kernel(
     scratch = AW.new_scratch(rams)
     sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
     fan = new_fan()
-    bits = np.zeros(PATTERN_BITS, dtype=np.uint8)  # zeros: a sensor model with fewer bits leaves the rest equal
+    bits = filled_bits(0)  # zeros: a sensor model with fewer bits leaves the rest equal
     last_bits = no_pattern_recognized()
     if ipar[I_STATE] < 0:
         first_reading(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
