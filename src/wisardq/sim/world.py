@@ -40,6 +40,7 @@ from pydantic import Field, Strict, ValidationError
 
 from wisardq import safe_read
 from wisardq.rng import SplitMix64
+from wisardq.sim import free_space
 from wisardq.sim.geometry import disc_collides, normalize_deg, point_in_polygons
 from wisardq.sim.grid import GridIndex, build_grid
 from wisardq.sim.params import START_CHECK_RADIUS_M
@@ -224,10 +225,7 @@ class World:
 
     def is_free(self, x: float, y: float, radius: float) -> bool:
         """Is a robot disc of ``radius`` at (x, y) inside the world and clear of every obstacle?"""
-        out = np.zeros(1, dtype=np.bool_)
-        _free_at(self.index, self.solid_xy, self.solid_start, self.size[0], self.size[1],
-                 np.array([x], dtype=np.float64), np.array([y], dtype=np.float64), radius, out)  # fmt: skip
-        return bool(out[0])
+        return bool(free_points(self, np.array([x], dtype=np.float64), np.array([y], dtype=np.float64), radius)[0])
 
 
 @njit(cache=True, inline="always")
@@ -480,6 +478,14 @@ def coverage_cells(world: World, cell: float = 0.25, *, radius: float) -> np.nda
     ny = max(1, math.ceil(world.size[1] / cell - 1e-9))
     xs = np.tile((np.arange(nx) + 0.5) * cell, ny)  # cell centres, row by row
     ys = np.repeat((np.arange(ny) + 0.5) * cell, nx)
-    out = np.zeros(nx * ny, dtype=np.bool_)
+    return free_points(world, xs, ys, radius).reshape(ny, nx)
+
+
+def free_points(world: World, xs: np.ndarray, ys: np.ndarray, radius: float) -> np.ndarray:
+    """For each point, is a robot disc of ``radius`` free there? Small questions in numpy (no compile)."""
+    if free_space.small_enough(xs.shape[0], world.index.segments, world.index.circles, world.solid_xy):
+        return free_space.free_at(xs, ys, float(radius), world.size[0], world.size[1], world.index.segments,
+                                  world.index.circles, world.solid_xy, world.solid_start)  # fmt: skip
+    out = np.zeros(xs.shape[0], dtype=np.bool_)
     _free_at(world.index, world.solid_xy, world.solid_start, world.size[0], world.size[1], xs, ys, radius, out)
-    return out.reshape(ny, nx)
+    return out
