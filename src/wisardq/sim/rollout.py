@@ -377,6 +377,7 @@ def rollout_kernel(
     ``intrinsic`` is the intrinsic reward's (odometry, cell keys, habituation, last visit, table meta,
     weights: :class:`~wisardq.rl.intrinsic.IntrinsicState` and ``IntrinsicConfig.as_array``).
     """
+    sensor_model, score_tag, train_tag, reward_mode = tags  # taken once: a tuple item per cycle is a counted reference
     kind = ipar[I_KIND]
     n = mapping.shape[0]
     addr = np.empty(n, dtype=np.int64)
@@ -386,8 +387,8 @@ def rollout_kernel(
     bits = filled_bits(0)  # zeros: a sensor model with fewer bits leaves the rest equal
     last_bits = no_pattern_recognized()
     if ipar[I_STATE] < 0:
-        first_reading(tags[0], index, kind, pose, par, fan, sensor_buf, bits)
-        e_first = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
+        first_reading(sensor_model, index, kind, pose, par, fan, sensor_buf, bits)
+        e_first = learn_state(score_tag, train_tag, rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
                               addr, scratch)[1]  # fmt: skip
         remember(bits, e_first, last_bits)
     else:
@@ -403,16 +404,16 @@ def rollout_kernel(
     for i in range(cycles):
         s = ipar[I_STATE]
         a = choose_action(table, s, par, ipar, q_rng)
-        r, hit, last_spin = body_cycle(tags[0], index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf,
-                                        bits)  # fmt: skip
+        r, hit, last_spin = body_cycle(sensor_model, index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan,
+                                        sensor_buf, bits)  # fmt: skip
         ipar[I_LAST_SPIN] = last_spin
-        if recognized_again(bits, last_bits):  # about 9 in 10 cycles of a robot that has learned (docs/benchmarks.md)
+        if recognized_again(bits, last_bits):  # most cycles of a robot that has learned (docs/benchmarks.md)
             s1, e = s, AW.RECOGNIZED
         else:
-            s1, e = learn_state(tags[1], tags[2], rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
+            s1, e = learn_state(score_tag, train_tag, rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
                                 addr, scratch)  # fmt: skip
             remember(bits, e, last_bits)
-        r = reward_for(tags[3], r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
+        r = reward_for(reward_mode, r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
         Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
         if record:
             out_actions[i] = a
