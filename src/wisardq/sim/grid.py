@@ -9,8 +9,9 @@ The index is six arrays in one :class:`GridIndex`, passed as one argument to eve
                                 then the clearance map's cell size, nx and ny (same origin)
     cell_start (nx*ny + 1,) int64   items of cell c are cell_items[cell_start[c]:cell_start[c+1]]
     cell_items (K,)   int64    item k < M is segments[k], item k >= M is circles[k - M]
-    clear      (nx*ny,) float64  the clearance map (:mod:`wisardq.sim.clearance`): per fine cell, a
-                                lower bound of the distance from its points to the nearest item
+    clear      (its nx * ny,) float64  the clearance map (:mod:`wisardq.sim.clearance`): per cell
+                                of its finer grid, a lower bound of the distance from its points to
+                                the nearest item
 
 Cell (i, j) covers ``[gx0 + i*cell, gx0 + (i+1)*cell) x [gy0 + j*cell, ...)`` and has index
 ``c = j*nx + i``. An item is listed in every cell it touches, cells grown by a tiny margin, so a

@@ -315,14 +315,8 @@ def recognized_again(bits: np.ndarray, last_bits: np.ndarray) -> bool:
 
 
 @njit(cache=True, inline="always")
-def no_pattern_recognized() -> np.ndarray:
-    """The ``last_bits`` of a rollout call before its first learn step."""
-    return filled_bits(NOT_RECOGNIZED)
-
-
-@njit(cache=True, inline="always")
 def filled_bits(value: int) -> np.ndarray:
-    """A pattern buffer of ``value``s. np.empty and a loop: np.zeros cost a cold start 0.4 s of compile."""
+    """A pattern buffer of ``value``s: np.empty and a loop, as np.zeros made a cold start compile more."""
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     for j in range(PATTERN_BITS):
         bits[j] = value
@@ -330,10 +324,16 @@ def filled_bits(value: int) -> np.ndarray:
 
 
 @njit(cache=True, inline="always")
+def no_pattern_recognized() -> np.ndarray:
+    """The ``last_bits`` of a rollout call before its first learn step."""
+    return filled_bits(NOT_RECOGNIZED)
+
+
+@njit(cache=True, inline="always")
 def remember(bits: np.ndarray, e: int, last_bits: np.ndarray) -> None:
     """Keep the pattern of a learn step that recognized it; forget the last one after any other step."""
     if e == AW.RECOGNIZED:
-        for j in range(bits.shape[0]):  # a loop: a slice assignment costs two seconds of a cold start's compile
+        for j in range(bits.shape[0]):  # a loop: a slice assignment made a cold start compile far more
             last_bits[j] = bits[j]
     else:
         last_bits[0] = NOT_RECOGNIZED
