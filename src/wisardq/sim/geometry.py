@@ -378,19 +378,21 @@ def cells_around(meta: np.ndarray, x: float, y: float, radius: float) -> tuple[i
     return i0, i1, j0, j1
 
 
-@njit(cache=True)
-def disc_collides(
-    index: GridIndex,
-    x: float,
-    y: float,
-    radius: float,
-) -> bool:
-    """Does the disc (x, y, radius) overlap any segment or circle? Checks only the cells it covers.
+@njit(cache=True, inline="always")
+def disc_collides(index: GridIndex, x: float, y: float, radius: float) -> bool:
+    """Does the disc (x, y, radius) overlap any segment or circle?
 
-    Where the clearance map proves the disc free (:func:`clear_of`), nothing is tested.
+    Where the clearance map proves the disc free (:func:`clear_of`, inline here), nothing is
+    called; elsewhere :func:`disc_collides_grid` tests the items of the cells the disc covers.
     """
-    if clear_of(index, x, y, radius):
-        return False
+    return not clear_of(index, x, y, radius) and disc_collides_grid(index, x, y, radius)
+
+
+@njit(cache=True)
+def disc_collides_grid(index: GridIndex, x: float, y: float, radius: float) -> bool:
+    """The exact test of :func:`disc_collides`: the items of the grid cells the disc covers.
+
+    Its own compile unit, because it has several callers."""
     nx = int(index.meta[3])
     i0, i1, j0, j1 = cells_around(index.meta, x, y, radius)
     for j in range(j0, j1 + 1):

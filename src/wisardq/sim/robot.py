@@ -36,7 +36,6 @@ from wisardq.sim.geometry import (
     FAN_BRUTE_MAX_ITEMS,
     cast_fan_brute,
     cast_ray,
-    clear_of,
     disc_collides,
     fan_front,
     normalize_deg,
@@ -122,8 +121,7 @@ def move_kernel(
             dy = math.sin(a)
         x = pose[0] + step_m * dx
         y = pose[1] + step_m * dy
-        # the clearance map's proof inline first: most moves then skip the call with its index arguments
-        if not clear_of(index, x, y, radius_m) and disc_collides(index, x, y, radius_m):
+        if disc_collides(index, x, y, radius_m):
             return True  # the pose is left as it was: the move is undone
         pose[0] = x
         pose[1] = y
