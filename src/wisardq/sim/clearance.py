@@ -20,23 +20,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from wisardq.sim.free_space import segment_offsets
+
 CELLS_PER_SIDE = 128  # along the longer side of the box: 8 cm cells in a 10 m world
 MAX_ITEMS = 128  # at most 128 x 128 x 128 = 2.1M distances, some 40 ms, once per world
 NOTHING_PROVED = -np.inf
 # The bound is lowered by MARGIN_REL * (extent + 1) metres: rounding in the distances and in the
 # look-up's cell arithmetic (~1e-16 relative) stays far below it.
 MARGIN_REL = 1e-9
-
-
-def segment_distance(px: np.ndarray, py: np.ndarray, x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
-    """Distance from each point to one segment, as ``geometry.disc_hits_segment`` measures it."""
-    ex, ey = x1 - x0, y1 - y0
-    wx, wy = px - x0, py - y0
-    l2 = ex * ex + ey * ey
-    t = np.clip((wx * ex + wy * ey) / l2, 0.0, 1.0) if l2 > 0.0 else np.zeros_like(px)
-    qx = x0 + t * ex - px
-    qy = y0 + t * ey - py
-    return np.sqrt(qx * qx + qy * qy)
 
 
 def nearest_item(px: np.ndarray, py: np.ndarray, segments: np.ndarray, circles: np.ndarray) -> np.ndarray:
@@ -46,7 +37,8 @@ def nearest_item(px: np.ndarray, py: np.ndarray, segments: np.ndarray, circles: 
     """
     out = np.full(px.shape[0], np.inf)
     for x0, y0, x1, y1 in segments:
-        np.minimum(out, segment_distance(px, py, float(x0), float(y0), float(x1), float(y1)), out=out)
+        qx, qy = segment_offsets(px, py, float(x0), float(y0), float(x1), float(y1))
+        np.minimum(out, np.sqrt(qx * qx + qy * qy), out=out)
     for cx, cy, r in circles:
         np.minimum(out, np.sqrt((px - cx) ** 2 + (py - cy) ** 2) - r, out=out)
     return out

@@ -11,6 +11,8 @@ which IEEE arithmetic rounds alike in numpy and in compiled code, so the answers
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 MAX_PAIRS = 1 << 22  # points x (items + polygon vertices) answered here; beyond it the kernel is faster
@@ -21,21 +23,25 @@ def small_enough(points: int, segments: np.ndarray, circles: np.ndarray, solid_x
     return points * (segments.shape[0] + circles.shape[0] + solid_xy.shape[0]) <= MAX_PAIRS
 
 
+def segment_offsets(x: np.ndarray, y: np.ndarray, x0: Any, y0: Any, x1: Any, y1: Any) -> tuple[np.ndarray, np.ndarray]:
+    """(qx, qy): from the points to the nearest point of each segment, broadcast, in the order of
+    ``geometry.disc_hits_segment``'s expressions (so the same roundings)."""
+    ex = x1 - x0
+    ey = y1 - y0
+    wx = x - x0
+    wy = y - y0
+    l2 = ex * ex + ey * ey
+    with np.errstate(divide="ignore", invalid="ignore"):  # l2 = 0: t stays 0, as in the kernel
+        t = np.where(l2 > 0.0, np.minimum(np.maximum((wx * ex + wy * ey) / l2, 0.0), 1.0), 0.0)
+    return x0 + t * ex - x, y0 + t * ey - y
+
+
 def disc_collides(xs: np.ndarray, ys: np.ndarray, r: float, segments: np.ndarray, circles: np.ndarray) -> np.ndarray:
     """For each point, does the disc of radius ``r`` overlap a segment or a circle? (points x items at once)"""
     x, y = xs[:, None], ys[:, None]
     hit = np.zeros(xs.shape[0], dtype=np.bool_)
     if segments.shape[0]:
-        x0, y0, x1, y1 = (segments[:, k][None, :] for k in range(4))
-        ex = x1 - x0
-        ey = y1 - y0
-        wx = x - x0
-        wy = y - y0
-        l2 = ex * ex + ey * ey
-        with np.errstate(divide="ignore", invalid="ignore"):  # l2 = 0: t stays 0, as in the kernel
-            t = np.where(l2 > 0.0, np.minimum(np.maximum((wx * ex + wy * ey) / l2, 0.0), 1.0), 0.0)
-        qx = x0 + t * ex - x
-        qy = y0 + t * ey - y
+        qx, qy = segment_offsets(x, y, *(segments[:, k][None, :] for k in range(4)))
         hit |= (qx * qx + qy * qy < r * r).any(axis=1)
     if circles.shape[0]:
         qx = x - circles[:, 0][None, :]
