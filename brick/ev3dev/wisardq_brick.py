@@ -20,7 +20,10 @@ operation is written in the specification's order.
 Exit codes (docs/ev3dev.md): 0 done; 1 the simulator or its protocol failed; 2 bad input
 (arguments, knowledge file, simulator address or token); 3 a hardware fault (a device missing
 at start or unplugged mid-run, a stall that persists); 4 the battery is low; 128 + the signal
-when stopped by one: 129 SIGHUP (the ssh session dropped), 130 SIGINT (Ctrl-C), 143 SIGTERM.
+when stopped by one: 129 SIGHUP (the ssh session dropped), 130 SIGINT (Ctrl-C), 143 SIGTERM;
+74 (EX_IOERR) the knowledge file could not be written because the disk is full, the file is
+larger than `ulimit -f` allows, a quota is exceeded or the file system is read-only (ENOSPC,
+EFBIG, EDQUOT, EROFS): one line says so, and an old file at that path is left as it was.
 After a start, on every one of them the motors brake and then coast, and the knowledge of the
 last whole cycle is written (atomically) - unless nothing was learned yet (the failure came
 before the first reading) or a second Ctrl-C gave up at once. Output errors (a closed terminal)
@@ -28,6 +31,7 @@ never stop a run or its saving: the lines are lost, nothing else.
 """
 
 import argparse
+import errno
 import json
 import math
 import os
@@ -704,11 +708,15 @@ def write_atomic(path, text):
         except OSError:
             pass
         raise
-    dir_fd = os.open(directory, os.O_RDONLY)
     try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
+        dir_fd = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
+    except OSError as e:
+        e.replaced = True  # the new file is in place already; only its folder entry may not be on the disk
+        raise
 
 
 def save(path, agent):
@@ -945,6 +953,11 @@ EXIT_USAGE = 2
 EXIT_HARDWARE = 3
 EXIT_LOW_BATTERY = 4
 EXIT_SIGNAL_BASE = 128  # + the signal: 129 SIGHUP, 130 SIGINT (Ctrl-C), 143 SIGTERM
+EXIT_DISK = 74  # sysexits EX_IOERR: the knowledge file could not be written for one of DISK_ERRNOS (as wisardq's CLI)
+
+# A full disk, a file past `ulimit -f` (CPython ignores SIGXFSZ, so the write gets EFBIG), a quota, a
+# read-only file system (an SD card the kernel remounted read-only after errors).
+DISK_ERRNOS = tuple(getattr(errno, n) for n in ("ENOSPC", "EFBIG", "EDQUOT", "EROFS") if hasattr(errno, n))
 
 # The EV3 body, conformance/ev3-body.json (a test checks that these are its numbers): the
 # simulator's ev3 moves 3 cm and spins 45°; on 56 mm wheels 120 mm apart that is 61° of both wheels
@@ -1469,16 +1482,35 @@ def _mute_lost_streams(*consoles):
             pass
 
 
+def write_failure(path, e):
+    """(exit code, words) for a knowledge file ``save`` could not write: EXIT_DISK for DISK_ERRNOS.
+
+    The write is atomic, so what is at ``path`` now is the old file (or nothing), never half a new one.
+    """
+    if getattr(e, "errno", None) not in DISK_ERRNOS:
+        return EXIT_FAILURE, "cannot write %s: %s" % (path, e)
+    if getattr(e, "replaced", False):
+        then = "%s is written but its folder may not have reached the disk" % path
+    elif os.path.lexists(path):
+        then = "the old %s is unchanged" % path
+    else:
+        then = "nothing was written"
+    # errno and text, not str(e): that would name the hidden temp file (mkstemp's EROFS)
+    return EXIT_DISK, "cannot write %s: [Errno %d] %s; %s" % (path, e.errno, e.strerror or os.strerror(e.errno), then)
+
+
 def save_after_failure(path, agent):
-    """Write what was learned before the body failed; the tail of the one-line message."""
+    """Write what was learned before the body failed: (None, or EXIT_DISK when the disk refused it; the
+    tail of the one-line message)."""
     if agent.state < 0:
-        return "nothing learned, %s not written" % path
+        return None, "nothing learned, %s not written" % path
     n = sum(agent.events.values()) - 1  # one learn per reading: the first reading, then one per cycle
     try:
         save(path, agent)
     except (IOError, OSError) as e:
-        return "cannot write %s: %s" % (path, e)
-    return "knowledge after %d cycles -> %s" % (n, path)
+        code, words = write_failure(path, e)
+        return (code if code == EXIT_DISK else None), words
+    return None, "knowledge after %d cycles -> %s" % (n, path)
 
 
 SIGNAL_NAMES = ("SIGHUP", "SIGINT", "SIGTERM")
@@ -1560,15 +1592,18 @@ def _main(argv, out, err):
         except RobotError as e:
             # run_loop stopped the motors and left the agent as its last whole cycle did
             robot.close()
-            err.say("wisardq_brick: error: %s; motors stopped; %s\n"
-                    % (e, save_after_failure(args.knowledge_out, agent)))
+            disk, words = save_after_failure(args.knowledge_out, agent)
+            err.say("wisardq_brick: error: %s; motors stopped; %s\n" % (e, words))
+            if disk is not None:  # the knowledge is lost: that is what the exit code says, as after a whole run
+                return disk
             return e.code if isinstance(e, HardwareFault) else EXIT_FAILURE
         robot.close()  # brake, then coast, before the (slow) save
         try:
             save(args.knowledge_out, agent)
         except (IOError, OSError) as e:
-            err.say("wisardq_brick: error: cannot write %s: %s\n" % (args.knowledge_out, e))
-            return EXIT_FAILURE
+            code, words = write_failure(args.knowledge_out, e)
+            err.say("wisardq_brick: error: %s\n" % words)
+            return code
     except KeyboardInterrupt:
         # a second Ctrl-C, possibly mid-update: the motors are stopped, nothing is written
         err.say("wisardq_brick: interrupted; %s not written\n" % args.knowledge_out)

@@ -10,6 +10,7 @@ import java.nio.charset.CharacterCodingException;
 import java.nio.charset.CodingErrorAction;
 import java.nio.charset.StandardCharsets;
 import java.nio.file.AtomicMoveNotSupportedException;
+import java.nio.file.FileSystemException;
 import java.nio.file.Files;
 import java.nio.file.NoSuchFileException;
 import java.nio.file.Path;
@@ -43,7 +44,8 @@ import java.util.TreeSet;
  *
  * Reading validates every key (unknown, missing, wrong type, NaN/Infinity, shapes that do not fit
  * the config) and throws {@link KnowledgeException} naming the file and the key. Writing is atomic:
- * a temp file in the same folder, fsync, rename.
+ * a temp file in the same folder, fsync, rename; when it fails, the old file is as it was and the
+ * temp file is gone ({@link #isDiskError} tells a disk that refused it from other failures).
  */
 public final class Knowledge {
     public static final String FORMAT = "wisardq-knowledge";
@@ -186,6 +188,36 @@ public final class Knowledge {
         return Json.writePretty(toJson(agent)) + "\n";
     }
 
+    /**
+     * What the kernel says (strerror) when the disk refuses a write: ENOSPC, EFBIG (past {@code ulimit -f}: HotSpot
+     * catches SIGXFSZ and ignores it, so the write fails instead of the JVM dying), EDQUOT (glibc's words, then
+     * musl's) and EROFS. An IOException carries no errno, only these words (the C library's English ones: under a
+     * translated LC_MESSAGES locale they would differ and the failure would be reported as any other, exit 1; the
+     * brick runs in the C locale).
+     */
+    private static final String[] DISK_REASONS = {"No space left on device", "File too large", "Disk quota exceeded",
+        "Quota exceeded", "Read-only file system"};
+
+    /** The reason of a failed write, without the file NIO names before it (that may be the hidden temp file). */
+    public static String reason(IOException e) {
+        if (e instanceof FileSystemException && ((FileSystemException) e).getReason() != null) {
+            return ((FileSystemException) e).getReason();
+        }
+        return e.getMessage() == null ? e.toString() : e.getMessage();
+    }
+
+    /** True when {@link #save} failed because the disk is full, the file too large, a quota exceeded or the file
+     * system read-only. */
+    public static boolean isDiskError(IOException e) {
+        String why = reason(e);
+        for (String r : DISK_REASONS) {
+            if (r.equals(why)) {
+                return true;
+            }
+        }
+        return false;
+    }
+
     public static void save(Path path, Agent agent) throws IOException {
         writeAtomic(path, dumps(agent));
     }
@@ -215,7 +247,11 @@ public final class Knowledge {
             done = true;
         } finally {
             if (!done) {
-                Files.deleteIfExists(tmp);
+                try {
+                    Files.deleteIfExists(tmp);
+                } catch (IOException e) {
+                    // the write's own error is the one to report (this one would hide it)
+                }
             }
         }
         try (FileChannel d = FileChannel.open(dir, StandardOpenOption.READ)) {

@@ -3,6 +3,7 @@ package org.wisardq.brick;
 import java.io.IOException;
 import java.io.PrintStream;
 import java.nio.file.Files;
+import java.nio.file.LinkOption;
 import java.nio.file.Path;
 import java.nio.file.Paths;
 import java.util.Map;
@@ -20,10 +21,15 @@ import org.wisardq.brick.ev3.EV3Hardware;
  * (a port without its device at start, a stall that persists), 4 a low battery, 130 stopped with
  * ESCAPE; a signal ends the JVM with 128 + the signal (129 SIGHUP, 130 Ctrl-C, 143 SIGTERM) after
  * the shutdown hook stopped the motors and the knowledge was saved. After a start the knowledge
- * learned so far is saved on every one of them.
+ * learned so far is saved on every one of them. 74 ({@link #EXIT_DISK}) instead, on any of them,
+ * when the disk refused the knowledge file (full, the file past {@code ulimit -f}, a quota, a
+ * read-only file system): one line says so, and an old file at that path is left as it was.
  */
 public final class Main {
     static final String PROG = "wisardq-brick";
+    /** sysexits EX_IOERR: the disk refused the knowledge file ({@link Knowledge#isDiskError}); the ev3dev controller
+     * and wisardq's own command line exit 74 for the same errors. */
+    static final int EXIT_DISK = 74;
     static final String USAGE = "usage: java -jar wisardq-brick.jar [--sim HOST:PORT [--sim-reset] [--token T]] [--preset paper-ev3|nav-ev3]\n"
             + "       [--cycles 250] (--seed S | --knowledge-in K.json) --knowledge-out K.json [--quiet]\n"
             + "       [--step-cm 3] [--spin-deg 45] [--wheel-mm 56] [--track-mm 120] [--speed 360] [--reverse-motors]\n"
@@ -433,9 +439,24 @@ public final class Main {
         try {
             Knowledge.save(o.knowledgeOut, agent);
         } catch (IOException e) {
-            err.println(PROG + ": error: cannot save the knowledge to " + o.knowledgeOut + ": " + e);
+            if (!Knowledge.isDiskError(e)) {
+                err.println(PROG + ": error: cannot save the knowledge to " + o.knowledgeOut + ": " + e);
+                saved.countDown();
+                return 1;
+            }
+            // the write is atomic: what is at the path now is the old file, or nothing
+            String then = Files.exists(o.knowledgeOut, LinkOption.NOFOLLOW_LINKS) ? "the old " + o.knowledgeOut + " is unchanged"
+                    : "nothing was written";
+            err.println(PROG + ": error: " + (failure == null ? "" : "stopped after " + done + " cycles: " + failure + "; ")
+                    + "cannot write " + o.knowledgeOut + ": " + Knowledge.reason(e) + "; " + then);
+            if (shuttingDown) {
+                // a signal: the JVM would exit with 128 + the signal once the hook returns; the lost knowledge is the
+                // news. The motors are stopped (the hook and the finally above), nothing else is left to do.
+                err.flush();
+                Runtime.getRuntime().halt(EXIT_DISK);
+            }
             saved.countDown();
-            return 1;
+            return EXIT_DISK;
         }
         saved.countDown();
         if (failure != null) {
