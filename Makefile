@@ -11,7 +11,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test]'
 	# compile the kernels of the README's default run now, so a first `make run` finds them cached (issue 17)
-	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out $(VENV)/warm-up-run --overwrite --quiet
+	warm=$$(mktemp -d) && $(VENV)/bin/wisardq run --world env1 --preset paper-sim --out $$warm/run --quiet && rm -r $$warm
 	touch $(STAMP)
 
 ## run: the main job - the paper's simulation experiment on the built-in default world

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from wisardq.cli import main
+from wisardq.files.manifest import NAME as MANIFEST
 
 PNGS = ("trace.png", "states.png", "hits.png", "patterns.png")
 METRIC_KEYS = {
@@ -26,7 +27,7 @@ def wisardq(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
 def test_run_writes_the_whole_folder(tmp_path):
     out = tmp_path / "run"
     assert main(["run", "--out", str(out), "--cycles", "300", "--seed", "4", "--quiet"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == sorted(["metrics.json", "knowledge.json", *PNGS])
+    assert sorted(p.name for p in out.iterdir()) == sorted([MANIFEST, "metrics.json", "knowledge.json", *PNGS])
     m = json.loads((out / "metrics.json").read_text())
     assert m.keys() >= METRIC_KEYS
     assert m["cycles"] == 300 and len(m["states_curve"]) == len(m["hits_curve"]) == len(m["forward_curve"]) == 300
@@ -96,8 +97,12 @@ def test_existing_folder_is_never_overwritten_without_asking(tmp_path):
     p = wisardq("run", "--out", str(out))
     assert p.returncode == 2 and "--overwrite" in p.stderr
     assert (out / "precious.txt").read_text() == "keep me"
-    assert main(["run", "--out", str(out), "--overwrite", "--quiet", "--cycles", "50"]) == 0
-    assert not (out / "precious.txt").exists() and (out / "metrics.json").exists()
+    # nor with --overwrite: the folder holds a file wisardq did not write (issue 23)
+    assert main(["run", "--out", str(out), "--overwrite", "--quiet", "--cycles", "50"]) == 2
+    assert (out / "precious.txt").read_text() == "keep me" and not (out / "metrics.json").exists()
+    (out / "precious.txt").unlink()
+    assert main(["run", "--out", str(out), "--quiet", "--cycles", "50"]) == 0  # an empty folder is fine
+    assert (out / "metrics.json").exists()
 
 
 def test_json_output_is_the_metrics(tmp_path, capsys):
@@ -113,7 +118,7 @@ def test_the_program_exits_quickly_with_everything_written(tmp_path):
     assert p.returncode == 0, p.stderr
     printed = json.loads(p.stdout)  # the whole of stdout arrived, and it parses
     assert printed == json.loads((out / "metrics.json").read_text())
-    assert sorted(f.name for f in out.iterdir()) == sorted(["metrics.json", "knowledge.json", *PNGS])
+    assert sorted(f.name for f in out.iterdir()) == sorted([MANIFEST, "metrics.json", "knowledge.json", *PNGS])
     assert wisardq("run", "--cycles", "0").returncode == 2  # argparse's errors keep their exit code
 
 

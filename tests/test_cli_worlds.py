@@ -8,12 +8,14 @@ from pathlib import Path
 import pytest
 
 from wisardq.cli import main
+from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.sim.world import load_world
 from wisardq.sim.worldgen import world_yaml
 
 
 def files_in(folder: Path) -> list[str]:
-    return sorted(p.name for p in folder.iterdir())
+    """The folder's entries, its manifest aside (what wisardq wrote there is listed in it)."""
+    return sorted(p.name for p in folder.iterdir() if p.name != MANIFEST)
 
 
 def test_generate_writes_the_seeded_world_byte_for_byte(tmp_path, capsys):
@@ -45,16 +47,22 @@ def test_generate_json_describes_the_written_file(tmp_path, capsys):
     assert listed == {k: v for k, v in row.items() if k not in ("kind", "seed")}
 
 
-def test_overwrite_is_explicit(tmp_path, capsys):
+def test_overwrite_is_explicit_and_replaces_only_a_world_wisardq_wrote(tmp_path, capsys):
     out = tmp_path / "w.yaml"
-    out.write_text("keep me\n")
+    assert main(["worlds", "generate", "--seed", "2", "--out", str(out)]) == 0
     assert main(["worlds", "generate", "--seed", "1", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert str(out) in err and "--overwrite" in err and "Traceback" not in err
-    assert out.read_text() == "keep me\n"
+    assert out.read_text() == world_yaml(2, "mixed")
     assert main(["worlds", "generate", "--seed", "1", "--out", str(out), "--overwrite"]) == 0
     assert out.read_text() == world_yaml(1, "mixed")
     assert files_in(tmp_path) == ["w.yaml"]
+    mine = tmp_path / "mine.yaml"  # a world file of the user's own is never replaced, --overwrite or not
+    mine.write_text("keep me\n")
+    assert main(["worlds", "generate", "--seed", "1", "--out", str(mine), "--overwrite"]) == 2
+    err = capsys.readouterr().err
+    assert "mine.yaml" in err and "not written by wisardq" in err and "Traceback" not in err
+    assert mine.read_text() == "keep me\n"
 
 
 @pytest.mark.parametrize(

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from wisardq.cli import main
+from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.metrics import read_without_timing
 
 CYCLES = "30000"
@@ -28,7 +29,7 @@ def start(*args: str) -> subprocess.Popen[str]:
 def assert_whole(folder: Path) -> None:
     """Every file in the run folder is complete: JSON parses, arrays load, PNGs end properly."""
     for f in folder.iterdir():
-        assert not f.name.startswith("."), f"temporary file {f.name} in the run folder"
+        assert not f.name.startswith(".") or f.name == MANIFEST, f"temporary file {f.name} in the run folder"
         if f.suffix == ".json":
             json.loads(f.read_text())
         elif f.suffix == ".npz":

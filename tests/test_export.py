@@ -10,6 +10,8 @@ import numpy as np
 from wisardq import knowledge
 from wisardq.bridge import RobotServer
 from wisardq.cli import main
+from wisardq.files import manifest
+from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.sim.robot import SimRobot
 
 
@@ -19,7 +21,8 @@ def test_export_ev3dev_round_trip(tmp_path):
     learned = tmp_path / "sim" / "knowledge.json"
     out = tmp_path / "brick"
     assert main(["export", "--brick", "ev3dev", str(out), "--knowledge", str(learned)]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["README.txt", "knowledge.json", "wisardq_brick.py"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "README.txt", "knowledge.json", "wisardq_brick.py"]
+    assert manifest.read(out) == {"README.txt", "knowledge.json", "wisardq_brick.py"}  # what export wrote
     assert json.loads((out / "knowledge.json").read_text()) == json.loads(learned.read_text())
 
     before = knowledge.load(out / "knowledge.json")

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from wisardq.cli import main
+from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.metrics import read_without_timing
 from wisardq.runfolder import OWNER, safe_part
 from wisardq.runner import Session
@@ -79,7 +80,7 @@ def test_a_signal_saves_a_checkpoint_and_the_resume_equals_the_uninterrupted_run
     assert main(["run", "--cycles", CYCLES, "--seed", "3", "--out", str(out), "--quiet"]) == code
     err = capsys.readouterr().err
     assert f"stopped after 10,000 of 30,000 cycles; checkpoint saved, continue with: wisardq run --resume {out}" in err
-    assert sorted(files(out)) == ["checkpoint.json", "tally-10000.npz"]
+    assert sorted(files(out)) == [MANIFEST, "checkpoint.json", "tally-10000.npz"]
     assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary folder left
     monkeypatch.undo()
     assert main(["run", "--resume", str(out), "--quiet"]) == 0
@@ -214,15 +215,16 @@ def test_a_run_of_10_to_the_12_cycles_is_a_clear_refusal_or_runs_in_bounded_memo
 
 
 def test_replacing_a_run_folder_swaps_it_whole(tmp_path):
-    from wisardq.runfolder import commit, prepare
+    from wisardq.runfolder import commit, prepare, seal
 
     out = tmp_path / "run"
     out.mkdir()
     (out / "old.json").write_text("old")
+    seal(out)  # a folder wisardq wrote
     tmp = prepare(out, overwrite=True)
     (tmp / "new.json").write_text("new")
     commit(tmp, out)
-    assert sorted(p.name for p in out.iterdir()) == ["new.json"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "new.json"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # the old folder is gone, nothing hidden left
 
 
@@ -252,12 +254,15 @@ def test_the_staging_folder_is_gone_before_the_checkpoint_is(tmp_path, monkeypat
     out = tmp_path / "run"
     assert main(["run", "--cycles", CYCLES, "--seed", "3", "--checkpoint-every", "20000", "--out", str(out),
                  "--quiet"]) == 0  # fmt: skip
-    assert seen == [["run"]]
+    assert seen == [[".run.lock", "run"]]  # the run's lock (files/target_lock.py), which goes with the run
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
     assert (out / "knowledge.json").read_bytes() == (reference / "knowledge.json").read_bytes()
 
 
-def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, monkeypatch):
-    """Killed while it is removed, a temporary folder must still be one the next run may remove."""
+def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, scratch_mount):
+    """Stopped while it is removed, a temporary folder must still be one the next run may remove: its
+    owner record goes last, and stays while anything else does (here a mount point, which removal
+    never empties or removes)."""
     from wisardq import runfolder
 
     d = runfolder.owned_folder(tmp_path / ".run.staging")
@@ -265,19 +270,13 @@ def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, monkeypatch):
         (d / name).write_text("{}")
     (d / "sub").mkdir()
     (d / "sub" / "c").write_text("x")
-    owner_there = []
-    unlink = Path.unlink
-
-    def unlinking(self, missing_ok=False):
-        owner_there.append((self.name, (d / OWNER).exists()))
-        unlink(self, missing_ok=missing_ok)
-
-    monkeypatch.setattr(Path, "unlink", unlinking)
+    with scratch_mount(d / "mounted") as mounted:
+        (mounted / "theirs.txt").write_text("not wisardq's")
+        runfolder.remove_owned(d)
+        assert sorted(p.name for p in d.iterdir()) == [OWNER, "mounted"]  # all else went, the record stayed
+        assert (mounted / "theirs.txt").read_text() == "not wisardq's"
     runfolder.remove_owned(d)
     assert not d.exists()
-    assert owner_there[-1] == (OWNER, True)
-    assert all(there for _, there in owner_there)  # every other file went while the owner record stayed
-    assert sorted(n for n, _ in owner_there) == sorted([OWNER, "a.tmp", "b.tmp", "zz.tmp"])
 
 
 def test_a_run_stopped_while_it_cleared_its_checkpoint_resumes_to_a_clean_finished_folder(

@@ -37,6 +37,11 @@ def atomic_output(path: str | Path, staging: Path | None = None) -> Iterator[Pat
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
         os.replace(tmp, target)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        if e.filename is None or e.filename == str(tmp):  # a failed write names no file: name the one meant
+            raise OSError(e.errno, e.strerror, str(target)) from e
+        raise
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -30,6 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
 from wisardq import atomic, knowledge, safe_read
 from wisardq.errors import UsageError
+from wisardq.files import manifest
 from wisardq.runner import MAX_CYCLES, Session, resolve_world
 from wisardq.settings import check_mapping, robot_params
 from wisardq.sim.robot import SimRobot
@@ -50,6 +51,7 @@ def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | N
     session.sync()
     done = session.done
     tally_name = f"tally-{done}.npz"
+    manifest.record(folder, [tally_name, CHECKPOINT], staging)  # before the files: a kill between leaves them listed
     with atomic.atomic_output(folder / tally_name, staging) as tmp, open(tmp, "wb") as f:
         arrays: dict[str, Any] = session.tallies[0].arrays()
         np.savez(f, **arrays)

@@ -1,7 +1,9 @@
 """The ``wisardq`` command line (DESIGN §8).
 
 Exit codes: 0 success, 2 bad input (the message names the file, key or value and what was
-expected; no traceback), 1 a bug. Each subcommand lives in :mod:`wisardq.commands` as a module
+expected; no traceback), 74 a full or read-only disk (``ENOSPC``, ``EFBIG``, ``EDQUOT``, ``EROFS``:
+one line naming the path and what was kept; :mod:`wisardq.files.disk`), 130/143 stopped by
+SIGINT/SIGTERM, 1 a bug. Each subcommand lives in :mod:`wisardq.commands` as a module
 with ``add_parser(subparsers)`` and ``run(args) -> int``.
 """
 
@@ -59,7 +61,8 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from wisardq.errors import UsageError
+    from wisardq.errors import WisardqError
+    from wisardq.files.disk import EXIT_DISK, describe, is_disk_error
     from wisardq.knowledge import KnowledgeError
     from wisardq.sim.world import WorldError
 
@@ -68,9 +71,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (UsageError, KnowledgeError, WorldError) as e:
+    except WisardqError as e:
+        print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except (KnowledgeError, WorldError) as e:
         print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:
+        if not is_disk_error(e):
+            raise
+        print(f"wisardq {args.command}: error: {describe(e)}; what was there before is unchanged", file=sys.stderr)
+        return EXIT_DISK
     except KeyboardInterrupt:
         print(f"wisardq {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -3,5 +3,11 @@
 from __future__ import annotations
 
 
-class UsageError(ValueError):
+class WisardqError(Exception):
+    """The base of every error wisardq reports to a user; ``exit_code`` is the command line's exit code."""
+
+    exit_code = 2
+
+
+class UsageError(WisardqError, ValueError):
     """Bad input from the user (a file, key or value); the message says what was expected."""

@@ -13,6 +13,12 @@ new run is complete.
 Each temporary folder records the process that owns it (:data:`OWNER`, its pid). A run that was
 killed leaves its folder behind; the next run beside it removes the hidden folders whose owner is
 provably gone (the file is there and that pid is not running), and no others.
+
+Nothing that wisardq did not write is ever removed (issue 23). A finished folder holds a manifest
+(:mod:`wisardq.files.manifest`) of its files, and ``--overwrite`` replaces only a folder whose every
+entry is listed there; a link, a file, a device or a mount point as ``--out`` is refused. A folder
+that is replaced loses only the files its manifest lists, by directory descriptor, never through a
+link (:mod:`wisardq.files.removal`).
 """
 
 from __future__ import annotations
@@ -22,15 +28,18 @@ import errno
 import json
 import os
 import re
-import shutil
+import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
 
 from wisardq.errors import UsageError
+from wisardq.files import manifest, target_lock
+from wisardq.files.disk import DiskError, cannot_write
+from wisardq.files.removal import NotRemovable, remove_listed, remove_tree
 
-OWNER = ".wisardq-owner"  # {"pid": N}: which process writes this temporary folder
+OWNER = ".wisardq-owner"  # {"pid": N}: which process writes this temporary folder; "replaced": an old output
 RUNS = Path("runs")  # the parent of default run folders
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.+-]+")
 
@@ -50,29 +59,66 @@ def default_run_folder(world_name: str, robot: str, seed: int) -> Path:
 
 
 def check_target(out: Path, overwrite: bool) -> None:
-    """Refuse, before any work, a target that exists and may not be replaced or cannot be written."""
-    full = out.resolve()
-    if full == Path.cwd().resolve() or full.parent == full or not out.name or out.name in (".", ".."):
+    """Refuse, before any work, a target that exists and may not be replaced or cannot be written.
+
+    ``--out LINK`` is refused, whatever the link points to: wisardq writes only into the folder a
+    user names, and a link's target (``out -> /data/experiments``) is someone's else folder. A link
+    among the parents (``runs -> /big/disk``) is fine.
+    """
+    full = out.absolute()
+    if out.is_symlink():
+        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); wisardq does not write through "
+                         "a link: give the folder itself, or a new name")  # fmt: skip
+    if full.resolve() == Path.cwd().resolve() or full.resolve().parent == full.resolve() or not out.name \
+            or out.name in (".", ".."):  # fmt: skip
         raise UsageError(f"--out {out}: a run needs a folder of its own (not the current folder, '..' or /)")
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: exists and is not a folder")
-    if out.exists() and any(out.iterdir()) and not overwrite:
-        raise UsageError(f"--out {out}: folder exists and is not empty; choose another --out or pass --overwrite")
-    for parent in out.absolute().parents:  # the nearest one that exists is where folders get made
+    if out.exists() and os.path.ismount(out):
+        raise UsageError(f"--out {out}: is a mount point; wisardq writes a folder of its own, give a folder inside it")
+    if out.exists() and any(out.iterdir()):
+        if not overwrite:
+            raise UsageError(f"--out {out}: folder exists and is not empty; choose another --out or pass --overwrite")
+        manifest.check_replaceable(out, f"--out {out}")
+    for parent in full.parents:  # the nearest one that exists is where folders get made
         if parent.exists():
             if not parent.is_dir():
                 raise UsageError(f"--out {out}: {parent} is not a folder, so nothing can be written under it")
+            if os.statvfs(parent).f_flag & os.ST_RDONLY:
+                raise DiskError(f"--out {out}: {parent} is on a read-only file system ([Errno {errno.EROFS}] "
+                                f"{os.strerror(errno.EROFS)}); nothing was written")  # fmt: skip
             if not os.access(parent, os.W_OK | os.X_OK):
                 raise UsageError(f"--out {out}: {parent} is not writable")
             break
 
 
+@contextmanager
+def held(out: Path, overwrite: bool) -> Iterator[None]:
+    """Make ``out``'s parent, take ``out``'s lock (:mod:`wisardq.files.target_lock`) and check it again.
+
+    A second process aiming at the same folder stops here with exit 2, naming the holder.
+    """
+    check_target(out, overwrite)
+    try:
+        out.absolute().parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise cannot_write(e, f"--out {out}") from None
+    with target_lock.exclusive(out):
+        check_target(out, overwrite)  # what another process left there meanwhile
+        yield
+
+
+def _owner_record(folder: Path) -> dict[str, object] | None:
+    try:
+        record = json.loads((folder / OWNER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return record if isinstance(record, dict) else None
+
+
 def _owner_alive(folder: Path) -> bool | None:
     """True/False whether the process recorded in ``folder`` is running; None if it records none."""
-    try:
-        pid = json.loads((folder / OWNER).read_text(encoding="utf-8"))["pid"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
+    pid = (_owner_record(folder) or {}).get("pid")
     if isinstance(pid, bool) or not isinstance(pid, int) or pid <= 0:
         return None
     try:
@@ -87,7 +133,8 @@ def _owner_alive(folder: Path) -> bool | None:
 def clean_stale(out: Path) -> list[Path]:
     """Remove the hidden temporary folders of ``out`` (``.NAME.*``) left by runs that were killed.
 
-    Only folders that hold an :data:`OWNER` file naming a process that no longer runs are removed.
+    Only folders that hold an :data:`OWNER` file naming a process that no longer runs are removed;
+    an old run folder that a killed run was replacing loses only what its manifest lists.
     """
     removed: list[Path] = []
     parent = out.parent if str(out.parent) else Path(".")
@@ -95,50 +142,66 @@ def clean_stale(out: Path) -> list[Path]:
         return removed
     for f in parent.glob(f".{out.name}.*"):
         if f.is_dir() and not f.is_symlink() and _owner_alive(f) is False:
-            remove_owned(f)
+            if (_owner_record(f) or {}).get("replaced") is True:
+                remove_old(f)
+            else:
+                remove_owned(f)
             removed.append(f)
     return removed
 
 
-def owned_folder(path: Path) -> Path:
-    """Make (or take over) the hidden folder ``path`` and record this process as its owner."""
+def owned_folder(path: Path, replaced: bool = False) -> Path:
+    """Make (or take over) the hidden folder ``path`` and record this process as its owner.
+
+    ``replaced``: ``path`` is an old output folder swapped out by --overwrite; only its listed files go.
+    """
     path.mkdir(parents=True, exist_ok=True)
-    (path / OWNER).write_text(json.dumps({"pid": os.getpid()}), encoding="utf-8")
+    record = {"pid": os.getpid(), **({"replaced": True} if replaced else {})}
+    (path / OWNER).write_text(json.dumps(record), encoding="utf-8")
     return path
 
 
 def remove_owned(folder: Path) -> None:
     """Remove a temporary folder made by :func:`owned_folder`, its owner record last.
 
-    ``shutil.rmtree`` deletes in directory order, so a kill midway could take the owner record first
-    and leave a folder that no later run may remove. Here a kill leaves the folder still owned.
+    A kill midway leaves a folder that is still owned, so the next run may remove it. Removal is by
+    directory descriptor and never follows a link: a link in ``folder``'s place is left alone.
+    """
+    with suppress(NotRemovable, OSError):
+        remove_tree(folder, last=(OWNER,))
+
+
+def remove_old(folder: Path) -> list[str]:
+    """Remove the files an old output folder's manifest lists, then the manifest and the owner record.
+
+    Returns what was left: entries wisardq did not write (one that appeared after the check), which
+    stay where they are.
     """
     try:
-        entries = list(folder.iterdir())
-    except OSError:
-        return
-    for f in entries:
-        if f.name == OWNER:
-            continue
-        if f.is_dir() and not f.is_symlink():
-            shutil.rmtree(f, ignore_errors=True)
-        else:
-            f.unlink(missing_ok=True)
-    (folder / OWNER).unlink(missing_ok=True)
-    with suppress(OSError):
-        folder.rmdir()
+        listed = manifest.read(folder) or set()
+    except manifest.ManifestDamaged:
+        listed = set()
+    try:
+        return remove_listed(folder, listed, last=(manifest.NAME, OWNER))
+    except NotRemovable as e:
+        return [str(e)]
 
 
 def prepare(out: Path, overwrite: bool) -> Path:
     """Check ``out``, clean stale temporary folders beside it and make the temporary folder to write."""
     check_target(out, overwrite)
     try:
-        out.parent.mkdir(parents=True, exist_ok=True)
+        out.absolute().parent.mkdir(parents=True, exist_ok=True)
         clean_stale(out)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
     except OSError as e:
-        raise UsageError(f"--out {out}: cannot write there ({e.strerror or e})") from None
-    return owned_folder(tmp)
+        raise cannot_write(e, f"--out {out}") from None
+    try:
+        return owned_folder(tmp)
+    except OSError as e:
+        with suppress(OSError, NotRemovable):
+            remove_tree(tmp)  # made a moment ago by this process, and nothing else is in it
+        raise cannot_write(e, f"--out {out}") from None
 
 
 _RENAME_EXCHANGE = 2  # linux/fs.h
@@ -160,26 +223,41 @@ def exchange(a: Path, b: Path) -> bool:
     raise OSError(err, os.strerror(err), str(a))
 
 
+def seal(folder: Path) -> None:
+    """Write ``folder``'s manifest: every file and folder in it is wisardq's (a temporary folder it made)."""
+    manifest.write(folder, manifest.listing(folder))
+
+
 def commit(tmp: Path, out: Path) -> None:
     """Put the complete folder ``tmp`` in place of ``out`` (replacing an old ``out`` only now).
 
-    Replacing swaps the two folders in one atomic step where the system can (so ``out`` is the
-    old run or the new one at every moment), else renames the old one aside first.
+    ``tmp`` is sealed first (its manifest lists what it holds). Replacing swaps the two folders in
+    one atomic step where the system can (so ``out`` is the old run or the new one at every moment),
+    else renames the old one aside first; the old one then loses only what its manifest lists.
     """
     (tmp / OWNER).unlink(missing_ok=True)
+    seal(tmp)
     os.chmod(tmp, 0o755)
-    if out.exists() and exchange(tmp, out):
-        owned_folder(tmp)  # now the old folder: if killed before it is removed, the next run removes it
-        remove_owned(tmp)
+    if os.path.lexists(out) and exchange(tmp, out):
+        _discard_old(tmp, out)
         return
-    if out.exists():
+    if os.path.lexists(out):
         trash = out.with_name(f".{out.name}.old-{os.getpid()}")
         os.replace(out, trash)
-        owned_folder(trash)  # if killed before it is removed, the next run removes it
         os.replace(tmp, out)
-        remove_owned(trash)
+        _discard_old(trash, out)
     else:
         os.replace(tmp, out)
+
+
+def _discard_old(old: Path, out: Path) -> None:
+    """Remove the old folder swapped out of ``out``; say so if something it held was not wisardq's."""
+    with suppress(OSError):
+        owned_folder(old, replaced=True)  # if killed before it is removed, the next run removes it
+    left = remove_old(old)
+    if left:
+        print(f"wisardq: kept {old}: the folder {out} replaced held {manifest.describe_foreign(left)} "
+              "(it appeared after the check)", file=sys.stderr)  # fmt: skip
 
 
 class Place:
@@ -191,17 +269,20 @@ class Place:
     written into a hidden temporary folder made before the run, then renamed into place.
     """
 
-    def __init__(self, out: Path, work: Path, tmp: Path | None) -> None:
+    def __init__(self, out: Path, work: Path, tmp: Path | None, created: bool = False) -> None:
         self.out, self.work, self.tmp = out, work, tmp
+        self.created = created  # whether ``out`` is made by this run (it was not there before)
         self.staging = out.with_name(f".{out.name}.staging")  # atomic writes' temporary files
 
     @classmethod
     def fresh(cls, out: Path, overwrite: bool) -> Place:
         replacing = replacing_folder(out)
-        if overwrite and replacing.exists():
-            shutil.rmtree(replacing)  # an abandoned replacement of this folder: --overwrite replaces it too
+        if overwrite and os.path.lexists(replacing):  # an abandoned replacement of this folder: replaced too
+            manifest.check_replaceable(replacing, f"--overwrite {out}: {replacing}")
+            remove_old(replacing)
+        created = not out.exists()
         tmp = prepare(out, overwrite)  # made now: an unwritable target fails before the run
-        return cls(out, replacing if out.exists() and any(out.iterdir()) else out, tmp)
+        return cls(out, replacing if out.exists() and any(out.iterdir()) else out, tmp, created)
 
     def begin_checkpoints(self) -> None:
         """Make the checkpoint folder and the staging folder (this process owns the latter)."""
@@ -220,11 +301,15 @@ def replacing_folder(out: Path) -> Path:
 
 @contextmanager
 def run_folder(out: Path, overwrite: bool = False) -> Iterator[Path]:
-    """Yield a temporary folder; on success it becomes ``out`` (replacing it if ``overwrite``)."""
-    tmp = prepare(out, overwrite)
-    try:
-        yield tmp
-        commit(tmp, out)
-    except BaseException:
-        remove_owned(tmp)
-        raise
+    """Yield a temporary folder; on success it becomes ``out`` (replacing it if ``overwrite``).
+
+    ``out``'s lock is held throughout: a second process aiming at it stops with exit 2.
+    """
+    with held(out, overwrite):
+        tmp = prepare(out, overwrite)
+        try:
+            yield tmp
+            commit(tmp, out)
+        except BaseException:
+            remove_owned(tmp)
+            raise

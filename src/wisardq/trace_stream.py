@@ -19,6 +19,7 @@ import numpy as np
 
 from wisardq import atomic
 from wisardq.errors import UsageError
+from wisardq.files import manifest
 from wisardq.runner import Trace
 from wisardq.sim.rollout import BatchTrace
 
@@ -95,6 +96,7 @@ class TraceWriter:
         end = self.first + self.n
         arrays = {f: np.concatenate(self.held[f]) for f in self.held}
         target = self.folder / f"trace-{self.first:012d}-{end:012d}.npz"
+        manifest.record(self.folder.parent, [f"{FOLDER}/", f"{FOLDER}/{target.name}"], self.staging)
         with atomic.atomic_output(target, self.staging) as tmp, open(tmp, "wb") as fh:
             np.savez(fh, **arrays)  # type: ignore[arg-type]
         self.first, self.n = end, 0

@@ -22,6 +22,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+MANIFEST = ".wisardq-manifest.json"  # wisardq.files.manifest.NAME: what makes the folder a wisardq output
 SENTINEL = "earlier-run.txt"
 SENTINEL_TEXT = "an earlier good run: a refusal must leave this folder as it was\n"
 
@@ -44,6 +45,7 @@ def _digest(path: str) -> str | None:
 def run_case(case: dict[str, Any], time_limit: int) -> dict[str, Any]:
     from wisardq.cli import main
     from wisardq.errors import UsageError
+    from wisardq.runfolder import seal
     from wisardq.sweep.spec import load_spec
 
     before = {p: _digest(p) for p in case["inputs"]}
@@ -51,6 +53,7 @@ def run_case(case: dict[str, Any], time_limit: int) -> dict[str, Any]:
     if out:
         Path(out).mkdir(parents=True, exist_ok=True)
         (Path(out) / SENTINEL).write_text(SENTINEL_TEXT)
+        seal(Path(out))  # an earlier run folder, which --overwrite may replace once the new run is whole
     err, std = io.StringIO(), io.StringIO()
     result: dict[str, Any] = {"kind": case["kind"], "name": case["name"], "must_refuse": case["must_refuse"]}
     started = time.perf_counter()
@@ -89,7 +92,7 @@ def run_case(case: dict[str, Any], time_limit: int) -> dict[str, Any]:
         folder = Path(out)
         if not folder.is_dir() or (folder / SENTINEL).read_text() != SENTINEL_TEXT:
             lost.append(f"{out}: the earlier run folder was replaced or damaged")
-        elif sorted(p.name for p in folder.iterdir()) != [SENTINEL]:
+        elif sorted(p.name for p in folder.iterdir()) != sorted([SENTINEL, MANIFEST]):
             lost.append(f"{out}: files were written into the earlier run folder")
     result["lost"] = lost
     return result

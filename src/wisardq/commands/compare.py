@@ -25,6 +25,7 @@ from typing import Any
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
+from wisardq.files import manifest
 from wisardq.rl.intrinsic import REWARD_MODES
 
 
@@ -93,10 +94,12 @@ def run(args: argparse.Namespace) -> int:
         methods = tuple(m for m in methods if m != "dqn")
     seeds = list(range(args.seed, args.seed + args.seeds))
     verbose = not args.json
-    rows = C.run_all(seeds, tasks, methods, (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)
-    summary = C.summarise(rows)
     out = Path(args.out)
     plot = Path(args.plot) if args.plot else out.with_name("comparison.png")
+    claim_outputs(out, [plot])  # before the work, not after it
+    rows = C.run_all(seeds, tasks, methods, (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)
+    summary = C.summarise(rows)
+    record_outputs(out, [plot])
     C.plot(plot, summary)
     command = "wisardq compare " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["compare"] else "wisardq compare"
     try:
@@ -113,6 +116,28 @@ def run(args: argparse.Namespace) -> int:
     else:
         echo(f"wrote {out} and {plot}")
     return 0
+
+
+def claim_outputs(md: Path, files: list[Path]) -> None:
+    """Refuse, before the work, to write where compare would replace what wisardq did not write.
+
+    The files beside the Markdown (plots, raw data) are replaced only when their folder's manifest
+    lists them. The Markdown file may be anyone's: compare rewrites only its own generated section
+    of it and keeps every other byte, as ``reproduce --into`` does.
+    """
+    for f in files:
+        if f.parent.is_dir():
+            manifest.check_claim(f.parent, [f.name], overwrite=True, what=str(f))
+    if md.is_symlink() or (md.exists() and not md.is_file()):
+        raise UsageError(f"--out {md}: is a link or not a regular file; expected a Markdown file to write")
+
+
+def record_outputs(md: Path, files: list[Path]) -> None:
+    """List the files compare writes in their folders' manifests (one call a folder), before it writes them."""
+    ours = [f for f in [md, *files] if f != md or not md.exists()]  # a Markdown file of the user's own stays theirs
+    for folder in dict.fromkeys(f.parent for f in [md, *files]):
+        folder.mkdir(parents=True, exist_ok=True)
+        manifest.record(folder, [f.name for f in ours if f.parent == folder])
 
 
 def _relative(path: Path, doc: Path) -> str:
@@ -163,12 +188,12 @@ def run_curves(args: argparse.Namespace) -> int:
     command = command.strip()
     if not args.json:
         echo(f"learning curves: {', '.join(names)} x {len(seeds)} seeds x {cycles} cycles ...", file=sys.stderr)
-    curves = LC.run_presets(names, seeds, cycles, block, worlds, setting)
     out = Path(args.out)
     plot = Path(args.plot) if args.plot else out.with_name("learning-curves.png")
     raw_json, raw_csv = plot.with_suffix(".json"), plot.with_suffix(".csv")
-    plot.parent.mkdir(parents=True, exist_ok=True)
-    out.parent.mkdir(parents=True, exist_ok=True)
+    claim_outputs(out, [plot, raw_json, raw_csv])  # before the work, not after it
+    curves = LC.run_presets(names, seeds, cycles, block, worlds, setting)
+    record_outputs(out, [plot, raw_json, raw_csv])
     title = f"Learning curves: {', '.join(names)}, {len(seeds)} seeds, blocks of {block} cycles"
     with atomic.atomic_output(plot) as tmp:
         LC.plot(tmp, curves, title)

@@ -10,17 +10,20 @@ brick learns comes back as a knowledge file that ``wisardq run --knowledge`` loa
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import subprocess
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from wisardq import knowledge
+from wisardq import atomic, knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.cli import echo
 from wisardq.cliargs import seed
 from wisardq.errors import UsageError
+from wisardq.files import manifest, target_lock
+from wisardq.files.disk import cannot_write
 from wisardq.presets import preset
 
 REPO = Path(__file__).resolve().parents[3]  # the source checkout, for the leJOS Maven project
@@ -77,25 +80,48 @@ def lejos_jar() -> Path:
     return jar
 
 
+def check_dir(out: Path) -> None:
+    """DIR is a folder (or can be made as one), and not a link: wisardq writes through no link."""
+    if out.is_symlink():
+        raise UsageError(f"{out}: is a symbolic link (to {os.readlink(out)}); give the folder itself")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{out}: exists and is not a folder")
+    for parent in out.absolute().parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise UsageError(f"{out}: {parent} is not a folder, so nothing can be written under it")
+            break
+
+
 def run(args: argparse.Namespace) -> int:
     out = Path(args.dir)
     names = ["knowledge.json", "README.txt", "wisardq_brick.py" if args.brick == "ev3dev" else "wisardq-brick.jar"]
-    clash = [n for n in names if (out / n).exists()]
-    if clash and not args.overwrite:
-        raise UsageError(f"{out}: {', '.join(clash)} already there; pass --overwrite to replace")
+    check_dir(out)
+    try:
+        out.absolute().parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise cannot_write(e, str(out)) from None
+    with target_lock.exclusive(out):
+        return export(args, out, names)
+
+
+def export(args: argparse.Namespace, out: Path, names: list[str]) -> int:
+    """Write the files ``names`` into ``out`` (its lock held); only files export wrote before are replaced."""
+    check_dir(out)
+    # DIR may hold the user's own files: --overwrite replaces only those its manifest lists
+    manifest.check_claim(out, names, overwrite=args.overwrite, what=str(out))
     if args.knowledge:  # the file's preset and settings travel with it to the brick
         agent, origin_preset, origin_settings = knowledge.load_with_origin(args.knowledge, robot="ev3")
     else:
         agent = SelfLearningAgent(preset("paper-ev3").with_seed(args.seed))
         origin_preset, origin_settings = "paper-ev3", {}
     controller = ev3dev_controller() if args.brick == "ev3dev" else lejos_jar().read_bytes()
-    out.mkdir(parents=True, exist_ok=True)
+    out.mkdir(exist_ok=True)
+    manifest.record(out, names)  # listed before they are written
     knowledge.save(out / "knowledge.json", agent, preset=origin_preset, settings=origin_settings)
-    knowledge.write_atomic(out / "README.txt", EV3DEV_README if args.brick == "ev3dev" else LEJOS_README)
-    target = out / names[2]
-    tmp = target.with_name(f".{target.name}.tmp")
-    tmp.write_bytes(controller)
-    tmp.chmod(0o755)
-    tmp.replace(target)
+    atomic.write_text(out / "README.txt", EV3DEV_README if args.brick == "ev3dev" else LEJOS_README)
+    with atomic.atomic_output(out / names[2]) as tmp:
+        tmp.write_bytes(controller)
+        os.chmod(tmp, 0o755)
     echo(f"wrote {', '.join(str(out / n) for n in names)}")
     return 0

@@ -35,6 +35,8 @@ from wisardq import settings as S
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
+from wisardq.files import manifest, target_lock
+from wisardq.files.disk import DiskError, describe, is_disk_error
 from wisardq.knowledge import KnowledgeError
 from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.rl.intrinsic import REWARD_MODES
@@ -44,7 +46,9 @@ from wisardq.runfolder import (
     clean_stale,
     commit,
     default_run_folder,
+    held,
     owned_folder,
+    remove_old,
     remove_owned,
     replacing_folder,
 )
@@ -55,6 +59,9 @@ from wisardq.stopping import StopRequests, exit_code
 from wisardq.trace_stream import TraceWriter
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
+KNOWLEDGE = "knowledge.json"
+FIGURES = ("trace.png", "states.png", "hits.png", "patterns.png")
+RESULTS = (KNOWLEDGE, "metrics.json", *FIGURES)  # in the order they are written: the knowledge first
 
 
 def add_parser(sub: Any) -> None:
@@ -99,15 +106,19 @@ def add_parser(sub: Any) -> None:
 
 
 def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging: Path | None = None) -> None:
-    """metrics.json, knowledge.json and the four figures of a streamed session, each written atomically."""
+    """knowledge.json, metrics.json and the four figures of a streamed session, each written atomically.
+
+    The knowledge goes first: it is small and it is what a run exists for, so a disk that fills up
+    part of the way keeps it (:func:`room_ran_out`).
+    """
     world, robot, agent, tally = session.world, session.robots[0], session.agents[0], session.tallies[0]
+    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=session.presets[0], settings=m.get("settings", {}))
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
-    knowledge.save(folder / "knowledge.json", agent, staging, preset=session.presets[0], settings=m.get("settings", {}))
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
     x = metrics.curve_points(m["cycles"])
     aw = agent.states
     no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
-    pngs: list[tuple[str, Callable[[Path], None]]] = [
+    pngs: list[tuple[str, Callable[[Path], None]]] = [  # FIGURES
         ("trace.png", lambda p: figures.trace(p, world, tally.path, no_hits, robot.radius_m, f"Traced path: {label}",
                                               hit_at=tally.hit_points, n_hits=int(tally.hits[0]))),
         ("states.png", lambda p: figures.curves(p, [("states", m["states_curve"])], "states",
@@ -244,6 +255,14 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else default_run_folder(world.name, args.robot, args.seed)
     check_target(out, args.overwrite)  # fail before the work, not after
     label, setting, config, robot_params = resolve_settings(args, world)
+    with held(out, args.overwrite):  # one writer per folder, from here to the final rename
+        return start(args, world_name, world, cycles, out, ahead, (label, setting, config, robot_params))
+
+
+def start(args: argparse.Namespace, world_name: str, world: World, cycles: int, out: Path,
+          ahead: compile_ahead.LearnAhead, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]) -> int:
+    """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
+    label, setting, config, robot_params = resolved
     session = Session.start(world, args.robot, cycles, [args.seed], preset_name=args.preset,
                             knowledge_in=[args.knowledge], config=config, robot_params=robot_params,
                             streamed=True)  # fmt: skip
@@ -256,11 +275,15 @@ def run(args: argparse.Namespace) -> int:
         trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles)
     figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
     place = Place.fresh(out, args.overwrite)
-    if args.checkpoint_every:  # the results are written where the checkpoints are
-        place.discard_tmp()
-        place.begin_checkpoints()
-        checkpoint.save(place.work, session, saved, place.staging)  # resumable from the very first cycle
-    return drive(args, session, place, saved)
+
+    def first_checkpoint_then_drive() -> int:
+        if args.checkpoint_every:  # the results are written where the checkpoints are
+            place.discard_tmp()
+            place.begin_checkpoints()
+            checkpoint.save(place.work, session, saved, place.staging)  # resumable from the very first cycle
+        return advance_and_finish(args, session, place, saved)
+
+    return guarded(session, place, saved, first_checkpoint_then_drive)
 
 
 def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[str, Any]) -> int:
@@ -269,6 +292,20 @@ def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[
     SIGINT and SIGTERM (:mod:`wisardq.stopping`) stop the run between two chunks: it saves a resumable
     checkpoint and exits with 130 or 143; one that arrives while the results are written waits for them.
     """
+    return guarded(session, place, saved, lambda: advance_and_finish(args, session, place, saved))
+
+
+def guarded(session: Session, place: Place, saved: dict[str, Any], work: Callable[[], int]) -> int:
+    """``work()``, with a disk that fills up turned into :func:`room_ran_out`'s error (exit 74)."""
+    try:
+        return work()
+    except OSError as e:
+        if not is_disk_error(e):
+            raise
+        raise room_ran_out(session, place, saved, e) from None
+
+
+def advance_and_finish(args: argparse.Namespace, session: Session, place: Place, saved: dict[str, Any]) -> int:
     every = saved.get("checkpoint_every")
     next_save = (session.done // every + 1) * every if every else None
     writer = trace_writer(session, place, saved)
@@ -332,6 +369,7 @@ def finish(session: Session, place: Place, m: dict[str, Any]) -> None:
         place.tmp = None
         return
     owned_folder(place.staging)
+    manifest.record(place.work, RESULTS, place.staging)  # listed before they are written
     write_run_folder(place.work, session, m, place.staging)
     remove_owned(place.staging)  # before the checkpoint goes: a run killed here is resumed, and that cleans up
     checkpoint.clear(place.work)
@@ -339,9 +377,82 @@ def finish(session: Session, place: Place, m: dict[str, Any]) -> None:
         commit(place.work, place.out)  # the old folder is replaced only now
 
 
+def room_ran_out(session: Session, place: Place, saved: dict[str, Any], e: OSError) -> DiskError:
+    """A disk that filled up (or a file over ``ulimit -f``, a quota, a read-only disk) mid-run or at its end.
+
+    The learned knowledge is kept where it can be: a whole ``knowledge.json`` of the results is
+    moved beside the run folder, else the knowledge is written there afresh. The temporary folders
+    go; a checkpoint stays (it is whole: each file is written atomically), and the message names
+    every place that was kept. The run folder itself is as it was before the run.
+    """
+    kept: list[str] = []
+    if place.tmp is not None and e.filename and Path(e.filename).parent == place.tmp:  # as the user knows it
+        e = OSError(e.errno, e.strerror, str(place.out / Path(e.filename).name))
+    if session.done == 0:
+        kept.append("no cycle had run, so nothing was learned")
+    elif rescued := rescue_knowledge(session, place, saved):
+        kept.append(f"the learned knowledge is saved in {rescued} (go on from it with `wisardq run --knowledge "
+                    f"{rescued}`)")  # fmt: skip
+    else:
+        kept.append("the learned knowledge could not be written anywhere")
+    if place.tmp is not None:
+        remove_owned(place.tmp)
+        place.tmp = None
+    remove_owned(place.staging)
+    if checkpoint.exists(place.work):
+        kept.append(f"the last checkpoint is kept in {place.work} (free some space, then `wisardq run --resume "
+                    f"{place.out}`)")  # fmt: skip
+    elif place.work == place.out:  # no checkpoint got written: what this run began in the folder goes
+        remove_old(place.out)
+        if not place.created:
+            place.out.mkdir(exist_ok=True)  # the empty folder the user had made stays
+    return DiskError(f"{describe(e)}; {'; '.join(kept)}; nothing else was changed")
+
+
+def rescue_knowledge(session: Session, place: Place, saved: dict[str, Any]) -> Path | None:
+    """Put the run's knowledge in a new file beside the run folder (``OUT.knowledge.json``); None if it cannot.
+
+    A whole ``knowledge.json`` already written is moved (a hard link and an unlink: no space needed,
+    and an existing file of that name is never replaced); otherwise the knowledge is saved afresh.
+    """
+    written = next((f / KNOWLEDGE for f in (place.tmp, place.work) if f is not None and (f / KNOWLEDGE).is_file()),
+                   None)  # fmt: skip
+    for k in range(1, 100):
+        target = place.out.with_name(f"{place.out.name}.knowledge{'' if k == 1 else f'-{k}'}.json")
+        if os.path.lexists(target):
+            continue
+        try:
+            if written is not None:
+                os.link(written, target)
+                if written.parent != place.out:  # a copy in the run folder itself stays for --resume
+                    written.unlink()
+            else:
+                session.sync()
+                knowledge.save(target, session.agents[0], preset=session.presets[0],
+                               settings=saved.get("settings") or {})  # fmt: skip
+            return target
+        except FileExistsError:
+            continue
+        except OSError:
+            if written is not None:
+                written = None  # could not be linked (another file system?): try to write it afresh
+                continue
+            return None
+    return None
+
+
 def resume(args: argparse.Namespace) -> int:
     """Continue a run stopped after a checkpoint; it finishes exactly as if never interrupted."""
     out = Path(args.resume)
+    if out.is_symlink():
+        raise UsageError(f"--resume {out}: is a symbolic link (to {os.readlink(out)}); give the run folder itself")
+    if not out.absolute().parent.is_dir():
+        raise UsageError(f"--resume {out}: no such run folder")
+    with target_lock.exclusive(out):
+        return resume_held(args, out)
+
+
+def resume_held(args: argparse.Namespace, out: Path) -> int:
     replacing = replacing_folder(out)
     if checkpoint.exists(replacing) and not checkpoint.exists(out):
         work = replacing  # a run that replaces out (--overwrite): out is still the old, complete folder

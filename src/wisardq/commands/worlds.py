@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cliargs import seed as seed_arg
 from wisardq.errors import UsageError
+from wisardq.files import manifest, target_lock
+from wisardq.files.disk import cannot_write
 from wisardq.runner import resolve_world
 from wisardq.sim.world import World, builtin_worlds, load_world
 
@@ -79,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _check_out(out: Path, overwrite: bool) -> None:
     """Fail before writing anything: --out must be a file path whose folders are folders."""
+    if out.is_symlink():
+        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); wisardq writes through no link")
     if out.is_dir():
         raise UsageError(f"--out {out}: is a folder; expected the path of a world file to write, e.g. {out / 'w.yaml'}")
     for parent in out.parents:
@@ -88,6 +93,8 @@ def _check_out(out: Path, overwrite: bool) -> None:
             break
     if out.exists() and not overwrite:
         raise UsageError(f"--out {out}: file exists; choose another --out or pass --overwrite to replace it")
+    if out.parent.is_dir():  # --overwrite replaces only a world file wisardq wrote there
+        manifest.check_claim(out.parent, [out.name], overwrite=overwrite, what=f"--out {out}")
 
 
 def _generate(args: argparse.Namespace) -> int:
@@ -114,9 +121,12 @@ def _generate(args: argparse.Namespace) -> int:
     text = world_yaml(args.seed, kind)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
-        write_text(out, text)
+        with target_lock.exclusive(out):
+            _check_out(out, args.overwrite)  # what another process wrote meanwhile
+            manifest.record(out.parent, [out.name])
+            write_text(out, text)
     except OSError as e:
-        raise UsageError(f"--out {out}: cannot write the world file: {e.strerror or e}") from None
+        raise cannot_write(e, f"--out {out}: the world file") from None
     row = {**_row(load_world(out)), "kind": kind, "seed": args.seed}  # read back: the file is a valid world
     echo(json.dumps(row, indent=1) if args.json else f"wrote {out}: {_line(row)}")
     return 0

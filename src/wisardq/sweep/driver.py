@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -11,6 +12,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from wisardq.errors import UsageError
+from wisardq.files import target_lock
+from wisardq.files.disk import cannot_write
 from wisardq.sweep import backends
 from wisardq.sweep.execute import METRIC_COLUMNS, make_jobs
 from wisardq.sweep.spec import Spec
@@ -59,6 +62,18 @@ def run_sweep(
     if address is not None and backend != "ray":
         raise UsageError("--address is for --backend ray")
     table = out or default_table(spec, fmt)
+    if table.is_symlink():
+        raise UsageError(f"{table}: is a symbolic link (to {os.readlink(table)}); give the table itself")
+    try:
+        table.absolute().parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise cannot_write(e, str(table)) from None
+    with target_lock.exclusive(table):  # one sweep writes a table at a time; the next one resumes it
+        return _sweep_into(spec, table, fmt, backend, address, chunk, overwrite, progress)
+
+
+def _sweep_into(spec: Spec, table: Path, fmt: str, backend: str, address: str | None, chunk: int | None,
+                overwrite: bool, progress: bool) -> SweepResult:  # fmt: skip
     writer = TableWriter(table, fmt, schema(spec.params, METRIC_COLUMNS), spec.fingerprint, overwrite=overwrite)
     runs = spec.runs()
     pending = [r for r in runs if r.run_id not in writer.done]

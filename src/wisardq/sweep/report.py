@@ -14,6 +14,7 @@ settings whose mean state count is within ``tolerance`` of the target, and of th
 from __future__ import annotations
 
 import itertools
+import os
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -24,6 +25,8 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from wisardq.errors import UsageError
+from wisardq.files import manifest
+from wisardq.files.disk import cannot_write
 from wisardq.knowledge import write_atomic
 from wisardq.sweep.spec import PARAMS
 from wisardq.sweep.table import read_table
@@ -238,6 +241,19 @@ def _row(names: list[str], g: Group) -> str:
     )
 
 
+def claim_report_folder(out: Path, names: list[str]) -> None:
+    """Make ``out`` and list ``names`` in its manifest; refuse a link or files there that wisardq did not write."""
+    if out.is_symlink():
+        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); give the folder itself")
+    if out.is_dir():  # a report written before is replaced; a file of the user's own never is
+        manifest.check_claim(out, names, overwrite=True, what=f"--out {out}")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise cannot_write(e, f"--out {out}") from None
+    manifest.record(out, names)
+
+
 def report(
     table: Path,
     out: Path,
@@ -262,7 +278,7 @@ def report(
     x = x or (rest.pop(0) if rest else None)
     if y is None and rest and x is not None:
         y = rest.pop(0)
-    out.mkdir(parents=True, exist_ok=True)
+    claim_report_folder(out, ["SWEEP.md", *(f"heatmap-{w}.png" for w in groups)])
 
     lines = [f"# Sweep report: {table}", ""]
     lines += [

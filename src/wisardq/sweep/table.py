@@ -19,7 +19,7 @@ from __future__ import annotations
 import csv
 import io
 import os
-import shutil
+import re
 import tempfile
 import time
 from collections.abc import Sequence
@@ -32,10 +32,13 @@ import pyarrow.parquet as pq
 
 from wisardq import safe_read
 from wisardq.errors import UsageError
+from wisardq.files.manifest import describe_foreign
+from wisardq.files.removal import remove_listed
 from wisardq.sweep.spec import PARAMS
 
 FORMATS = ("parquet", "csv")
 PART_GLOB = "part-*.parquet"
+_TABLE_FILE = re.compile(r"part-\d+-\d+\.parquet|\.part-[^/]+\.tmp")  # what TableWriter writes in a Parquet table
 ID_TYPES: dict[str, pa.DataType] = {
     "sweep": pa.string(),
     "run_id": pa.string(),
@@ -43,6 +46,7 @@ ID_TYPES: dict[str, pa.DataType] = {
     "world": pa.string(),
     "seed": pa.uint64(),
 }
+_CSV_HEAD = ",".join(ID_TYPES).encode() + b","  # a CSV table's header begins with the id columns
 _PY_TYPES: dict[type, pa.DataType] = {str: pa.string(), int: pa.int64(), float: pa.float64(), bool: pa.bool_()}
 
 
@@ -51,6 +55,36 @@ def schema(params: Sequence[str], metric_columns: dict[str, type]) -> pa.Schema:
     fields += [pa.field(p, _PY_TYPES[PARAMS[p].kind]) for p in params]
     fields += [pa.field(k, _PY_TYPES[t]) for k, t in metric_columns.items()]
     return pa.schema(fields)
+
+
+def discard(path: Path) -> None:
+    """``--overwrite``: remove an old sweep table, and only a sweep table (issue 23).
+
+    A Parquet table is a folder of part files (and the hidden temporaries of parts being written);
+    a CSV table is a file whose header starts with the id columns. Anything else is refused with
+    exit 2 naming what is there, and nothing is touched. Parts are removed by directory
+    descriptor, never through a link (:mod:`wisardq.files.removal`).
+    """
+    if path.is_symlink():
+        raise UsageError(f"{path}: is a symbolic link; --overwrite removes no table through a link")
+    if path.is_dir():
+        with os.scandir(path) as it:
+            entries = sorted(it, key=lambda e: e.name)
+        stray = [e.name for e in entries if not (_TABLE_FILE.fullmatch(e.name) and e.is_file(follow_symlinks=False))]
+        if stray:
+            raise UsageError(f"{path}: --overwrite removes only a sweep table, and this folder holds "
+                             f"{describe_foreign(stray)}; nothing was touched")  # fmt: skip
+        left = remove_listed(path, [e.name for e in entries])
+        if left:
+            raise UsageError(f"{path}: could not remove the old table whole ({', '.join(left[:3])} left)")
+        return
+    safe_read.check_regular(path, kind="sweep table")
+    with open(path, "rb") as f:
+        head = f.read(len(_CSV_HEAD) + 1)
+    if not head.startswith(_CSV_HEAD):
+        raise UsageError(f"{path}: --overwrite removes only a sweep table, and this file is not one (its first line "
+                         f"does not start with {_CSV_HEAD.decode()}); nothing was touched")  # fmt: skip
+    path.unlink()
 
 
 def _fsync_dir(directory: Path) -> None:
@@ -73,8 +107,8 @@ class TableWriter:
         self.fingerprint = fingerprint
         self.done: set[str] = set()
         self.rows_written = 0
-        if overwrite and path.exists():
-            shutil.rmtree(path) if path.is_dir() else path.unlink()
+        if overwrite and os.path.lexists(path):
+            discard(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if fmt == "parquet":
             self._open_parquet()
