@@ -451,13 +451,15 @@ def test_a_second_writer_is_told_the_holders_pid_by_every_command(tmp_path, caps
 def test_a_lock_left_by_a_killed_process_is_taken_over(tmp_path):
     out = tmp_path / "run"
     p = start(out, 0, "--cycles", str(10**9))
-    lock = target_lock.lock_path(out)
-    for _ in range(600):
-        if lock.exists() and lock.read_text().strip() == str(p.pid):
-            break
-        time.sleep(0.05)
-    p.kill()
-    p.communicate()
+    try:
+        lock = target_lock.lock_path(out)
+        for _ in range(600):
+            if lock.exists() and lock.read_text().strip() == str(p.pid):
+                break
+            time.sleep(0.05)
+    finally:
+        p.kill()  # a run of 10^9 cycles must not outlive the test
+        p.communicate()
     assert lock.exists()  # the file stays, the lock does not
     assert run(out) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
