@@ -5,7 +5,7 @@ case, that file with one change: a wrong type, a bool or float where an integer 
 out of range (among them just past each of the loader's bounds: Q-values beyond +-1e12, rewards
 beyond +-1e6, counts and steps above 2^62, RAM cells above 2^32 - 1), a missing or an unknown key.
 (Numbers that overflow a double, such as 1e400, are refused by wisardq's JSON parser before any key
-is read - wisardq.safe_read - so they are not cases here.) Every reader (wisardq, brick/ev3dev,
+is read - wisardq.files.safe_read - so they are not cases here.) Every reader (wisardq, brick/ev3dev,
 brick/lejos) must refuse every case with exit code 2 and a message that names ``key``.
 
 ``accepted`` holds the other side of each bound: the valid file with one value exactly at it, which

@@ -1,4 +1,4 @@
-"""wisardq.safe_read: special files refused by type, sizes checked while reading, strict JSON."""
+"""wisardq.files.safe_read: special files refused by type, sizes checked while reading, strict JSON."""
 
 import json
 import os
@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wisardq import safe_read
 from wisardq.errors import UsageError
-from wisardq.safe_read import FileRefused, json_depth_exceeds, load_json, parse_json, read_bytes
+from wisardq.files import safe_read
+from wisardq.files.safe_read import FileRefused, json_depth_exceeds, load_json, parse_json, read_bytes
 
 
 @pytest.mark.parametrize(("path", "kind"), [("/dev/zero", "character device"), ("/dev/urandom", "character device"),

@@ -1,4 +1,4 @@
-"""wisardq.safe_yaml: aliases, nesting and node counts bounded before any node is built, with libyaml's
+"""wisardq.files.safe_yaml: aliases, nesting and node counts bounded before any node is built, with libyaml's
 parser and with PyYAML's pure-Python one."""
 
 import pytest
@@ -6,8 +6,8 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wisardq import safe_yaml
-from wisardq.safe_read import FileRefused
+from wisardq.files import safe_yaml
+from wisardq.files.safe_read import FileRefused
 
 
 @pytest.fixture(params=["libyaml", "pure-python"])

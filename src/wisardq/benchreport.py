@@ -280,7 +280,7 @@ def write_run(res: dict[str, Any], out: Path) -> list[Path]:
 
     Nothing is overwritten: the history name is the old run's date, with a counter if it is taken.
     """
-    from wisardq import atomic
+    from wisardq.files import atomic
 
     out.mkdir(parents=True, exist_ok=True)
     old = out / RAW
@@ -361,7 +361,7 @@ def render_files(folder: Path, files: list[Path]) -> list[Path]:
 
     Every file is rendered before any is written, so a bad section or a missing JSON changes nothing.
     """
-    from wisardq import atomic
+    from wisardq.files import atomic
 
     draw = sections(folder)
     new = {}

@@ -28,9 +28,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
-from wisardq import atomic, knowledge, safe_read
+from wisardq import knowledge
 from wisardq.errors import UsageError
-from wisardq.files import manifest
+from wisardq.files import atomic, manifest, safe_read
 from wisardq.runner import MAX_CYCLES, Session, resolve_world
 from wisardq.settings import check_mapping, robot_params
 from wisardq.sim.robot import SimRobot

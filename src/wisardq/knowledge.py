@@ -30,9 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from wisardq import atomic, safe_read
 from wisardq.agent import SelfLearningAgent
 from wisardq.encoding import PATTERN_BITS
+from wisardq.files import atomic, safe_read
+from wisardq.files.strict import StrictReader
 from wisardq.presets import ROBOTS, AgentConfig, EncoderConfig
 from wisardq.rl.intrinsic import IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
@@ -40,7 +41,6 @@ from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import NO_SPIN, RewardTable
 from wisardq.rng import state_from_hex, state_to_hex
 from wisardq.robot import ACTIONS
-from wisardq.strict import StrictReader
 from wisardq.wnn.autowisard import SCORES, AutoWiSARD, AutoWiSARDConfig
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, STATE_MAKERS, StateMakerOptions, restore_state_maker
 
@@ -133,7 +133,7 @@ def dumps(data: dict[str, Any]) -> str:
 
 
 def write_atomic(path: str | Path, text: str, staging: Path | None = None) -> None:
-    """Write ``text`` so that readers see the old file or the new one, never half (wisardq.atomic)."""
+    """Write ``text`` so that readers see the old file or the new one, never half (wisardq.files.atomic)."""
     atomic.write_text(path, text, staging)
 
 
@@ -151,13 +151,13 @@ def save(
 
 # -- reading ------------------------------------------------------------------------------------
 class _Checker(StrictReader):
-    """:class:`~wisardq.strict.StrictReader` raising KnowledgeError with the file and key path."""
+    """:class:`~wisardq.files.strict.StrictReader` raising KnowledgeError with the file and key path."""
 
     error = KnowledgeError
 
 
 def parse(text: str | bytes, source: str = "<knowledge>") -> dict[str, Any]:
-    """Strict JSON (wisardq.safe_read: no duplicate keys, only finite numbers, bounded depth)."""
+    """Strict JSON (wisardq.files.safe_read: no duplicate keys, only finite numbers, bounded depth)."""
     try:
         data = safe_read.parse_json(text, source)
     except safe_read.FileRefused as e:
@@ -168,7 +168,7 @@ def parse(text: str | bytes, source: str = "<knowledge>") -> dict[str, Any]:
 
 
 def read(path: str | Path) -> dict[str, Any]:
-    """The knowledge file's JSON, read through wisardq.safe_read (special files, size, strict JSON)."""
+    """The knowledge file's JSON, read through wisardq.files.safe_read (special files, size, strict JSON)."""
     try:
         text = safe_read.read_text(path, limit=MAX_FILE_BYTES, kind="knowledge")
     except safe_read.FileRefused as e:

@@ -17,9 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq import atomic
 from wisardq.errors import UsageError
-from wisardq.files import manifest
+from wisardq.files import atomic, manifest
 from wisardq.runner import Trace
 from wisardq.sim.rollout import BatchTrace
 

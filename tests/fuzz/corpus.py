@@ -93,7 +93,7 @@ def _bomb(levels: int = 9) -> str:
 
 
 def hostile_worlds() -> dict[str, str]:
-    from wisardq.safe_read import MAX_WORLD_BYTES
+    from wisardq.files.safe_read import MAX_WORLD_BYTES
     from wisardq.sim.world import MAX_OBJECTS, MAX_POINTS, MAX_POLYGON_POINTS
 
     circle = "  - {center: [50, 50], radius: 0.1}\n"
@@ -216,7 +216,7 @@ def hostile_knowledge(base: dict[str, Any]) -> dict[str, str]:
 
 
 def hostile_specs() -> dict[str, str]:
-    from wisardq.safe_read import MAX_SPEC_BYTES
+    from wisardq.files.safe_read import MAX_SPEC_BYTES
 
     head = "robot: sonar13\nworlds: [env1]\ncycles: 5\n"
     return {

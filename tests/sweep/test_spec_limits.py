@@ -11,7 +11,7 @@ import pytest
 
 from wisardq.cli import main
 from wisardq.errors import UsageError
-from wisardq.safe_read import MAX_SPEC_BYTES
+from wisardq.files.safe_read import MAX_SPEC_BYTES
 from wisardq.sweep.spec import MAX_SEEDS, MAX_SETTINGS, MAX_VALUES, MAX_WORLDS, SpecError, load_spec
 
 BASE = {"robot": "sonar13", "worlds": ["env1"], "cycles": 50, "seeds": 3}

@@ -1,5 +1,5 @@
 """The shape of a sweep spec (top-level keys and their types) is checked by pydantic models
-(wisardq.sweep.spec._Document, through wisardq.yaml_schema like the world files): each mistake is
+(wisardq.sweep.spec._Document, through wisardq.files.yaml_schema like the world files): each mistake is
 reported by ``wisardq sweep`` with exit 2, the file, the line and the key, and what was expected."""
 
 from __future__ import annotations

@@ -185,7 +185,7 @@ def as_dict(curves: list[Curves], command: str, setting: Setting) -> dict[str, A
 
 
 def write_raw(json_path: Path, csv_path: Path, curves: list[Curves], command: str, setting: Setting) -> None:
-    from wisardq import atomic
+    from wisardq.files import atomic
 
     atomic.write_text(json_path, json.dumps(as_dict(curves, command, setting), indent=1) + "\n")
     with atomic.atomic_output(csv_path) as tmp, open(tmp, "w", newline="") as f:

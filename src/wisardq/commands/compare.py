@@ -68,8 +68,9 @@ def _subset(text: str | None, allowed: tuple[str, ...], what: str) -> tuple[str,
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq import atomic, docsection
+    from wisardq import docsection
     from wisardq.baselines import compare as C
+    from wisardq.files import atomic
 
     if args.presets is not None:
         return run_curves(args)
@@ -149,9 +150,10 @@ def _relative(path: Path, doc: Path) -> str:
 
 def run_curves(args: argparse.Namespace) -> int:
     """``--presets``: learning curves of presets over seeds (wisardq.baselines.curves)."""
-    from wisardq import atomic, docsection
+    from wisardq import docsection
     from wisardq import settings as S
     from wisardq.baselines import curves as LC
+    from wisardq.files import atomic
     from wisardq.presets import PRESETS
     from wisardq.runner import DEFAULT_WORLD, resolve_world
 

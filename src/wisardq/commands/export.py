@@ -17,12 +17,12 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from wisardq import atomic, knowledge
+from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.cli import echo
 from wisardq.cliargs import seed
 from wisardq.errors import UsageError
-from wisardq.files import manifest, target_lock
+from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import cannot_write
 from wisardq.presets import preset
 

@@ -30,12 +30,12 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from wisardq import atomic, checkpoint, figures, knowledge, metrics, trace_stream
+from wisardq import checkpoint, figures, knowledge, metrics, trace_stream
 from wisardq import settings as S
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.errors import UsageError
-from wisardq.files import manifest, target_lock
+from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
 from wisardq.knowledge import KnowledgeError
 from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig

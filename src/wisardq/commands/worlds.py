@@ -98,7 +98,7 @@ def _check_out(out: Path, overwrite: bool) -> None:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from wisardq.atomic import write_text
+    from wisardq.files.atomic import write_text
     from wisardq.sim.worldgen import KINDS, generated_world, world_yaml
 
     if len(args.paths) > 1:

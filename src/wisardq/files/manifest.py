@@ -12,7 +12,7 @@ link, a FIFO, a device or a mount point never is, whatever its name. Listing a n
 is written costs nothing: a listed file that is missing is not foreign. So every writer records a
 name first and writes it second, and a kill in between leaves nothing unlisted.
 
-The manifest is untrusted input like any other file: it is read through :mod:`wisardq.safe_read`
+The manifest is untrusted input like any other file: it is read through :mod:`wisardq.files.safe_read`
 and validated by a pydantic schema; a damaged one makes the folder foreign (nothing is replaced).
 """
 
@@ -27,8 +27,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from wisardq import atomic, safe_read
 from wisardq.errors import UsageError
+from wisardq.files import atomic, safe_read
 from wisardq.files.removal import folders_of
 
 NAME = ".wisardq-manifest.json"

@@ -36,8 +36,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numba import njit
 
+from wisardq.files.strict import StrictReader
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT
-from wisardq.strict import StrictReader
 
 REWARD_MODES = ("table", "intrinsic")
 MAX_SLOTS = 1 << 20

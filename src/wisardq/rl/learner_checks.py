@@ -8,9 +8,9 @@ what was expected, like the knowledge file's own loader.
 
 from __future__ import annotations
 
+from wisardq.files.strict import StrictReader
 from wisardq.rl.qlearning import QLearner
 from wisardq.rng import state_from_hex
-from wisardq.strict import StrictReader
 
 
 def check_transition(q: QLearner, s: int, a: int, s_next: int) -> None:
@@ -22,7 +22,7 @@ def check_transition(q: QLearner, s: int, a: int, s_next: int) -> None:
 
 
 class ExtraStateReader(StrictReader):
-    """:class:`~wisardq.strict.StrictReader` with a learner's own values: generator states, a pending action."""
+    """:class:`~wisardq.files.strict.StrictReader` with a learner's own values: generator states, a pending action."""
 
     def generator(self, v: object, key: str) -> int:
         # stricter than int(): no sign, no underscores, lower-case digits (conformance/README.md)

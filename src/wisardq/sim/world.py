@@ -18,10 +18,10 @@ Every obstacle must lie inside ``[0, w] x [0, h]``. Limits (issue 15; a world wi
 seconds and its coverage grid fits in a few MB): each side at most :data:`MAX_SIDE_M` metres, at most
 :data:`MAX_OBJECTS` obstacles (walls, boxes, circles, polygons), :data:`MAX_POINTS` wall and polygon
 points in all and :data:`MAX_POLYGON_POINTS` per polygon; a file is at most
-:data:`~wisardq.safe_read.MAX_WORLD_BYTES` bytes of YAML without aliases, nested at most
-:data:`~wisardq.safe_read.MAX_DEPTH` levels (:mod:`wisardq.safe_yaml`). The loader turns everything into segments
-(boundary, walls, box and polygon edges) and circles, plus the solid polygons (boxes, polygons) so
-that a pose *inside* a solid is not taken for free space.
+:data:`~wisardq.files.safe_read.MAX_WORLD_BYTES` bytes of YAML without aliases, nested at most
+:data:`~wisardq.files.safe_read.MAX_DEPTH` levels (:mod:`wisardq.files.safe_yaml`). The loader turns
+everything into segments (boundary, walls, box and polygon edges) and circles, plus the solid
+polygons (boxes, polygons) so that a pose *inside* a solid is not taken for free space.
 """
 
 from __future__ import annotations
@@ -38,13 +38,13 @@ import numpy as np
 from numba import njit
 from pydantic import Field, Strict, ValidationError
 
-from wisardq import safe_read
+from wisardq.files import safe_read
+from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document
 from wisardq.rng import SplitMix64
 from wisardq.sim import free_space
 from wisardq.sim.geometry import disc_collides, normalize_deg, point_in_polygons
 from wisardq.sim.grid import GridIndex, build_grid
 from wisardq.sim.params import START_CHECK_RADIUS_M
-from wisardq.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document
 
 WORLDS_DIR = Path(__file__).resolve().parent.parent / "worlds"
 FREE_POSE_TRIES = 10_000

@@ -25,9 +25,9 @@
 
 A setting is one assignment of the swept parameters; a run is one setting in one world with one seed.
 The shape of the file (these keys and their types) is checked by pydantic models (:class:`_Document`,
-through :mod:`wisardq.yaml_schema` like the world files); what a parameter key means and which values
+through :mod:`wisardq.files.yaml_schema` like the world files); what a parameter key means and which values
 it takes, by the one table of keys in :mod:`wisardq.settings` (``lookup``, ``coerce``).
-Limits (issue 15): the file is read through :mod:`wisardq.safe_read` and :mod:`wisardq.safe_yaml`
+Limits (issue 15): the file is read through :mod:`wisardq.files.safe_read` and :mod:`wisardq.files.safe_yaml`
 (at most MAX_SPEC_BYTES, no aliases, bounded depth), and a spec names at most :data:`MAX_WORLDS`
 worlds, :data:`MAX_SEEDS` seeds, :data:`MAX_VALUES` values per grid parameter, :data:`MAX_SETTINGS`
 settings and :data:`MAX_RUNS` runs, so a spec is checked in seconds and small memory.
@@ -48,8 +48,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Field, Tag, ValidationError, field_validator
 
-from wisardq import safe_read
 from wisardq.errors import UsageError
+from wisardq.files import safe_read
+from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
 from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS
 from wisardq.runner import DEFAULT_CYCLES, MAX_CYCLES
 from wisardq.settings import (  # the parameter table lives in wisardq.settings (shared with ``run --set``)
@@ -67,7 +68,6 @@ from wisardq.settings import is_int as _is_int
 from wisardq.settings import is_number as _is_number
 from wisardq.settings import suggest as _suggest
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
-from wisardq.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
 
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
 MAX_RUNS = 10_000_000

@@ -30,8 +30,8 @@ import pyarrow as pa
 import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
-from wisardq import safe_read
 from wisardq.errors import UsageError
+from wisardq.files import safe_read
 from wisardq.files.manifest import describe_foreign
 from wisardq.files.removal import remove_listed
 from wisardq.sweep.spec import PARAMS

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wisardq.strict import StrictReader
+from wisardq.files.strict import StrictReader
 from wisardq.wnn.autowisard_kernels import COUNT_MAX
 
 # The bounds a saved count may take: what the kernels saturate at (autowisard_kernels.COUNT_MAX).
@@ -29,7 +29,7 @@ def check_size(input_bits: object, max_classes: object) -> None:
 
 
 class SavedState(StrictReader):
-    """:class:`~wisardq.strict.StrictReader` for one saved dict; ``prefix`` is its key path ("state_maker")."""
+    """:class:`~wisardq.files.strict.StrictReader` for one saved dict; ``prefix`` is its key path ("state_maker")."""
 
     def config(self, v: object, expected: dict[str, int]) -> None:
         """The saved ``config`` must be the one the maker is restored with, key by key."""

@@ -1,8 +1,8 @@
 """YAML documents checked against pydantic models, with problems that name file, line and key.
 
 The machinery shared by the world files (:mod:`wisardq.sim.world`) and the sweep specs
-(:mod:`wisardq.sweep.spec`): reading a file within the limits of issue 15 (:mod:`wisardq.safe_read`,
-:mod:`wisardq.safe_yaml`), mapping every key path to its YAML line (and catching duplicate keys,
+(:mod:`wisardq.sweep.spec`): reading a file within the limits of issue 15 (:mod:`wisardq.files.safe_read`,
+:mod:`wisardq.files.safe_yaml`), mapping every key path to its YAML line (and catching duplicate keys,
 which ``safe_load`` hides), strict pydantic models for the shape of a document, and
 :class:`Problems`, which turns pydantic's errors and each loader's own checks into one error of
 the loader's type, one ``FILE:LINE: KEY: what is wrong`` line per problem. Each loader words its
@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict
 
-from wisardq import safe_read, safe_yaml
+from wisardq.files import safe_read, safe_yaml
 
 KeyPath = tuple[str | int, ...]
 Problem = tuple[str, int | None, str]  # (formatted key path, line or None, what is wrong)
@@ -105,7 +105,7 @@ def read_document(
     """
     source = str(path)
     try:
-        # FIFOs, devices and folders refused by type; size checked while reading (wisardq.safe_read)
+        # FIFOs, devices and folders refused by type; size checked while reading (wisardq.files.safe_read)
         text = safe_read.read_text(path, limit=limit, kind=kind)
         node, data = safe_yaml.load(text, source)  # no aliases, bounded depth and node count
     except safe_read.FileRefused as exc:

@@ -6,12 +6,12 @@ nesting level (``RecursionError`` at a few thousand levels) and builds as many o
 asks for. :func:`check_events` walks the parser's events before any node is built, and refuses:
 
 - any alias (``*name``): wisardq's documents never need one, so none is expanded;
-- nesting deeper than :data:`~wisardq.safe_read.MAX_DEPTH` sequences/mappings;
+- nesting deeper than :data:`~wisardq.files.safe_read.MAX_DEPTH` sequences/mappings;
 - more than :data:`MAX_NODES` nodes.
 
-The file's size is bounded before parsing (:mod:`wisardq.safe_read`). Events come from libyaml's
+The file's size is bounded before parsing (:mod:`wisardq.files.safe_read`). Events come from libyaml's
 parser when PyYAML has it (many times faster than the pure-Python scanner), else from PyYAML's own.
-Refusals are :class:`~wisardq.safe_read.FileRefused` naming the file, the line and the limit.
+Refusals are :class:`~wisardq.files.safe_read.FileRefused` naming the file, the line and the limit.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from typing import Any
 import yaml
 from yaml.constructor import SafeConstructor
 
-from wisardq.safe_read import MAX_DEPTH, FileRefused
+from wisardq.files.safe_read import MAX_DEPTH, FileRefused
 
 # Nodes (scalars, sequences, mappings) in one document: a world of sim.world.MAX_OBJECTS obstacles
 # and MAX_POINTS points needs fewer than 70,000.
