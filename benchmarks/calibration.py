@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 
 from wisardq import knowledge
+from wisardq.config.presets import EncoderConfig, preset
 from wisardq.encoding import PATTERN_BITS
 from wisardq.experiments.seeds import CALIBRATION_LEARNING_SEEDS, CALIBRATION_SEEDS
-from wisardq.presets import EncoderConfig, preset
 from wisardq.robot import FORWARD
 from wisardq.runner import Run, resolve_world, simulate_batch
 

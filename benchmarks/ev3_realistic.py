@@ -29,8 +29,8 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.experiments.common import mean_ci
-from wisardq.presets import preset
 from wisardq.robot import FORWARD, Robot
 from wisardq.sim.realistic import RealisticEV3, RealisticParams
 from wisardq.sim.robot import SimRobot

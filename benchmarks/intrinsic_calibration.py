@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
+from wisardq.config.presets import PRESETS
 from wisardq.experiments import navigation as nav
 from wisardq.experiments.seeds import NAV_CALIBRATION_SEEDS, NAV_CALIBRATION_WORLD_SEEDS, describe
-from wisardq.presets import PRESETS
 
 # Candidates; {} is the preset's own intrinsic weights (the choice: the most worlds meeting both
 # targets). nav-ev3 first had block 2.0; the first run of this script chose block 5.0 for it.

@@ -31,7 +31,7 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import DEFAULT_PRESET, preset
+from wisardq.config.presets import DEFAULT_PRESET, preset
 from wisardq.runner import DEFAULT_WORLD, Session, resolve_world
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.rollout import AgentArrays, run_batch

@@ -26,7 +26,7 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.encoding import encode_ev3
 from wisardq.knowledge import MAX_COUNT, MAX_COUNTER, MAX_Q_VALUE, MAX_REWARD
-from wisardq.presets import preset
+from wisardq.config.presets import preset
 
 Doc = dict[str, Any]
 

@@ -13,12 +13,12 @@ from hypothesis import strategies as st
 
 from wisardq import checkpoint
 from wisardq.cli import main
+from wisardq.config.presets import PRESETS
+from wisardq.config.settings import agent_config, parse_assignments
 from wisardq.errors import UsageError
 from wisardq.knowledge import KnowledgeError
 from wisardq.metrics import read_without_timing
-from wisardq.presets import PRESETS
 from wisardq.runner import Session, resolve_world
-from wisardq.settings import agent_config, parse_assignments
 
 CYCLES, DONE = 3000, 1200
 

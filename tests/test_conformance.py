@@ -8,8 +8,8 @@ import pytest
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import AgentConfig, EncoderConfig
 from wisardq.encoding import encode_ev3, encode_sonar13
-from wisardq.presets import AgentConfig, EncoderConfig
 from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import RewardTable
 from wisardq.rng import SplitMix64, derive_seed, state_to_hex

@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.knowledge import KnowledgeError
-from wisardq.presets import preset
 from wisardq.sim.world import WorldError, load_world, world_from_dict
 
 scalars = st.none() | st.booleans() | st.integers(-(2**70), 2**70) | st.floats() | st.text(max_size=6)

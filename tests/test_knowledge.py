@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.knowledge import KnowledgeError
-from wisardq.presets import preset
 
 
 def drive(agent, n, seed):

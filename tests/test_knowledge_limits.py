@@ -11,8 +11,8 @@ import pytest
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.cli import main
+from wisardq.config.presets import preset
 from wisardq.knowledge import MAX_COUNT, MAX_COUNTER, MAX_Q_VALUE, KnowledgeError, check_room_to_run
-from wisardq.presets import preset
 from wisardq.rl.rewards import RewardTable
 
 

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from wisardq import knowledge, metrics
+from wisardq.config.presets import PRESETS
 from wisardq.experiments.navigation import last_window
 from wisardq.experiments.seeds import TEST_SEEDS
-from wisardq.presets import PRESETS
 from wisardq.runner import resolve_world, simulate, simulate_batch
 
 SEEDS = list(TEST_SEEDS[:10])

@@ -5,10 +5,11 @@ from pathlib import Path
 
 import pytest
 
-from wisardq import checkpoint, knowledge, settings
+from wisardq import checkpoint, knowledge
 from wisardq.cli import main
+from wisardq.config import settings
+from wisardq.config.presets import preset
 from wisardq.knowledge import KnowledgeError
-from wisardq.presets import preset
 from wisardq.runner import resolve_world, simulate
 
 
@@ -206,7 +207,7 @@ def test_settings_module_is_the_one_table():
 
 
 def test_a_run_from_knowledge_gets_the_body_of_the_preset_it_was_learned_with(tmp_path):
-    from wisardq.presets import PRESETS, preset_body
+    from wisardq.config.presets import PRESETS, preset_body
 
     name = next((n for n in PRESETS if preset_body(n)), None)
     if name is None:

@@ -383,7 +383,7 @@ def reward(rewards, action, last_spin, hit):
     return rewards["spin_opposite"]
 
 
-# -- presets (wisardq.presets, calibrated in docs/calibration.md; a test checks they equal wisardq's) --
+# -- presets (wisardq.config.presets, calibrated in docs/calibration.md; a test checks they equal wisardq's) --
 def _preset(robot, threshold, epsilon, rewards, w_min=0.7, w_max=0.87, max_classes=128, schedule=None):
     """``schedule`` = (epsilon_end, epsilon_cycles) for an annealed epsilon, None for the paper's constant."""
     q = {"alpha": 0.1, "gamma": 0.9, "epsilon": epsilon, "n_actions": 3, "max_states": max_classes, "seed": 0}

@@ -5,7 +5,7 @@ binary sensor patterns; Q-learning learns an action for each state it invents.
 """
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import PRESETS, AgentConfig, preset
+from wisardq.config.presets import PRESETS, AgentConfig, preset
 from wisardq.rl.qlearning import QConfig, QLearner
 from wisardq.rng import SplitMix64
 from wisardq.wnn.autowisard import AutoWiSARD, AutoWiSARDConfig

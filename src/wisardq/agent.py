@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wisardq.config.presets import AgentConfig
 from wisardq.encoding import encode_ev3, encode_sonar13
-from wisardq.presets import AgentConfig
 from wisardq.rl.intrinsic import IntrinsicState, intrinsic_reward, odometry_step
 from wisardq.rl.learners import make_learner
 from wisardq.rl.rewards import NO_SPIN, next_last_spin, reward
@@ -49,7 +49,7 @@ class Cycle:
 class SelfLearningAgent:
     """AutoWiSARD + Q-learning, knowing nothing at the start (seed paper §III.C).
 
-    :param config: encoder, AutoWiSARD, Q-learning and reward settings (see :mod:`wisardq.presets`).
+    :param config: encoder, AutoWiSARD, Q-learning and reward settings (see :mod:`wisardq.config.presets`).
     """
 
     def __init__(self, config: AgentConfig) -> None:

@@ -49,8 +49,8 @@ import numpy as np
 import yaml
 
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.encoding import encode_sonar13
-from wisardq.presets import preset
 from wisardq.robot import SonarReading
 from wisardq.sim.grid import build_grid
 from wisardq.sim.robot import SimRobot

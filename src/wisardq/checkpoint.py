@@ -29,10 +29,10 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
 from wisardq import knowledge
+from wisardq.config.settings import check_mapping, robot_params
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, safe_read
 from wisardq.runner import MAX_CYCLES, Session, resolve_world
-from wisardq.settings import check_mapping, robot_params
 from wisardq.sim.robot import SimRobot
 from wisardq.tally import MAX_HIT_POINTS, RunTally
 

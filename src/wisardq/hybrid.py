@@ -41,8 +41,8 @@ from typing import Any
 
 import numpy as np
 
+from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.encoding import OneHotEncoder, ThermometerEncoder
-from wisardq.presets import EV3_INTRINSIC, PRESETS
 from wisardq.rl import qlearning as Q
 from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig, IntrinsicState, intrinsic_reward, odometry_step
 from wisardq.rl.learners import LEARNERS, LearnerOptions, make_learner

@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import ROBOTS, AgentConfig, EncoderConfig
 from wisardq.encoding import PATTERN_BITS
 from wisardq.files import atomic, safe_read
 from wisardq.files.strict import StrictReader
-from wisardq.presets import ROBOTS, AgentConfig, EncoderConfig
 from wisardq.rl.intrinsic import IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
 from wisardq.rl.qlearning import QConfig
@@ -345,7 +345,7 @@ def origin(data: dict[str, Any], source: str = "<knowledge>") -> tuple[str | Non
     """(preset, settings) the knowledge was learned with: (None, {}) for files that do not record them.
 
     ``settings`` maps ``SECTION.FIELD`` keys to null, true/false, finite numbers or strings; whether
-    a key exists and fits its value is :mod:`wisardq.settings`' to say (``wisardq run`` checks it).
+    a key exists and fits its value is :mod:`wisardq.config.settings`' to say (``wisardq run`` checks it).
     """
     ck = _Checker(source)
     preset = data.get("preset")

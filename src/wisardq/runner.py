@@ -16,8 +16,8 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
 from wisardq.errors import UsageError
-from wisardq.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.rollout import AgentArrays, BatchTrace, run_batch
@@ -99,7 +99,7 @@ def make_robot(
 ) -> SimRobot:
     """The simulated robot of a run with this seed (its start pose draws from stream 3).
 
-    The body is the preset's (:func:`~wisardq.presets.preset_body`, e.g. nav's beam sonars) with
+    The body is the preset's (:func:`~wisardq.config.presets.preset_body`, e.g. nav's beam sonars) with
     ``robot_params`` on top.
     """
     params = {**preset_body(preset_name), **(robot_params or {})}

@@ -12,7 +12,7 @@ import pytest
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import AgentConfig, EncoderConfig, preset
+from wisardq.config.presets import AgentConfig, EncoderConfig, preset
 from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import RewardTable
 from wisardq.wnn.autowisard import AutoWiSARDConfig

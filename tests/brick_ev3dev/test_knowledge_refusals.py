@@ -82,7 +82,7 @@ def test_what_wisardq_writes_the_controller_reads_and_writes_back_byte_for_byte(
 
     from wisardq import knowledge
     from wisardq.agent import SelfLearningAgent
-    from wisardq.presets import preset
+    from wisardq.config.presets import preset
 
     agent = SelfLearningAgent(preset(name).with_seed(11))
     r = np.random.default_rng(4)

@@ -6,7 +6,7 @@ from types import ModuleType
 
 import pytest
 
-from wisardq.presets import PRESETS
+from wisardq.config.presets import PRESETS
 
 
 def test_same_preset_names(brick: ModuleType):

@@ -13,8 +13,8 @@ from gymnasium.utils.env_checker import check_env
 
 import wisardq.envs
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.encoding import encode_ev3, encode_sonar13
-from wisardq.presets import preset
 from wisardq.rl.rewards import TABLE2_SIM
 from wisardq.runner import resolve_world, simulate
 

@@ -55,7 +55,7 @@ def base_world() -> str:
 def base_knowledge() -> dict[str, Any]:
     from wisardq import knowledge
     from wisardq.agent import SelfLearningAgent
-    from wisardq.presets import preset
+    from wisardq.config.presets import preset
 
     agent = SelfLearningAgent(preset("paper-sim").with_seed(3))
     rng = np.random.default_rng(0)

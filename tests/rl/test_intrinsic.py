@@ -8,8 +8,8 @@ import pytest
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.experiments import navigation as nav
-from wisardq.presets import preset
 from wisardq.rl.intrinsic import (
     M_CLOCK,
     M_HELD,

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wisardq.presets import preset
+from wisardq.config.presets import preset
 from wisardq.sim import compile_ahead
 from wisardq.sim.rollout import (
     I_PARTIAL,

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.encoding import encode_ev3, encode_sonar13
-from wisardq.presets import preset
 from wisardq.robot import FORWARD, EV3Reading, SonarReading
 from wisardq.sim.faults import FaultySensors
 from wisardq.sim.robot import SimRobot

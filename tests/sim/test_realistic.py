@@ -5,7 +5,7 @@ import math
 import pytest
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import preset
+from wisardq.config.presets import preset
 from wisardq.robot import NO_ECHO_CM, EV3Reading
 from wisardq.sim.realistic import RealisticEV3, RealisticParams
 from wisardq.sim.robot import SimRobot

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import preset, preset_body
+from wisardq.config.presets import preset, preset_body
 from wisardq.rng import derive_seed
 from wisardq.runner import SIM_STREAM, resolve_world, simulate, simulate_batch
 from wisardq.sim.robot import SimRobot

@@ -9,7 +9,7 @@ import pytest
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import preset
+from wisardq.config.presets import preset
 from wisardq.rl.learners import LEARNERS
 from wisardq.runner import make_robot, resolve_world, simulate, simulate_batch
 from wisardq.sim.rollout import AgentArrays, run_batch

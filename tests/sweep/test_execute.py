@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from wisardq import metrics
-from wisardq.presets import PRESETS
+from wisardq.config.presets import PRESETS
 from wisardq.runner import simulate_batch
 from wisardq.sweep.execute import TIMING_COLUMNS, make_jobs, row_of, run_job
 from wisardq.sweep.spec import agent_config, load_spec, robot_params

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from wisardq.cli import main
-from wisardq.presets import PRESETS
+from wisardq.config.presets import PRESETS
 from wisardq.sweep.spec import SpecError, agent_config, load_spec, robot_params
 
 BASE = {"robot": "sonar13", "worlds": ["env1"], "cycles": 50, "seeds": 3}

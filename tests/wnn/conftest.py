@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import encode_sonar13
-from wisardq.presets import SONAR_THRESHOLD_M
 from wisardq.sim.robot import SimRobot
 
 

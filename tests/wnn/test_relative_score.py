@@ -7,7 +7,7 @@ import pytest
 from sklearn.datasets import load_digits
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.presets import preset
+from wisardq.config.presets import preset
 from wisardq.rng import derive_seed
 from wisardq.runner import SIM_STREAM, resolve_world, simulate
 from wisardq.sim.robot import SimRobot

@@ -22,10 +22,10 @@ from typing import Any
 
 import numpy as np
 
-from wisardq.presets import PRESETS
+from wisardq.config.presets import PRESETS
+from wisardq.config.settings import Setting, agent_config, robot_params
 from wisardq.robot import FORWARD
 from wisardq.runner import DEFAULT_WORLD, resolve_world, simulate_batch
-from wisardq.settings import Setting, agent_config, robot_params
 
 BAND = (2.5, 97.5)  # percent: the band holds the middle 95 % of seeds
 FIGURES = (("hit_rate", "hit rate"), ("forward_share", "forward share"))

@@ -12,8 +12,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import DEFAULT_PRESET, SONAR_THRESHOLD_M, preset
 from wisardq.encoding import EV3_OBSTACLE_CM
-from wisardq.presets import DEFAULT_PRESET, SONAR_THRESHOLD_M, preset
 from wisardq.rl.qlearning import QLearner
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT
 

@@ -151,10 +151,10 @@ def _relative(path: Path, doc: Path) -> str:
 def run_curves(args: argparse.Namespace) -> int:
     """``--presets``: learning curves of presets over seeds (wisardq.baselines.curves)."""
     from wisardq import docsection
-    from wisardq import settings as S
     from wisardq.baselines import curves as LC
+    from wisardq.config import settings as S
+    from wisardq.config.presets import PRESETS
     from wisardq.files import atomic
-    from wisardq.presets import PRESETS
     from wisardq.runner import DEFAULT_WORLD, resolve_world
 
     names = [t.strip() for t in args.presets.split(",") if t.strip()]

@@ -21,10 +21,10 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.cli import echo
 from wisardq.cliargs import seed
+from wisardq.config.presets import preset
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import cannot_write
-from wisardq.presets import preset
 
 REPO = Path(__file__).resolve().parents[3]  # the source checkout, for the leJOS Maven project
 

@@ -31,14 +31,14 @@ import numpy as np
 from tqdm import tqdm
 
 from wisardq import checkpoint, figures, knowledge, metrics, trace_stream
-from wisardq import settings as S
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
+from wisardq.config import settings as S
+from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
 from wisardq.knowledge import KnowledgeError
-from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.runfolder import (
     Place,

@@ -38,8 +38,8 @@ from wisardq.bridge import (
 )
 from wisardq.cli import echo
 from wisardq.cliargs import int_in, seconds, seed
+from wisardq.config.presets import ROBOTS
 from wisardq.errors import UsageError
-from wisardq.presets import ROBOTS
 
 DEFAULT_PORT = 8765
 

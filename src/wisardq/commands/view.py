@@ -13,8 +13,8 @@ from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
+from wisardq.config.presets import PRESETS, ROBOTS
 from wisardq.errors import UsageError
-from wisardq.presets import PRESETS, ROBOTS
 from wisardq.runner import DEFAULT_WORLD, resolve_world
 
 

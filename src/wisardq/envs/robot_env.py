@@ -15,8 +15,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import EV3_OBSTACLE_CM, PATTERN_BITS
-from wisardq.presets import SONAR_THRESHOLD_M
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot

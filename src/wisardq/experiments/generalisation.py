@@ -2,7 +2,7 @@
 
 A learner trains for ``train_cycles`` cycles in a *source* and its knowledge is carried to an
 unseen *target* world, where the figure is the number of hits in the first ``target_cycles``
-(1,000) cycles. Four learners per preset, on the preset's body (:func:`~wisardq.presets.preset_body`)
+(1,000) cycles. Four learners per preset, on the preset's body (:func:`~wisardq.config.presets.preset_body`)
 and with the preset's Q-learning parameters, epsilon schedule and rewards:
 
 * ``autowisard-q`` carried over: the agent trained in the source, carried through the knowledge
@@ -59,10 +59,10 @@ from numba import njit, prange
 from wisardq import knowledge
 from wisardq.agent import EVENT_CODES, SelfLearningAgent
 from wisardq.baselines.policies import TABULAR_MAX_STATES
+from wisardq.config.presets import preset
 from wisardq.encoding import PATTERN_BITS
 from wisardq.experiments.common import Estimate, mean_ci
 from wisardq.experiments.navigation import generated_worlds
-from wisardq.presets import preset
 from wisardq.rl import qlearning as Q
 from wisardq.runner import Session, Trace, make_robot, resolve_world
 from wisardq.sim.grid import GridIndex

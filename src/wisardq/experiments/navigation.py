@@ -19,10 +19,10 @@ import numpy as np
 
 from wisardq.baselines.episode import run_policy
 from wisardq.baselines.policies import ReactivePolicy
+from wisardq.config.presets import PRESETS, AgentConfig
 from wisardq.experiments.common import Estimate, mean_ci
 from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
 from wisardq.metrics import coverage
-from wisardq.presets import PRESETS, AgentConfig
 from wisardq.robot import FORWARD
 from wisardq.runner import Run, resolve_world, simulate_batch
 from wisardq.sim.world import World

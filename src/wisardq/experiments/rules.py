@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from wisardq import plots
+from wisardq.config.presets import PRESETS
 from wisardq.experiments import learning
 from wisardq.experiments.common import Result
-from wisardq.presets import PRESETS
 from wisardq.runner import Run, resolve_world, simulate_batch
 from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 

@@ -25,8 +25,8 @@ from typing import Any
 import numba
 import numpy as np
 
+from wisardq.config.presets import AgentConfig
 from wisardq.encoding import PATTERN_BITS
-from wisardq.presets import AgentConfig
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import FAN_CACHE_SIZE
 from wisardq.sim.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag

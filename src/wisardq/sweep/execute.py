@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from wisardq import metrics
-from wisardq.presets import PRESETS
+from wisardq.config.presets import PRESETS
 from wisardq.rng import derive_seed
 from wisardq.runner import SIM_STREAM, Run, Session, Trace, make_agent
 from wisardq.sim.robot import SimRobot

@@ -26,7 +26,7 @@
 A setting is one assignment of the swept parameters; a run is one setting in one world with one seed.
 The shape of the file (these keys and their types) is checked by pydantic models (:class:`_Document`,
 through :mod:`wisardq.files.yaml_schema` like the world files); what a parameter key means and which values
-it takes, by the one table of keys in :mod:`wisardq.settings` (``lookup``, ``coerce``).
+it takes, by the one table of keys in :mod:`wisardq.config.settings` (``lookup``, ``coerce``).
 Limits (issue 15): the file is read through :mod:`wisardq.files.safe_read` and :mod:`wisardq.files.safe_yaml`
 (at most MAX_SPEC_BYTES, no aliases, bounded depth), and a spec names at most :data:`MAX_WORLDS`
 worlds, :data:`MAX_SEEDS` seeds, :data:`MAX_VALUES` values per grid parameter, :data:`MAX_SETTINGS`
@@ -48,12 +48,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Field, Tag, ValidationError, field_validator
 
-from wisardq.errors import UsageError
-from wisardq.files import safe_read
-from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
-from wisardq.presets import DEFAULT_PRESET, PRESETS, ROBOTS
-from wisardq.runner import DEFAULT_CYCLES, MAX_CYCLES
-from wisardq.settings import (  # the parameter table lives in wisardq.settings (shared with ``run --set``)
+from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS
+from wisardq.config.settings import (  # the parameter table (shared with ``run --set``)
     PARAMS,
     SECTIONS,
     Param,
@@ -63,10 +59,14 @@ from wisardq.settings import (  # the parameter table lives in wisardq.settings 
     lookup,
     robot_params,
 )
-from wisardq.settings import coerce as _coerce
-from wisardq.settings import is_int as _is_int
-from wisardq.settings import is_number as _is_number
-from wisardq.settings import suggest as _suggest
+from wisardq.config.settings import coerce as _coerce
+from wisardq.config.settings import is_int as _is_int
+from wisardq.config.settings import is_number as _is_number
+from wisardq.config.settings import suggest as _suggest
+from wisardq.errors import UsageError
+from wisardq.files import safe_read
+from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
+from wisardq.runner import DEFAULT_CYCLES, MAX_CYCLES
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
 
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
@@ -76,7 +76,7 @@ MAX_SEEDS = 100_000
 MAX_VALUES = 100_000  # values of one grid parameter
 MAX_WORLDS = 100
 # The parameters (PARAMS, Param, SECTIONS) and agent_config / robot_params / check_setting are in
-# wisardq.settings: add a key there, with one Param line, and sweeps and ``wisardq run --set`` both take it.
+# wisardq.config.settings: add a key there, with one Param line, and sweeps and ``wisardq run --set`` both take it.
 __all__ = [
     "PARAMS",
     "SECTIONS",
@@ -179,7 +179,7 @@ def shape_key(setting: Setting) -> tuple[int, int]:
 
 
 # The shape of the document (keys and their types) is checked by these models; what a parameter key
-# means and which values it takes is wisardq.settings' business (lookup, coerce), checked afterwards.
+# means and which values it takes is wisardq.config.settings' business (lookup, coerce), checked afterwards.
 
 
 class _SeedRange(StrictModel):
@@ -207,7 +207,7 @@ _Worlds = Annotated[
     BeforeValidator(lambda v: [v] if isinstance(v, str) else v),  # one world may be written without a list
     Field(min_length=1, max_length=MAX_WORLDS),
 ]
-_Mapping = dict[Any, Any]  # parameter -> values: the keys are checked by wisardq.settings.lookup
+_Mapping = dict[Any, Any]  # parameter -> values: the keys are checked by wisardq.config.settings.lookup
 
 
 class _Random(StrictModel):

@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from wisardq.presets import PRESETS, ROBOTS, AgentConfig, preset_body
+from wisardq.config.presets import PRESETS, ROBOTS, AgentConfig, preset_body
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.rl.learners import LEARNERS
 from wisardq.sim.robot import SimRobot
@@ -252,7 +252,7 @@ def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
 
 def robot_params(setting: Setting, preset: str | None = None) -> dict[str, Any]:
     """The ``robot.*`` keys of a setting as :class:`~wisardq.sim.robot.SimRobot` keywords, on top of
-    the body the preset implies (:func:`~wisardq.presets.preset_body`) when ``preset`` is given."""
+    the body the preset implies (:func:`~wisardq.config.presets.preset_body`) when ``preset`` is given."""
     own = {PARAMS[n].field: v for n, v in setting.items() if PARAMS[n].section == "robot"}
     return {**preset_body(preset), **own}
 
