@@ -38,7 +38,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from wisardq.bench import machine, make_arrays, peer_world, poly_world, rollout_rate
-from wisardq.sim.rollout import AgentArrays
+from wisardq.loop.rollout import AgentArrays
 
 ROOT = Path(__file__).resolve().parent.parent
 SEGMENTS = (10, 30, 100, 300, 1000, 3000, 10_000, 30_000, 100_000)
@@ -64,7 +64,7 @@ def tiled(world: Any, n: int, first_seed: int = 0) -> AgentArrays:
 
 
 def robots_point(world: Any, n: int, cycles: int, repeats: int) -> dict[str, Any]:
-    from wisardq.sim.rollout import run_batch
+    from wisardq.loop.rollout import run_batch
 
     rates = []
     for r in range(repeats):

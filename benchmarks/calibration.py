@@ -24,8 +24,8 @@ from wisardq import knowledge
 from wisardq.config.presets import EncoderConfig, preset
 from wisardq.encoding import PATTERN_BITS
 from wisardq.experiments.seeds import CALIBRATION_LEARNING_SEEDS, CALIBRATION_SEEDS
+from wisardq.loop.session import Run, resolve_world, simulate_batch
 from wisardq.robot import FORWARD
-from wisardq.runner import Run, resolve_world, simulate_batch
 
 SEEDS = list(CALIBRATION_SEEDS)
 LEARN_SEEDS = list(CALIBRATION_LEARNING_SEEDS)

@@ -34,7 +34,7 @@ SECTION = "fuzz"  # the generated section of --doc (wisardq.docsection)
 
 def server_rows() -> list[dict[str, Any]]:
     from wisardq.bridge import RobotServer
-    from wisardq.runner import make_robot, resolve_world
+    from wisardq.loop.session import make_robot, resolve_world
 
     world = resolve_world("ev3-arena")
     rows = []

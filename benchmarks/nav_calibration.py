@@ -22,7 +22,7 @@ import numpy as np
 from wisardq.config.presets import NAV_EV3_REWARDS, NAV_REWARDS, PRESETS, AgentConfig, EncoderConfig
 from wisardq.experiments.navigation import generated_worlds, last_window
 from wisardq.experiments.seeds import NAV_CALIBRATION_SEEDS, NAV_CALIBRATION_WORLD_SEEDS, describe
-from wisardq.runner import resolve_world, simulate_batch
+from wisardq.loop.session import resolve_world, simulate_batch
 
 CYCLES, WINDOW = 20_000, 2_000
 

@@ -88,7 +88,7 @@ def child(args: argparse.Namespace) -> None:
     import numba
 
     from wisardq import bench
-    from wisardq.sim.rollout import run_batch
+    from wisardq.loop.rollout import run_batch
 
     numba.set_num_threads(1)
     world = bench.peer_world()

@@ -32,9 +32,9 @@ import numpy as np
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import DEFAULT_PRESET, preset
-from wisardq.runner import DEFAULT_WORLD, Session, resolve_world
+from wisardq.loop.rollout import AgentArrays, run_batch
+from wisardq.loop.session import DEFAULT_WORLD, Session, resolve_world
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import AgentArrays, run_batch
 
 CHUNK = 250_000
 

@@ -1,4 +1,4 @@
-"""What :mod:`wisardq.roomy_stack` saves a cold start: frame-stack chunks mapped and unmapped, and seconds.
+"""What :mod:`wisardq.loop.roomy_stack` saves a cold start: frame-stack chunks mapped and unmapped, and seconds.
 
     .venv/bin/python benchmarks/stack_chunks.py                          # docs/bench/stack_chunks.json
     .venv/bin/python benchmarks/stack_chunks.py --repeats 1 --out /tmp/x

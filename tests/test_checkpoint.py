@@ -17,8 +17,8 @@ from wisardq.config.presets import PRESETS
 from wisardq.config.settings import agent_config, parse_assignments
 from wisardq.errors import UsageError
 from wisardq.knowledge import KnowledgeError
+from wisardq.loop.session import Session, resolve_world
 from wisardq.metrics import read_without_timing
-from wisardq.runner import Session, resolve_world
 
 CYCLES, DONE = 3000, 1200
 

@@ -7,7 +7,7 @@ from wisardq.baselines.episode import run_policy
 from wisardq.baselines.policies import TabularQPolicy
 from wisardq.experiments import generalisation as gen
 from wisardq.experiments import seeds as seed_sets
-from wisardq.runner import resolve_world
+from wisardq.loop.session import resolve_world
 
 SEEDS = list(seed_sets.GENERALISATION_SEEDS)[:3]
 

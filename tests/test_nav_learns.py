@@ -13,7 +13,7 @@ from wisardq import knowledge, metrics
 from wisardq.config.presets import PRESETS
 from wisardq.experiments.navigation import last_window
 from wisardq.experiments.seeds import TEST_SEEDS
-from wisardq.runner import resolve_world, simulate, simulate_batch
+from wisardq.loop.session import resolve_world, simulate, simulate_batch
 
 SEEDS = list(TEST_SEEDS[:10])
 CYCLES, WINDOW = 6_000, 1_000

@@ -15,9 +15,9 @@ import pytest
 
 from wisardq.cli import main
 from wisardq.files.manifest import NAME as MANIFEST
+from wisardq.loop.session import Session
 from wisardq.metrics import read_without_timing
 from wisardq.runfolder import OWNER, safe_part
-from wisardq.runner import Session
 
 CYCLES = "30000"
 
@@ -169,7 +169,7 @@ def test_the_trace_streams_to_disk_and_survives_a_stop_and_a_resume(tmp_path, mo
     """--trace: the per-cycle record in chunk files equals the in-memory trace of the same run, also
     when the run was stopped by a signal (no checkpoints asked for) and resumed."""
     from wisardq import trace_stream
-    from wisardq.runner import resolve_world, simulate
+    from wisardq.loop.session import resolve_world, simulate
 
     monkeypatch.setattr(trace_stream, "FLUSH_CYCLES", 7_000)  # several files, the last cut short by the stop
     want = simulate(resolve_world("env1"), "sonar13", 30_000, 3).trace

@@ -5,7 +5,7 @@ import sys
 
 CHECK = """
 import sys
-from wisardq.numba_start import skip_blas_probe
+from wisardq.loop.numba_start import skip_blas_probe
 skip_blas_probe()
 import numba.np.arraymath as am
 assert am._HAVE_BLAS is False, "the probe ran with SciPy visible"

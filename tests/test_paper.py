@@ -10,7 +10,7 @@ import pytest
 
 from wisardq.experiments import env1, env2, ev3, learning
 from wisardq.experiments.seeds import TEST_SEEDS
-from wisardq.runner import resolve_world, simulate_batch
+from wisardq.loop.session import resolve_world, simulate_batch
 
 SEEDS = list(TEST_SEEDS)
 

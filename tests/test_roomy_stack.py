@@ -1,10 +1,10 @@
-"""wisardq.roomy_stack: the program's calls run below one frame of about a MiB on CPython's data stack."""
+"""wisardq.loop.roomy_stack: the program's calls run below one frame of about a MiB on CPython's data stack."""
 
 import sys
 
 import pytest
 
-from wisardq.roomy_stack import ROOM_BYTES, call_with_room
+from wisardq.loop.roomy_stack import ROOM_BYTES, call_with_room
 
 
 def test_the_call_returns_its_result_and_raises_its_errors():
@@ -32,7 +32,7 @@ def test_the_call_runs_below_a_frame_that_reserves_the_room():
 
 def test_the_program_entry_uses_it(monkeypatch):
     import wisardq.cli as cli
-    import wisardq.roomy_stack as roomy
+    import wisardq.loop.roomy_stack as roomy
 
     seen = []
 

@@ -10,7 +10,7 @@ from wisardq.cli import main
 from wisardq.config import settings
 from wisardq.config.presets import preset
 from wisardq.knowledge import KnowledgeError
-from wisardq.runner import resolve_world, simulate
+from wisardq.loop.session import resolve_world, simulate
 
 
 def run(*args: str) -> int:

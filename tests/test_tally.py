@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from wisardq import tally as T
-from wisardq.runner import resolve_world, simulate
-from wisardq.tally import RunTally
+from wisardq.loop import tally as T
+from wisardq.loop.session import resolve_world, simulate
+from wisardq.loop.tally import RunTally
 
 
 def synthetic_trace(cycles: int, seed: int) -> dict[str, np.ndarray]:
@@ -78,7 +78,7 @@ def test_a_streamed_run_has_the_metrics_of_its_whole_trace():
 
     world = resolve_world("env1")
     run = simulate(world, "sonar13", 3000, 5)
-    from wisardq.runner import Session
+    from wisardq.loop.session import Session
 
     session = Session.start(world, "sonar13", 3000, [5], streamed=True)
     while not session.finished:

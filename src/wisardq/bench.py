@@ -51,10 +51,10 @@ import yaml
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
 from wisardq.encoding import encode_sonar13
+from wisardq.loop.rollout import AgentArrays, run_batch
 from wisardq.robot import SonarReading
 from wisardq.sim.grid import build_grid
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import AgentArrays, run_batch
 from wisardq.sim.world import MAX_POINTS, MAX_POLYGON_POINTS, World, world_from_dict
 from wisardq.wnn.autowisard import AutoWiSARD, AutoWiSARDConfig
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
@@ -236,7 +236,7 @@ def mark(name, since):
 t = time.perf_counter(); import numpy; mark("import numpy", t)
 t = time.perf_counter(); import numba; mark("import numba", t)
 t = time.perf_counter(); import wisardq.commands.run as R; mark("import wisardq and its run command", t)
-from wisardq.numba_start import skip_blas_probe
+from wisardq.loop.numba_start import skip_blas_probe
 t = time.perf_counter(); skip_blas_probe(); mark("import numba's NumPy implementations (no BLAS probe)", t)
 import functools
 from numba.core import dispatcher

@@ -199,7 +199,7 @@ def wheel_start(res: dict[str, Any]) -> str:
 
 
 def stack_chunks(res: dict[str, Any]) -> str:
-    """A cold run with :mod:`wisardq.roomy_stack` on and off (``benchmarks/stack_chunks.py``)."""
+    """A cold run with :mod:`wisardq.loop.roomy_stack` on and off (``benchmarks/stack_chunks.py``)."""
     lines = [f"| `{res['run']}`, empty numba cache | roomy stack on | off (`WISARDQ_ROOMY_STACK=0`) |", "|---|---|---|"]
     for key, label in (("wall_s", "wall seconds"), ("user_s", "user CPU seconds, with the compile-ahead child"),
                        ("sys_s", "system CPU seconds, with the child"),

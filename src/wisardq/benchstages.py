@@ -21,10 +21,7 @@ import numpy as np
 from numba import njit
 
 from wisardq.encoding import PATTERN_BITS, TABLE1_IS_LE, TABLE1_SENSOR, encode_sonar13_kernel
-from wisardq.rl import qlearning as Q
-from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import move_kernel, new_fan, sonar13_directions, sonar13_rays_fan
-from wisardq.sim.rollout import (
+from wisardq.loop.rollout import (
     P_ALPHA,
     P_EPS,
     P_GAMMA,
@@ -40,6 +37,9 @@ from wisardq.sim.rollout import (
     remember,
     run_batch,
 )
+from wisardq.rl import qlearning as Q
+from wisardq.sim.grid import GridIndex
+from wisardq.sim.robot import move_kernel, new_fan, sonar13_directions, sonar13_rays_fan
 from wisardq.wnn import autowisard_kernels as AW
 
 
@@ -79,7 +79,7 @@ def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors:
     """The rollout's learn step (its tags, the fired mirror) over each robot's recorded patterns.
 
     As in the rollout, a pattern the last step recognized is not learned again
-    (:func:`~wisardq.sim.rollout.recognized_again`). Returns (a sum of the states, the steps skipped so).
+    (:func:`~wisardq.loop.rollout.recognized_again`). Returns (a sum of the states, the steps skipped so).
     """
     total = 0
     skipped = 0

@@ -1,8 +1,8 @@
-"""Crash-safe runs: a single-robot :class:`~wisardq.runner.Session` saved and resumed exactly.
+"""Crash-safe runs: a single-robot :class:`~wisardq.loop.session.Session` saved and resumed exactly.
 
 A checkpoint is two files in the run folder, each written atomically (temp file, fsync, rename):
 
-* ``tally-<done>.npz`` - the run's :class:`~wisardq.tally.RunTally` after ``done`` cycles (counts,
+* ``tally-<done>.npz`` - the run's :class:`~wisardq.loop.tally.RunTally` after ``done`` cycles (counts,
   curves, coverage, path sample: plain arrays of a size fixed by the run, not by ``done``; loaded
   with ``allow_pickle=False``);
 * ``checkpoint.json`` - the run's arguments, ``done``, the robot's pose, the loop's current state,
@@ -32,9 +32,9 @@ from wisardq import knowledge
 from wisardq.config.settings import check_mapping, robot_params
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, safe_read
-from wisardq.runner import MAX_CYCLES, Session, resolve_world
+from wisardq.loop.session import MAX_CYCLES, Session, resolve_world
+from wisardq.loop.tally import MAX_HIT_POINTS, RunTally
 from wisardq.sim.robot import SimRobot
-from wisardq.tally import MAX_HIT_POINTS, RunTally
 
 CHECKPOINT = "checkpoint.json"
 FORMAT = "wisardq-checkpoint"

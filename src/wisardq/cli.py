@@ -94,12 +94,12 @@ def entry() -> int:
     shutdown skips its final collections over some 180,000 numba and matplotlib objects: 0.3-0.4 s
     of a 2 s ``wisardq run`` (docs/benchmarks.md). Exit handlers still run, and every file has been
     closed by then. Only the program does this; tests and library code call :func:`main`. It also
-    starts numba without its SciPy BLAS probe (:mod:`wisardq.numba_start`), and runs :func:`main`
-    with room on CPython's frame stack (:mod:`wisardq.roomy_stack`: numba's compiler recursing
+    starts numba without its SciPy BLAS probe (:mod:`wisardq.loop.numba_start`), and runs :func:`main`
+    with room on CPython's frame stack (:mod:`wisardq.loop.roomy_stack`: numba's compiler recursing
     back and forth across a stack chunk's end slowed a cold start).
     """
-    from wisardq.numba_start import skip_blas_probe
-    from wisardq.roomy_stack import call_with_room
+    from wisardq.loop.numba_start import skip_blas_probe
+    from wisardq.loop.roomy_stack import call_with_room
 
     skip_blas_probe()
     code = call_with_room(main)

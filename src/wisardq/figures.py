@@ -171,7 +171,7 @@ def trace(
     """The path over the world with hits marked (Figures 10 and 12).
 
     ``hits[i]`` marks a hit at ``poses[i + 1]``. A long run passes a sample of its path instead, with
-    the hit marks to draw as ``hit_at`` (x, y rows) and the number of hits as ``n_hits`` (wisardq.tally).
+    the hit marks to draw as ``hit_at`` (x, y rows) and the number of hits as ``n_hits`` (wisardq.loop.tally).
     """
     n_hits = int(np.sum(hits)) if n_hits is None else n_hits
     width = 700

@@ -3,7 +3,7 @@
 Curves hold one value per cycle. Runs longer than :data:`MAX_CURVE_POINTS` cycles store the curves
 downsampled to that many evenly spaced cycles (always including the last), with the sampled cycle
 numbers in ``curve_cycles`` so plots stay exact at the points they show. Everything comes from a
-:class:`~wisardq.tally.RunTally`, which ``wisardq run`` fills chunk by chunk as the run goes (bounded
+:class:`~wisardq.loop.tally.RunTally`, which ``wisardq run`` fills chunk by chunk as the run goes (bounded
 memory for any length of run) and :func:`compute` fills from a whole trace.
 """
 
@@ -17,10 +17,10 @@ import numpy as np
 
 from wisardq import __version__
 from wisardq.agent import SelfLearningAgent
+from wisardq.loop.session import Run
+from wisardq.loop.tally import COVERAGE_CELL_M, MAX_CURVE_POINTS, RunTally, curve_points
 from wisardq.robot import FORWARD
-from wisardq.runner import Run
 from wisardq.sim.robot import SimRobot
-from wisardq.tally import COVERAGE_CELL_M, MAX_CURVE_POINTS, RunTally, curve_points
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 
 __all__ = ["COVERAGE_CELL_M", "MAX_CURVE_POINTS", "compute", "curve_points", "from_tally", "tally_of"]

@@ -3,7 +3,7 @@
 A run folder's ``trace/`` holds ``trace-<first>-<end>.npz``: the record of cycles ``first + 1`` to
 ``end`` - ``actions``, ``hits``, ``rewards`` and, after each of those cycles, ``states``, ``events``,
 ``n_classes``, ``poses``, ``scores`` (the file that starts at cycle 0 has one more row of these first:
-the reading before the first cycle, as in :class:`wisardq.runner.Trace`). At most
+the reading before the first cycle, as in :class:`wisardq.loop.session.Trace`). At most
 :data:`FLUSH_CYCLES` cycles are held in memory; each file is written atomically, and a checkpoint
 writes out what is held, so a resumed run continues the files exactly where its checkpoint was and
 removes any written after it. :func:`read` puts the files back together.
@@ -19,8 +19,8 @@ import numpy as np
 
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest
-from wisardq.runner import Trace
-from wisardq.sim.rollout import BatchTrace
+from wisardq.loop.rollout import BatchTrace
+from wisardq.loop.session import Trace
 
 FOLDER = "trace"
 FLUSH_CYCLES = 100_000  # ~7 MB held at most

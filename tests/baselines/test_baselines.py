@@ -8,7 +8,7 @@ from wisardq.baselines import RandomPolicy, ReactivePolicy, SelfLearningPolicy, 
 from wisardq.baselines.compare import summarise
 from wisardq.baselines.episode import make_env, run_policy
 from wisardq.cli import main
-from wisardq.runner import resolve_world, simulate
+from wisardq.loop.session import resolve_world, simulate
 
 
 @pytest.mark.parametrize(("world", "kind", "cycles"), [("env1", "sonar13", 500), ("ev3-arena", "ev3", 250)])

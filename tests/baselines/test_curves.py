@@ -9,8 +9,8 @@ import pytest
 from wisardq import docsection
 from wisardq.baselines import curves as LC
 from wisardq.cli import main
+from wisardq.loop.session import resolve_world, simulate
 from wisardq.robot import FORWARD
-from wisardq.runner import resolve_world, simulate
 
 
 def compare(tmp_path, *args: str) -> int:

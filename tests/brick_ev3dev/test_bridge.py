@@ -330,7 +330,7 @@ def test_serve_port_in_use_exit_2():
     ids=["ev3-1", "ev3-7", "ev3-big", "sonar13-5"],
 )  # fmt: skip
 def test_closed_loop_bit_for_bit(tmp_path: Path, robot: str, world: str, preset: str, seed: int):
-    from wisardq.runner import simulate
+    from wisardq.loop.session import simulate
     from wisardq.sim.world import load_world
 
     run = simulate(load_world(world), robot, 250, seed, preset_name=preset)

@@ -128,7 +128,7 @@ def test_learning_continues_identically_across_the_hand_over(brick: ModuleType, 
 
 
 def test_a_new_run_from_knowledge_starts_from_a_new_reading(brick: ModuleType, tmp_path: Path):
-    # as wisardq.runner does: a loaded agent has no current state; start() learns the first reading
+    # as wisardq.loop.session does: a loaded agent has no current state; start() learns the first reading
     b = brick.Agent(brick.preset_config("paper-ev3", 9))
     b.start(brick.encode_ev3(10.0, True, False))
     path = tmp_path / "k.json"

@@ -9,7 +9,7 @@ from types import ModuleType
 import pytest
 
 from wisardq import knowledge
-from wisardq.runner import resolve_world, simulate
+from wisardq.loop.session import resolve_world, simulate
 
 from .conftest import assert_both_refuse
 

@@ -15,8 +15,8 @@ import wisardq.envs
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
 from wisardq.encoding import encode_ev3, encode_sonar13
+from wisardq.loop.session import resolve_world, simulate
 from wisardq.rl.rewards import TABLE2_SIM
-from wisardq.runner import resolve_world, simulate
 
 IDS = [wisardq.envs.SONAR_ID, wisardq.envs.EV3_ID]
 
@@ -184,7 +184,7 @@ def test_bad_arguments():
 
 def test_import_wisardq_stays_light_and_module_prefixed_ids_work():
     code = (
-        "import sys, wisardq, wisardq.agent, wisardq.runner\n"
+        "import sys, wisardq, wisardq.agent, wisardq.loop.session\n"
         "assert 'gymnasium' not in sys.modules and 'pygame' not in sys.modules\n"
         "import gymnasium as gym\n"
         "env = gym.make('wisardq.envs:wisardq/SonarRobot-v0')\n"

@@ -70,7 +70,7 @@ def save_checkpoint(folder: Path, cycles: int = 300, done: int = 100, seed: int 
     import inspect
 
     from wisardq import checkpoint
-    from wisardq.runner import Session, resolve_world
+    from wisardq.loop.session import Session, resolve_world
 
     streamed = {"streamed": True} if "streamed" in inspect.signature(Session.start).parameters else {}
     session = Session.start(resolve_world("env1"), "sonar13", cycles, [seed], **streamed)

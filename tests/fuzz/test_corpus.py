@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 
 from wisardq.bridge import RobotServer
-from wisardq.runner import make_robot, resolve_world
+from wisardq.loop.session import make_robot, resolve_world
 
 from . import corpus, replay
 

@@ -10,6 +10,7 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
 from wisardq.experiments import navigation as nav
+from wisardq.loop.session import make_robot, resolve_world, simulate, simulate_batch
 from wisardq.rl.intrinsic import (
     M_CLOCK,
     M_HELD,
@@ -22,7 +23,6 @@ from wisardq.rl.intrinsic import (
     visit,
 )
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT
-from wisardq.runner import make_robot, resolve_world, simulate, simulate_batch
 
 NAV_INTRINSIC = dataclasses.replace(preset("nav"), reward="intrinsic")
 

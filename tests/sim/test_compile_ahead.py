@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from wisardq.config.presets import preset
-from wisardq.sim import compile_ahead
-from wisardq.sim.rollout import (
+from wisardq.loop import compile_ahead
+from wisardq.loop.rollout import (
     I_PARTIAL,
     I_RELATIVE,
     N_IPAR,

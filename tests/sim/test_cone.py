@@ -9,8 +9,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wisardq.loop.session import resolve_world
 from wisardq.rng import SplitMix64
-from wisardq.runner import resolve_world
 from wisardq.sim.cone import cast_cones, cast_cones_brute, cone_circle, cone_segment
 from wisardq.sim.grid import build_grid
 from wisardq.sim.robot import SimRobot

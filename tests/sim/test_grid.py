@@ -68,7 +68,7 @@ def test_a_fan_of_rays_equals_one_ray_at_a_time(
 
 @pytest.mark.parametrize("world", ["env1", "env2", "ev3-arena"])
 def test_sonar13_fan_equals_the_grid_walk_in_the_built_in_worlds(world: str) -> None:
-    from wisardq.runner import resolve_world
+    from wisardq.loop.session import resolve_world
     from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS
     from wisardq.sim.robot import DEG, SONAR13_FIRST_DEG, SONAR13_SPACING_DEG, sonar13_kernel
 

@@ -5,10 +5,10 @@ import pytest
 
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset, preset_body
+from wisardq.loop.rollout import AgentArrays, run_batch
+from wisardq.loop.session import SIM_STREAM, resolve_world, simulate, simulate_batch
 from wisardq.rng import derive_seed
-from wisardq.runner import SIM_STREAM, resolve_world, simulate, simulate_batch
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import AgentArrays, run_batch
 
 
 @pytest.mark.parametrize(
@@ -115,7 +115,7 @@ def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
 
 def test_a_repeat_is_recognized_only_for_the_very_same_pattern_after_a_recognized_step():
     from wisardq.encoding import PATTERN_BITS
-    from wisardq.sim.rollout import no_pattern_recognized, recognized_again, remember
+    from wisardq.loop.rollout import no_pattern_recognized, recognized_again, remember
     from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 
     rng = np.random.default_rng(0)

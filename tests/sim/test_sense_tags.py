@@ -7,7 +7,7 @@ import pytest
 from wisardq.agent import SelfLearningAgent
 from wisardq.bench import poly_world
 from wisardq.config.presets import preset, preset_body
-from wisardq.sim import rollout as R
+from wisardq.loop import rollout as R
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import load_world
 

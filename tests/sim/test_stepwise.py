@@ -10,10 +10,10 @@ import pytest
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
+from wisardq.loop.rollout import AgentArrays, run_batch
+from wisardq.loop.session import make_robot, resolve_world, simulate, simulate_batch
+from wisardq.loop.stepwise import run_stepwise
 from wisardq.rl.learners import LEARNERS
-from wisardq.runner import make_robot, resolve_world, simulate, simulate_batch
-from wisardq.sim.rollout import AgentArrays, run_batch
-from wisardq.sim.stepwise import run_stepwise
 from wisardq.wnn.state_makers import STATE_MAKERS
 
 PAIRINGS = list(itertools.product(STATE_MAKERS, LEARNERS))

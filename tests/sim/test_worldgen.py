@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from wisardq.runner import simulate
+from wisardq.loop.session import simulate
 from wisardq.sim.params import EV3_RADIUS_M, SONAR13_RADIUS_M
 from wisardq.sim.world import World, coverage_cells, load_world
 from wisardq.sim.worldgen import KINDS, generate_world, generated_world, world_yaml

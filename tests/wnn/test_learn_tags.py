@@ -4,7 +4,7 @@ step, bit for bit, for every combination; and the fused rollout picks the tags i
 import numpy as np
 import pytest
 
-from wisardq.sim.rollout import I_PARTIAL, I_RELATIVE, learn_tags
+from wisardq.loop.rollout import I_PARTIAL, I_RELATIVE, learn_tags
 from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.autowisard import AutoWiSARD
 
@@ -74,7 +74,7 @@ def test_the_mirror_scores_as_the_rams_do():
 def test_the_fused_rollout_keeps_its_mirror_true_to_its_rams():
     """After thousands of learn steps in a batch, the mirror the kernels kept is the one the RAMs give."""
     from wisardq import bench
-    from wisardq.sim.rollout import run_batch
+    from wisardq.loop.rollout import run_batch
 
     world = bench.peer_world()
     arrays = bench.make_arrays(world, 3)

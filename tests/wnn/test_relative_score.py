@@ -8,8 +8,8 @@ from sklearn.datasets import load_digits
 
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
+from wisardq.loop.session import SIM_STREAM, resolve_world, simulate
 from wisardq.rng import derive_seed
-from wisardq.runner import SIM_STREAM, resolve_world, simulate
 from wisardq.sim.robot import SimRobot
 from wisardq.wnn import AutoWiSARD
 

@@ -2,7 +2,7 @@
 
 ``wisardq compare --presets paper-sim,nav --cycles N`` runs every preset (with any ``--set``
 settings) for N cycles on every seed, all seeds of a preset in one compiled call
-(:func:`wisardq.runner.simulate_batch`), and cuts each run into consecutive blocks of ``block``
+(:func:`wisardq.loop.session.simulate_batch`), and cuts each run into consecutive blocks of ``block``
 cycles (the last one shorter when ``block`` does not divide N). Per block and seed:
 
 - **hit rate**: blocked forward moves per cycle of the block;
@@ -24,8 +24,8 @@ import numpy as np
 
 from wisardq.config.presets import PRESETS
 from wisardq.config.settings import Setting, agent_config, robot_params
+from wisardq.loop.session import DEFAULT_WORLD, resolve_world, simulate_batch
 from wisardq.robot import FORWARD
-from wisardq.runner import DEFAULT_WORLD, resolve_world, simulate_batch
 
 BAND = (2.5, 97.5)  # percent: the band holds the middle 95 % of seeds
 FIGURES = (("hit_rate", "hit rate"), ("forward_share", "forward share"))

@@ -155,7 +155,7 @@ def run_curves(args: argparse.Namespace) -> int:
     from wisardq.config import settings as S
     from wisardq.config.presets import PRESETS
     from wisardq.files import atomic
-    from wisardq.runner import DEFAULT_WORLD, resolve_world
+    from wisardq.loop.session import DEFAULT_WORLD, resolve_world
 
     names = [t.strip() for t in args.presets.split(",") if t.strip()]
     bad = [n for n in names if n not in PRESETS]

@@ -39,6 +39,8 @@ from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
 from wisardq.knowledge import KnowledgeError
+from wisardq.loop import compile_ahead
+from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.runfolder import (
     Place,
@@ -52,8 +54,6 @@ from wisardq.runfolder import (
     remove_owned,
     replacing_folder,
 )
-from wisardq.runner import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
-from wisardq.sim import compile_ahead
 from wisardq.sim.world import World
 from wisardq.stopping import StopRequests, exit_code
 from wisardq.trace_stream import TraceWriter

@@ -105,7 +105,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq.runner import DEFAULT_WORLD, make_robot, resolve_world
+    from wisardq.loop.session import DEFAULT_WORLD, make_robot, resolve_world
     from wisardq.sim.robot import SimRobot
 
     token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)

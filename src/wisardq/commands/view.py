@@ -15,7 +15,7 @@ from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.config.presets import PRESETS, ROBOTS
 from wisardq.errors import UsageError
-from wisardq.runner import DEFAULT_WORLD, resolve_world
+from wisardq.loop.session import DEFAULT_WORLD, resolve_world
 
 
 def add_parser(sub: Any) -> None:
@@ -35,7 +35,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq.live import LiveRun
+    from wisardq.loop.live import LiveRun
     from wisardq.sim.render import Viewer, render_rgb
 
     world = resolve_world(args.world or DEFAULT_WORLD[args.robot])

@@ -21,7 +21,7 @@ from wisardq.cliargs import seed as seed_arg
 from wisardq.errors import UsageError
 from wisardq.files import manifest, target_lock
 from wisardq.files.disk import cannot_write
-from wisardq.runner import resolve_world
+from wisardq.loop.session import resolve_world
 from wisardq.sim.world import World, builtin_worlds, load_world
 
 GENERATE = "generate"

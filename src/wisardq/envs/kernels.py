@@ -1,12 +1,12 @@
 """Compiled steps of the robot environments: one robot (:func:`step_one`) and a batch in parallel.
 
-Both run :func:`wisardq.sim.rollout.body_cycle`, the body's part of the paper's loop that the
+Both run :func:`wisardq.loop.rollout.body_cycle`, the body's part of the paper's loop that the
 fused rollout runs too (Figure 7, one cycle): ``move_kernel`` (a blocked forward move is a hit),
 the reward of Table 2 / Table 5 with the last-spin rule, then the sensor kernel and the Table 1 /
 Table 4 encoder. The single environment and the vector environment call
 the same :func:`step_one`, so a vector of N equals N single environments bit for bit (tested).
 
-``par`` is a float row in the column layout of :mod:`wisardq.sim.rollout` (``P_STEP`` ...
+``par`` is a float row in the column layout of :mod:`wisardq.loop.rollout` (``P_STEP`` ...
 ``P_THRESHOLD``; the learner columns are unused here).
 """
 
@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from wisardq.loop.rollout import SENSE_ANY, body_cycle, sense_encode
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import one_cast_fan
-from wisardq.sim.rollout import SENSE_ANY, body_cycle, sense_encode
 
 
 @njit(cache=True)

@@ -17,10 +17,10 @@ from gymnasium import spaces
 
 from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import EV3_OBSTACLE_CM, PATTERN_BITS
+from wisardq.loop.rollout import KIND_CODES, N_PAR, P_BEAM, P_RADIUS, P_RANGE, P_REACH, P_SPIN, P_STEP, P_THRESHOLD
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import KIND_CODES, N_PAR, P_BEAM, P_RADIUS, P_RANGE, P_REACH, P_SPIN, P_STEP, P_THRESHOLD
 from wisardq.sim.world import FREE_POSE_TRIES, World, WorldError, load_world
 
 from .kernels import sense_one, step_one

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from wisardq import figures
-from wisardq.runner import Run
+from wisardq.loop.session import Run
 
 CONFIDENCE = 0.95
 BOOTSTRAP_SEED = 13

@@ -20,7 +20,7 @@ from wisardq.experiments.common import (
     seed_range,
     trace_figure,
 )
-from wisardq.runner import Run, resolve_world, simulate_batch
+from wisardq.loop.session import Run, resolve_world, simulate_batch
 
 CYCLES = 500
 PAPER_STATES = 17

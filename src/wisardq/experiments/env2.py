@@ -14,7 +14,7 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.experiments.common import Result, band_row, mean_curve_figure, median_ci, trace_figure
-from wisardq.runner import Run, resolve_world, simulate_batch
+from wisardq.loop.session import Run, resolve_world, simulate_batch
 
 CYCLES = 500
 PAPER_NEW_STATES = 3

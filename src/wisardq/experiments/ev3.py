@@ -18,7 +18,7 @@ from wisardq.experiments.common import (
     patterns_figure,
     trace_figure,
 )
-from wisardq.runner import resolve_world, simulate_batch
+from wisardq.loop.session import resolve_world, simulate_batch
 
 CYCLES = 250
 PAPER_STATES = 6

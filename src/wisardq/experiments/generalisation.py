@@ -25,7 +25,7 @@ generator states (and the epsilon clock) its knowledge recorded, as a knowledge 
 Why a compiled tabular learner here: ``TabularQPolicy`` runs through the Gymnasium environment one
 Python step at a time with the paper preset's Q parameters, and its table cannot be carried into
 the batched kernel. :func:`tabular_rollout_kernel` is the fused rollout of
-:mod:`wisardq.sim.rollout` (the same ``body_cycle``, ``epsilon_at``, ``act`` and ``update``, in the
+:mod:`wisardq.loop.rollout` (the same ``body_cycle``, ``epsilon_at``, ``act`` and ``update``, in the
 same order and on the same generators) with ``AutoWiSARD.learn`` replaced by an exact lookup of
 the pattern in an open-addressing hash table (key = the 30 bits as an integer). A pattern seen
 for the first time gets the next state and a zero Q row, as ``TabularQPolicy`` does.
@@ -63,11 +63,7 @@ from wisardq.config.presets import preset
 from wisardq.encoding import PATTERN_BITS
 from wisardq.experiments.common import Estimate, mean_ci
 from wisardq.experiments.navigation import generated_worlds
-from wisardq.rl import qlearning as Q
-from wisardq.runner import Session, Trace, make_robot, resolve_world
-from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import new_fan
-from wisardq.sim.rollout import (
+from wisardq.loop.rollout import (
     I_EPS_CYCLES,
     I_KIND,
     I_LAST_SPIN,
@@ -82,6 +78,10 @@ from wisardq.sim.rollout import (
     choose_action,
     sense_encode,
 )
+from wisardq.loop.session import Session, Trace, make_robot, resolve_world
+from wisardq.rl import qlearning as Q
+from wisardq.sim.grid import GridIndex
+from wisardq.sim.robot import new_fan
 from wisardq.sim.world import World
 
 PRESETS = ("paper-sim", "nav")
@@ -137,7 +137,7 @@ def tabular_rollout_kernel(
     out_created: np.ndarray,
     out_hits: np.ndarray,
 ) -> None:
-    """:func:`wisardq.sim.rollout.rollout_kernel` with the state an exact lookup of the pattern.
+    """:func:`wisardq.loop.rollout.rollout_kernel` with the state an exact lookup of the pattern.
 
     ``out_states`` / ``out_created`` have C + 1 entries (entry 0: the first reading, when the robot
     had no state yet; else -1 / False), ``out_hits`` C.

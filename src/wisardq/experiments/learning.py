@@ -16,8 +16,8 @@ import numpy as np
 
 from wisardq import figures
 from wisardq.experiments.common import Result, Row, band_row, mean_ci
+from wisardq.loop.session import Run, resolve_world, simulate_batch
 from wisardq.robot import FORWARD
-from wisardq.runner import Run, resolve_world, simulate_batch
 
 CYCLES = 2000
 WINDOW = 500

@@ -1,7 +1,7 @@
 """How AutoWiSARD learned: how often each rule of Figure 6 fires, and what theta and partial learning change.
 
 Two tables for ``REPORT.md`` (section "How AutoWiSARD learned"), both over held-out report seeds in
-env1, from the trace of every learn step (:attr:`wisardq.runner.Trace.scores` and ``events``):
+env1, from the trace of every learn step (:attr:`wisardq.loop.session.Trace.scores` and ``events``):
 
 1. per preset (``paper-sim``, ``nav``) and run length: the share of learn steps that created,
    trained or recognised, the share of classes that absorbed more than one pattern, and the
@@ -23,7 +23,7 @@ from wisardq import plots
 from wisardq.config.presets import PRESETS
 from wisardq.experiments import learning
 from wisardq.experiments.common import Result
-from wisardq.runner import Run, resolve_world, simulate_batch
+from wisardq.loop.session import Run, resolve_world, simulate_batch
 from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 
 WORLD = "env1"

@@ -1,6 +1,6 @@
 """Running chunks of a sweep: many runs, different settings, one batched kernel call per chunk.
 
-:func:`wisardq.runner.simulate_batch` advances B robots that share one configuration. A sweep's chunk
+:func:`wisardq.loop.session.simulate_batch` advances B robots that share one configuration. A sweep's chunk
 mixes settings (any values that keep the array shapes: same tuple size and class cap), so
 :func:`simulate_mixed` does the same steps with one configuration and one robot body per run. Each
 robot's run depends only on its own setting and seed, not on the rest of its batch, so a run gives
@@ -18,8 +18,8 @@ from typing import Any
 
 from wisardq import metrics
 from wisardq.config.presets import PRESETS
+from wisardq.loop.session import SIM_STREAM, Run, Session, Trace, make_agent
 from wisardq.rng import derive_seed
-from wisardq.runner import SIM_STREAM, Run, Session, Trace, make_agent
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
 from wisardq.sweep.spec import RunSpec, Setting, Spec, agent_config, robot_params, shape_key

@@ -66,7 +66,7 @@ from wisardq.config.settings import suggest as _suggest
 from wisardq.errors import UsageError
 from wisardq.files import safe_read
 from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
-from wisardq.runner import DEFAULT_CYCLES, MAX_CYCLES
+from wisardq.loop.session import DEFAULT_CYCLES, MAX_CYCLES
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
 
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")

@@ -4,7 +4,7 @@ On an empty numba cache most of a ``wisardq run`` is numba compiling the fused r
 kernel after another on one core. Its two biggest parts do not depend on each other: the body
 (``rollout.body_cycle``: move, collision, sensors, encoder - it needs the world) and the learn
 step (``rollout.learn_state``: AutoWiSARD and the Q-table's growth - it needs only the preset's
-score and training). So :func:`start` launches ``python -m wisardq.sim.compile_ahead`` to compile
+score and training). So :func:`start` launches ``python -m wisardq.loop.compile_ahead`` to compile
 the learn step into numba's cache while this process loads the world and compiles the body;
 :meth:`LearnAhead.finish` then waits for it, and the rollout loads the learn step from the cache
 instead of compiling it. Nothing changes in what runs: the same kernels, the same cache.
@@ -27,9 +27,9 @@ import numpy as np
 
 from wisardq.config.presets import AgentConfig
 from wisardq.encoding import PATTERN_BITS
+from wisardq.loop.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import FAN_CACHE_SIZE
-from wisardq.sim.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag
 from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, effective_autowisard_config
 
@@ -48,7 +48,7 @@ def learn_signature(score: np.ndarray, train: np.ndarray) -> tuple[Any, ...]:
     """The argument types the fused rollout calls ``learn_state`` with, for these AW.SCORE_* / AW.TRAIN_* tags.
 
     Only dtypes, dimensions and layouts make a numba signature, so small arrays stand in for a
-    robot's (the types of :class:`~wisardq.sim.rollout.AgentArrays` rows and the rollout's scratch).
+    robot's (the types of :class:`~wisardq.loop.rollout.AgentArrays` rows and the rollout's scratch).
     """
     i64 = np.zeros(3, dtype=np.int64)
     rams, mirror = np.zeros((1, 1, 1), dtype=np.uint32), np.zeros((1, 1, 1), dtype=np.uint64)
@@ -105,7 +105,7 @@ def start(score: str, training: str, n_rams: int, *, fused: bool = True) -> Lear
         return LearnAhead()
     if learn_step_cached(learn_signature(*learn_step_tags(score, training, n_rams))):
         return LearnAhead()
-    cmd = [sys.executable, "-m", "wisardq.sim.compile_ahead", score, training, str(n_rams)]
+    cmd = [sys.executable, "-m", "wisardq.loop.compile_ahead", score, training, str(n_rams)]
     try:
         child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     except OSError:
@@ -127,6 +127,6 @@ def compile_learn_step(score: str, training: str, n_rams: int) -> None:
 
 
 if __name__ == "__main__":
-    from wisardq.roomy_stack import call_with_room
+    from wisardq.loop.roomy_stack import call_with_room
 
     call_with_room(lambda: compile_learn_step(sys.argv[1], sys.argv[2], int(sys.argv[3])))

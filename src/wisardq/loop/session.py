@@ -18,12 +18,12 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
 from wisardq.errors import UsageError
+from wisardq.loop.rollout import AgentArrays, BatchTrace, run_batch
+from wisardq.loop.stepwise import run_stepwise
+from wisardq.loop.tally import RunTally
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import AgentArrays, BatchTrace, run_batch
-from wisardq.sim.stepwise import run_stepwise
 from wisardq.sim.world import World, WorldError, load_world
-from wisardq.tally import RunTally
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
 DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250}  # the paper's run lengths (§IV-B, §VI)
@@ -217,7 +217,7 @@ class Session:
         robot_params: dict[str, Any] | None = None,
         streamed: bool = False,
     ) -> Session:
-        """New runs; ``streamed`` keeps a :class:`~wisardq.tally.RunTally` per robot instead of its trace."""
+        """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace."""
         if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
             raise UsageError(f"cycles must be an integer in [1, {MAX_CYCLES:.0e}], got {cycles!r}")
         if not seeds:

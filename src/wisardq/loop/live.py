@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wisardq.loop.session import DEFAULT_CYCLES, make_agent, make_robot
 from wisardq.robot import ACTIONS
-from wisardq.runner import DEFAULT_CYCLES, make_agent, make_robot
 from wisardq.sim.render import Frame
 from wisardq.sim.world import World
 

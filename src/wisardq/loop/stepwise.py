@@ -1,8 +1,8 @@
 """Every pairing, cycle by cycle: :class:`~wisardq.agent.SelfLearningAgent.cycle` on simulated robots (issue 16).
 
-The fused rollout (:mod:`wisardq.sim.rollout`) compiles the paper's pairing - AutoWiSARD (or
+The fused rollout (:mod:`wisardq.loop.rollout`) compiles the paper's pairing - AutoWiSARD (or
 ClusWiSARD) with Q-learning - into one loop. The other state makers and learners run here, through
-the step-by-step agent, and give the same records (:class:`~wisardq.sim.rollout.BatchTrace`), so
+the step-by-step agent, and give the same records (:class:`~wisardq.loop.rollout.BatchTrace`), so
 the runner, the tallies, checkpoints and sweeps do not care which path ran. For a fused pairing
 both paths give the same run bit for bit (tests/sim/test_stepwise.py).
 """
@@ -10,12 +10,13 @@ both paths give the same run bit for bit (tests/sim/test_stepwise.py).
 from __future__ import annotations
 
 from wisardq.agent import EVENT_CODES, SelfLearningAgent
+from wisardq.loop.rollout import BatchTrace
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.rollout import BatchTrace
 
 
 def run_stepwise(agents: list[SelfLearningAgent], robots: list[SimRobot], cycles: int) -> BatchTrace:
-    """Advance each robot ``cycles`` cycles with its agent; the records :func:`~wisardq.sim.rollout.run_batch` keeps."""
+    """Advance each robot ``cycles`` cycles with its agent; the records :func:`~wisardq.loop.rollout.run_batch`
+    keeps."""
     out = BatchTrace.empty(len(agents), cycles)
     for b, (agent, robot) in enumerate(zip(agents, robots, strict=True)):
         event = -1
