@@ -47,9 +47,9 @@ import numba
 import numpy as np
 from sklearn.datasets import load_digits
 
-from wisardq import docsection
 from wisardq.bench import autowisard_step, machine
 from wisardq.errors import UsageError
+from wisardq.output import docsection
 from wisardq.wnn import WiSARD
 from wisardq.wnn.autowisard import AutoWiSARD, AutoWiSARDConfig
 

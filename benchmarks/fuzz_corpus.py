@@ -6,7 +6,7 @@ a live ``RobotServer`` (with and without a token), and writes the raw results an
 
     .venv/bin/python benchmarks/fuzz_corpus.py [--out docs/fuzz] [--doc docs/reliability.md]
 
-``--doc`` rewrites the generated section ``fuzz`` of that file (:mod:`wisardq.docsection`).
+``--doc`` rewrites the generated section ``fuzz`` of that file (:mod:`wisardq.output.docsection`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wisardq import docsection
+from wisardq.output import docsection
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests" / "fuzz"))
@@ -29,7 +29,7 @@ sys.path.insert(0, str(ROOT / "tests" / "fuzz"))
 import corpus  # noqa: E402  (tests/fuzz, put on the path above)
 import replay  # noqa: E402
 
-SECTION = "fuzz"  # the generated section of --doc (wisardq.docsection)
+SECTION = "fuzz"  # the generated section of --doc (wisardq.output.docsection)
 
 
 def server_rows() -> list[dict[str, Any]]:

@@ -23,11 +23,11 @@ import sys
 import time
 from pathlib import Path
 
-from wisardq import docsection
 from wisardq.config.presets import PRESETS
 from wisardq.errors import UsageError
 from wisardq.experiments import generalisation as gen
 from wisardq.experiments.seeds import GENERALISATION_SEEDS, describe
+from wisardq.output import docsection
 
 
 def report(res: gen.Result, command: str, wall_s: float) -> list[str]:

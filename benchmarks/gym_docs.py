@@ -30,8 +30,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from wisardq import docsection
 from wisardq.errors import UsageError
+from wisardq.output import docsection
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = 5

@@ -31,11 +31,11 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq import docsection
 from wisardq.config.presets import PRESETS
 from wisardq.errors import UsageError
 from wisardq.experiments import navigation as nav
 from wisardq.experiments.seeds import NAV_CALIBRATION_SEEDS, describe
+from wisardq.output import docsection
 
 HIT_RATIO_TARGET = 2.0
 

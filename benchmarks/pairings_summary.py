@@ -294,7 +294,7 @@ def main() -> None:
     args = ap.parse_args()
     if args.gym:
         collect_gym(args.jobs)
-    from wisardq import docsection
+    from wisardq.output import docsection
 
     for f in args.into:
         text = f.read_text()

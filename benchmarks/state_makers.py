@@ -29,10 +29,10 @@ from typing import Any
 
 import numpy as np
 
-from wisardq import docsection
 from wisardq.bench import machine
 from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import encode_sonar13
+from wisardq.output import docsection
 from wisardq.sim.robot import SimRobot
 from wisardq.wnn.autowisard import AutoWiSARDConfig
 from wisardq.wnn.state_makers import STATE_MAKERS, StateMakerOptions, make_state_maker

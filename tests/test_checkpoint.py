@@ -11,14 +11,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from wisardq import checkpoint
 from wisardq.cli import main
 from wisardq.config.presets import PRESETS
 from wisardq.config.settings import agent_config, parse_assignments
 from wisardq.errors import UsageError
 from wisardq.knowledge import KnowledgeError
 from wisardq.loop.session import Session, resolve_world
-from wisardq.metrics import read_without_timing
+from wisardq.output import checkpoint
+from wisardq.output.metrics import read_without_timing
 
 CYCLES, DONE = 3000, 1200
 

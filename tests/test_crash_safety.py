@@ -14,7 +14,7 @@ import pytest
 
 from wisardq.cli import main
 from wisardq.files.manifest import NAME as MANIFEST
-from wisardq.metrics import read_without_timing
+from wisardq.output.metrics import read_without_timing
 
 CYCLES = "30000"
 EVERY = "2000"

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from doc_figures import benchmark_script
-from wisardq import docsection
 from wisardq.errors import UsageError
 from wisardq.experiments.navigation import Cell
+from wisardq.output import docsection
 
 ROOT = Path(__file__).parents[1]
 

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from doc_figures import NUMBER, benchmark_script, json_numbers
-from wisardq import docsection
 from wisardq.commands.gym import CURVE_WINDOW, _config, _pairs
+from wisardq.output import docsection
 
 ROOT = Path(__file__).parents[1]
 DOC = ROOT / "docs" / "gym.md"

@@ -9,11 +9,12 @@ import json
 import numpy as np
 import pytest
 
-from wisardq import knowledge, metrics
+from wisardq import knowledge
 from wisardq.config.presets import PRESETS
 from wisardq.experiments.navigation import last_window
 from wisardq.experiments.seeds import TEST_SEEDS
 from wisardq.loop.session import resolve_world, simulate, simulate_batch
+from wisardq.output import metrics
 
 SEEDS = list(TEST_SEEDS[:10])
 CYCLES, WINDOW = 6_000, 1_000

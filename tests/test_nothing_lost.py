@@ -16,8 +16,8 @@ import pytest
 from wisardq.cli import main
 from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.loop.session import Session
-from wisardq.metrics import read_without_timing
-from wisardq.runfolder import OWNER, safe_part
+from wisardq.output.metrics import read_without_timing
+from wisardq.output.runfolder import OWNER, safe_part
 
 CYCLES = "30000"
 
@@ -168,8 +168,8 @@ def test_the_trace_streams_to_disk_and_survives_a_stop_and_a_resume(tmp_path, mo
                                                                       files_at_stop):  # fmt: skip
     """--trace: the per-cycle record in chunk files equals the in-memory trace of the same run, also
     when the run was stopped by a signal (no checkpoints asked for) and resumed."""
-    from wisardq import trace_stream
     from wisardq.loop.session import resolve_world, simulate
+    from wisardq.output import trace_stream
 
     monkeypatch.setattr(trace_stream, "FLUSH_CYCLES", 7_000)  # several files, the last cut short by the stop
     want = simulate(resolve_world("env1"), "sonar13", 30_000, 3).trace
@@ -215,7 +215,7 @@ def test_a_run_of_10_to_the_12_cycles_is_a_clear_refusal_or_runs_in_bounded_memo
 
 
 def test_replacing_a_run_folder_swaps_it_whole(tmp_path):
-    from wisardq.runfolder import commit, prepare, seal
+    from wisardq.output.runfolder import commit, prepare, seal
 
     out = tmp_path / "run"
     out.mkdir()
@@ -241,7 +241,7 @@ def test_a_run_folder_is_a_folder_of_its_own(tmp_path, monkeypatch, capsys, targ
 def test_the_staging_folder_is_gone_before_the_checkpoint_is(tmp_path, monkeypatch, capsys, reference):
     """A kill after the checkpoint is cleared leaves a finished run, which nothing resumes: nothing
     hidden may be left beside it then (a crash-safety trial once found ``.run.staging`` there)."""
-    from wisardq import checkpoint
+    from wisardq.output import checkpoint
 
     clear = checkpoint.clear
     seen = []
@@ -263,7 +263,7 @@ def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, scratch_mount)
     """Stopped while it is removed, a temporary folder must still be one the next run may remove: its
     owner record goes last, and stays while anything else does (here a mount point, which removal
     never empties or removes)."""
-    from wisardq import runfolder
+    from wisardq.output import runfolder
 
     d = runfolder.owned_folder(tmp_path / ".run.staging")
     for name in ("a.tmp", "b.tmp", "zz.tmp"):
@@ -281,7 +281,7 @@ def test_a_temporary_folder_loses_its_owner_record_last(tmp_path, scratch_mount)
 
 def test_a_run_stopped_while_it_cleared_its_checkpoint_resumes_to_a_clean_finished_folder(
         tmp_path, monkeypatch, capsys, reference):  # fmt: skip
-    from wisardq import checkpoint
+    from wisardq.output import checkpoint
 
     def killed_midway(folder):  # clear() removes the tally first; the kill comes before checkpoint.json goes
         for f in folder.glob("tally-*.npz"):

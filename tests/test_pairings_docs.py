@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from doc_figures import benchmark_script
-from wisardq import docsection
+from wisardq.output import docsection
 from wisardq.sweep import load_spec
 
 ROOT = Path(__file__).parents[1]

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from wisardq.figures import pattern_mosaic
+from wisardq.output.figures import pattern_mosaic
 
 
 def test_mosaic_places_every_state_in_its_tile():
@@ -17,7 +17,7 @@ def test_mosaic_places_every_state_in_its_tile():
 
 
 def test_ticks_are_round_and_inside_the_range():
-    from wisardq.figures import nice_ticks
+    from wisardq.output.figures import nice_ticks
 
     assert nice_ticks(0, 500) == [0, 100, 200, 300, 400, 500]
     assert nice_ticks(-0.05, 6.05) == [0, 1, 2, 3, 4, 5, 6]
@@ -27,7 +27,7 @@ def test_ticks_are_round_and_inside_the_range():
 def test_trace_marks_hits_in_red_and_only_then(tmp_path):
     from PIL import Image
 
-    from wisardq.figures import RED, trace
+    from wisardq.output.figures import RED, trace
     from wisardq.sim.world import load_world
 
     world = load_world("env1")
@@ -49,7 +49,7 @@ def test_trace_marks_hits_in_red_and_only_then(tmp_path):
 def test_patterns_draw_set_cells_dark_and_one_tile_per_state(tmp_path):
     from PIL import Image
 
-    from wisardq.figures import patterns
+    from wisardq.output.figures import patterns
 
     patterns(tmp_path / "p.png", [np.ones(30)], "one")
     dark_one = (np.asarray(Image.open(tmp_path / "p.png").convert("L")) < 40).sum()

@@ -5,12 +5,13 @@ from pathlib import Path
 
 import pytest
 
-from wisardq import checkpoint, knowledge
+from wisardq import knowledge
 from wisardq.cli import main
 from wisardq.config import settings
 from wisardq.config.presets import preset
 from wisardq.knowledge import KnowledgeError
 from wisardq.loop.session import resolve_world, simulate
+from wisardq.output import checkpoint
 
 
 def run(*args: str) -> int:

@@ -74,7 +74,7 @@ def test_the_memory_of_a_tally_does_not_grow_with_the_run():
 
 
 def test_a_streamed_run_has_the_metrics_of_its_whole_trace():
-    from wisardq import metrics
+    from wisardq.output import metrics
 
     world = resolve_world("env1")
     run = simulate(world, "sonar13", 3000, 5)

@@ -240,7 +240,8 @@ from wisardq.loop.numba_start import skip_blas_probe
 t = time.perf_counter(); skip_blas_probe(); mark("import numba's NumPy implementations (no BLAS probe)", t)
 import functools
 from numba.core import dispatcher
-from wisardq import figures, knowledge
+from wisardq import knowledge
+from wisardq.output import figures
 def wrap(obj, name, label):
     f = getattr(obj, name)
     @functools.wraps(f)

@@ -4,7 +4,7 @@
 Markdown table (``bench.md``); the run it replaces moves to ``history/<date>.json`` and ``.md``.
 ``wisardq bench --render docs/bench/ --into README.md docs/benchmarks.md`` rewrites the marked
 sections of those files from the raw JSON alone, so every speed figure in them has its raw data
-in the repository (issue 17, item 3). A marked section is a :mod:`wisardq.docsection` section
+in the repository (issue 17, item 3). A marked section is a :mod:`wisardq.output.docsection` section
 named ``bench-NAME``::
 
     <!-- generated:bench-NAME by `wisardq bench --render docs/bench --into ...`; do not edit -->
@@ -27,8 +27,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from wisardq import docsection
 from wisardq.errors import UsageError
+from wisardq.output import docsection
 
 RAW = "bench.json"
 TABLE = "bench.md"

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from wisardq import metrics
 from wisardq.baselines import RandomPolicy, ReactivePolicy, SelfLearningPolicy, TabularQPolicy
 from wisardq.baselines.compare import summarise
 from wisardq.baselines.episode import make_env, run_policy
 from wisardq.cli import main
 from wisardq.loop.session import resolve_world, simulate
+from wisardq.output import metrics
 
 
 @pytest.mark.parametrize(("world", "kind", "cycles"), [("env1", "sonar13", 500), ("ev3-arena", "ev3", 250)])

@@ -6,10 +6,10 @@ import json
 import numpy as np
 import pytest
 
-from wisardq import docsection
 from wisardq.baselines import curves as LC
 from wisardq.cli import main
 from wisardq.loop.session import resolve_world, simulate
+from wisardq.output import docsection
 from wisardq.robot import FORWARD
 
 

@@ -69,8 +69,8 @@ def save_checkpoint(folder: Path, cycles: int = 300, done: int = 100, seed: int 
     """The checkpoint ``wisardq run --checkpoint-every`` leaves after ``done`` of ``cycles`` cycles."""
     import inspect
 
-    from wisardq import checkpoint
     from wisardq.loop.session import Session, resolve_world
+    from wisardq.output import checkpoint
 
     streamed = {"streamed": True} if "streamed" in inspect.signature(Session.start).parameters else {}
     session = Session.start(resolve_world("env1"), "sonar13", cycles, [seed], **streamed)

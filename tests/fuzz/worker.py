@@ -45,7 +45,7 @@ def _digest(path: str) -> str | None:
 def run_case(case: dict[str, Any], time_limit: int) -> dict[str, Any]:
     from wisardq.cli import main
     from wisardq.errors import UsageError
-    from wisardq.runfolder import seal
+    from wisardq.output.runfolder import seal
     from wisardq.sweep.spec import load_spec
 
     before = {p: _digest(p) for p in case["inputs"]}

@@ -8,7 +8,7 @@ import pytest
 
 from wisardq.cli import main
 from wisardq.files.safe_read import MAX_DEPTH, MAX_WORLD_BYTES
-from wisardq.metrics import COVERAGE_CELL_M
+from wisardq.output.metrics import COVERAGE_CELL_M
 from wisardq.sim.world import (
     MAX_OBJECTS,
     MAX_POINTS,

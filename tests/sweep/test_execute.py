@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from wisardq import metrics
 from wisardq.config.presets import PRESETS
 from wisardq.loop.session import simulate_batch
+from wisardq.output import metrics
 from wisardq.sweep.execute import TIMING_COLUMNS, make_jobs, row_of, run_job
 from wisardq.sweep.spec import agent_config, load_spec, robot_params
 

@@ -4,7 +4,7 @@ import json
 from pathlib import Path
 
 from doc_figures import benchmark_script
-from wisardq import docsection
+from wisardq.output import docsection
 from wisardq.wnn.state_makers import STATE_MAKERS
 
 ROOT = Path(__file__).parents[2]

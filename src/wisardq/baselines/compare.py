@@ -6,7 +6,7 @@ from nothing, as in the paper (env2 here starts fresh, not from env1's knowledge
 method faces the same task). Seed s seeds the learners exactly as ``wisardq run --seed s`` does.
 
 Per run: hit rate (blocked forward moves per cycle), share of cycles that were free forward moves,
-coverage (free 0.25 m cells the centre entered, :func:`wisardq.metrics.coverage`'s rule), states,
+coverage (free 0.25 m cells the centre entered, :func:`wisardq.output.metrics.coverage`'s rule), states,
 bytes of the learned model, and wall time of the run.
 """
 
@@ -26,7 +26,7 @@ from wisardq.sim.world import World, load_world
 PAPER_TASKS: tuple[tuple[str, str, int], ...] = (("env1", "sonar13", 500), ("env2", "sonar13", 500),
                                                  ("ev3-arena", "ev3", 250))  # fmt: skip
 METHODS = ("autowisard-q", "tabular-q", "reactive", "random", "dqn")
-SECTION = "baselines"  # the generated section of --out (wisardq.docsection)
+SECTION = "baselines"  # the generated section of --out (wisardq.output.docsection)
 METRICS = (
     ("hit_rate", "hit rate", "{:.3f}"),
     ("forward_share", "forward share", "{:.3f}"),

@@ -29,7 +29,7 @@ from wisardq.robot import FORWARD
 
 BAND = (2.5, 97.5)  # percent: the band holds the middle 95 % of seeds
 FIGURES = (("hit_rate", "hit rate"), ("forward_share", "forward share"))
-SECTION = "learning-curves"  # its generated section in --out (wisardq.docsection)
+SECTION = "learning-curves"  # its generated section in --out (wisardq.output.docsection)
 
 
 @dataclass
@@ -116,7 +116,7 @@ def _stat(v: np.ndarray) -> str:
 
 
 def markdown(curves: list[Curves], command: str, setting: Setting, plot: str | None, raw: list[str]) -> str:
-    """The body of the learning-curves section (:data:`SECTION`; wisardq.docsection adds the marks)."""
+    """The body of the learning-curves section (:data:`SECTION`; wisardq.output.docsection adds the marks)."""
     c0 = curves[0]
     seeds = c0.seeds
     changed = ", ".join(f"`{k}={v}`" for k, v in setting.items()) if setting else "none"
@@ -199,7 +199,7 @@ def write_raw(json_path: Path, csv_path: Path, curves: list[Curves], command: st
 
 
 def plot(path: Path, curves: list[Curves], title: str) -> None:
-    from wisardq import plots
+    from wisardq.output import plots
 
     x = [b for _, b in curves[0].blocks]
     panels = []

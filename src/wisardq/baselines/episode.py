@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from wisardq.baselines.policies import Policy
-from wisardq.metrics import COVERAGE_CELL_M
+from wisardq.output.metrics import COVERAGE_CELL_M
 from wisardq.robot import FORWARD
 from wisardq.sim.world import World, coverage_cells
 
@@ -44,7 +44,7 @@ def make_env(world: World | str, kind: str, cycles: int) -> Any:
 
 
 def coverage_of(world: World, radius: float, poses: np.ndarray) -> float:
-    """The share of free cells the centre entered (the rule of :func:`wisardq.metrics.coverage`)."""
+    """The share of free cells the centre entered (the rule of :func:`wisardq.output.metrics.coverage`)."""
     free = coverage_cells(world, COVERAGE_CELL_M, radius=radius)
     ny, nx = free.shape
     i = np.clip((poses[:, 0] // COVERAGE_CELL_M).astype(np.int64), 0, nx - 1)

@@ -68,9 +68,9 @@ def _subset(text: str | None, allowed: tuple[str, ...], what: str) -> tuple[str,
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq import docsection
     from wisardq.baselines import compare as C
     from wisardq.files import atomic
+    from wisardq.output import docsection
 
     if args.presets is not None:
         return run_curves(args)
@@ -150,12 +150,12 @@ def _relative(path: Path, doc: Path) -> str:
 
 def run_curves(args: argparse.Namespace) -> int:
     """``--presets``: learning curves of presets over seeds (wisardq.baselines.curves)."""
-    from wisardq import docsection
     from wisardq.baselines import curves as LC
     from wisardq.config import settings as S
     from wisardq.config.presets import PRESETS
     from wisardq.files import atomic
     from wisardq.loop.session import DEFAULT_WORLD, resolve_world
+    from wisardq.output import docsection
 
     names = [t.strip() for t in args.presets.split(",") if t.strip()]
     bad = [n for n in names if n not in PRESETS]

@@ -19,13 +19,13 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from wisardq import docsection
 from wisardq.cli import echo
 from wisardq.cliargs import int_in
 from wisardq.errors import UsageError
 from wisardq.experiments.reproduce import PAPER_SUMMARY, paper_summary, report, run_all
 from wisardq.experiments.seeds import REPORT_SEEDS
-from wisardq.runfolder import run_folder
+from wisardq.output import docsection
+from wisardq.output.runfolder import run_folder
 
 
 def add_parser(sub: Any) -> None:

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from wisardq import checkpoint, figures, knowledge, metrics, trace_stream
+from wisardq import knowledge
 from wisardq.cli import echo
 from wisardq.cliargs import positive_int, seed
 from wisardq.config import settings as S
@@ -41,8 +41,8 @@ from wisardq.files.disk import DiskError, describe, is_disk_error
 from wisardq.knowledge import KnowledgeError
 from wisardq.loop import compile_ahead
 from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
-from wisardq.rl.intrinsic import REWARD_MODES
-from wisardq.runfolder import (
+from wisardq.output import checkpoint, figures, metrics, trace_stream
+from wisardq.output.runfolder import (
     Place,
     check_target,
     clean_stale,
@@ -54,9 +54,10 @@ from wisardq.runfolder import (
     remove_owned,
     replacing_folder,
 )
+from wisardq.output.trace_stream import TraceWriter
+from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.sim.world import World
 from wisardq.stopping import StopRequests, exit_code
-from wisardq.trace_stream import TraceWriter
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
 KNOWLEDGE = "knowledge.json"

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq import figures
 from wisardq.loop.session import Run
+from wisardq.output import figures
 
 CONFIDENCE = 0.95
 BOOTSTRAP_SEED = 13

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq import figures
 from wisardq.experiments.common import Result, Row, band_row, mean_ci
 from wisardq.loop.session import Run, resolve_world, simulate_batch
+from wisardq.output import figures
 from wisardq.robot import FORWARD
 
 CYCLES = 2000

@@ -23,7 +23,7 @@ from wisardq.config.presets import PRESETS, AgentConfig
 from wisardq.experiments.common import Estimate, mean_ci
 from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
 from wisardq.loop.session import Run, resolve_world, simulate_batch
-from wisardq.metrics import coverage
+from wisardq.output.metrics import coverage
 from wisardq.robot import FORWARD
 from wisardq.sim.world import World
 from wisardq.sim.worldgen import generated_world

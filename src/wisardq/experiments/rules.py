@@ -19,11 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq import plots
 from wisardq.config.presets import PRESETS
 from wisardq.experiments import learning
 from wisardq.experiments.common import Result
 from wisardq.loop.session import Run, resolve_world, simulate_batch
+from wisardq.output import plots
 from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
 
 WORLD = "env1"

@@ -1,7 +1,7 @@
 """One self-learning run in the simulator: a world, a robot, an agent, C cycles -> a :class:`Run`.
 
 This is the job behind ``wisardq run`` and each seed of ``wisardq reproduce``. It records per
-cycle what the loop did (state, event, action, hit, pose), from which :mod:`wisardq.metrics`
+cycle what the loop did (state, event, action, hit, pose), from which :mod:`wisardq.output.metrics`
 derives the figures of the paper.
 """
 
@@ -257,7 +257,7 @@ class Session:
                 tally.add(out.events[b], out.n_classes[b], out.actions[b, :n], out.hits[b, :n], out.poses[b],
                           out.scores[b])  # fmt: skip
             if self.on_chunk is not None:
-                self.on_chunk(out, self.done, n)  # e.g. the trace streamed to disk (wisardq.trace_stream)
+                self.on_chunk(out, self.done, n)  # e.g. the trace streamed to disk (wisardq.output.trace_stream)
             self.done += n
         return self.done
 

@@ -16,9 +16,9 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from wisardq import metrics
 from wisardq.config.presets import PRESETS
 from wisardq.loop.session import SIM_STREAM, Run, Session, Trace, make_agent
+from wisardq.output import metrics
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World

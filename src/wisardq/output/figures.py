@@ -5,7 +5,7 @@ import it and 0.4 s to lay out and render four PNGs (docs/benchmarks.md, "Start-
 need only Pillow (already matplotlib's own dependency): its import takes a few milliseconds and a
 figure renders in a few more. Lines are drawn at :data:`SUPERSAMPLE` times the size and reduced,
 which smooths them as an anti-aliasing renderer would. Plotting only, no logic; the multi-panel
-report figures stay in :mod:`wisardq.plots` (matplotlib).
+report figures stay in :mod:`wisardq.output.plots` (matplotlib).
 """
 
 from __future__ import annotations

@@ -102,7 +102,7 @@ class _Args(_Strict):
     knowledge: str | None
     checkpoint_every: Annotated[int, Strict(), Field(ge=1, le=MAX_CYCLES)] | None  # None: saved on a signal only
     settings: dict[str, Any] = {}
-    trace: bool = False  # --trace: the per-cycle trace streams into trace/ (wisardq.trace_stream)
+    trace: bool = False  # --trace: the per-cycle trace streams into trace/ (wisardq.output.trace_stream)
 
 
 class _Checkpoint(_Strict):

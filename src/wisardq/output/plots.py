@@ -1,6 +1,6 @@
 """Multi-panel report figures (learning curves with bands, score histograms). Plotting only: no logic.
 
-A run's own figures (trace, states, hits, patterns) are :mod:`wisardq.figures`, drawn with Pillow so
+A run's own figures (trace, states, hits, patterns) are :mod:`wisardq.output.figures`, drawn with Pillow so
 ``wisardq run`` never imports matplotlib. These are built with matplotlib's object API (``Figure``,
 not pyplot): no global figure state, nothing to close, rendering through Agg on a headless machine.
 """
