@@ -31,7 +31,7 @@ def test_the_wheel_angles_are_the_simulator_moves_on_the_body_geometry():
 def test_the_package_reads_the_conformance_file_itself():
     from importlib import resources
 
-    from wisardq.body import EV3
+    from wisardq.sim.ev3_body import EV3
 
     packaged = resources.files("wisardq").joinpath("bodies/ev3-body.json").read_bytes()
     assert packaged == (Path(__file__).resolve().parents[1] / "conformance" / "ev3-body.json").read_bytes()

@@ -22,7 +22,7 @@ pushing into a wall does on the brick (Table 4 L/R bits).
 
 from __future__ import annotations
 
-from wisardq.body import EV3
+from wisardq.sim.ev3_body import EV3
 
 SONAR13_RADIUS_M = 0.15
 SONAR13_STEP_M = 0.05
@@ -30,7 +30,7 @@ SONAR13_SPIN_DEG = 30.0
 SONAR13_MAX_RANGE_M = 1.5
 SONAR13_BEAM_DEG = 0.0  # the paper's exact rays; the nav preset's body uses 15° beams (docs/calibration.md)
 
-# The ev3 body is conformance/ev3-body.json, shared with both brick controllers (wisardq.body).
+# The ev3 body is conformance/ev3-body.json, shared with both brick controllers (wisardq.sim.ev3_body).
 EV3_RADIUS_M = EV3.body_radius_m  # 0.085
 EV3_STEP_M = EV3.step_m  # 0.03
 EV3_SPIN_DEG = EV3.spin_deg  # 45.0
