@@ -35,7 +35,7 @@ from wisardq.output import docsection
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = 5
-CURVE_WINDOW = 100  # as wisardq.commands.gym.CURVE_WINDOW: "episodes needed" averages this many returns
+CURVE_WINDOW = 100  # as wisardq.cli.commands.gym.CURVE_WINDOW: "episodes needed" averages this many returns
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from doc_figures import NUMBER, benchmark_script, json_numbers
-from wisardq.commands.gym import CURVE_WINDOW, _config, _pairs
+from wisardq.cli.commands.gym import CURVE_WINDOW, _config, _pairs
 from wisardq.output import docsection
 
 ROOT = Path(__file__).parents[1]

@@ -108,7 +108,7 @@ def test_overwrite_with_checkpoints_keeps_the_old_folder_until_the_new_one_is_co
 
 
 def test_a_signal_while_the_results_are_written_waits_for_them(tmp_path, monkeypatch, capsys, reference):
-    from wisardq.commands import run as run_command
+    from wisardq.cli.commands import run as run_command
 
     write = run_command.write_run_folder
 

@@ -31,7 +31,7 @@ def test_the_call_runs_below_a_frame_that_reserves_the_room():
 
 
 def test_the_program_entry_uses_it(monkeypatch):
-    import wisardq.cli as cli
+    import wisardq.cli.program as cli
     import wisardq.loop.roomy_stack as roomy
 
     seen = []

@@ -13,7 +13,7 @@ from gymnasium.wrappers import TransformReward
 
 import wisardq.envs  # noqa: F401 - registers the robot environments
 from wisardq.cli import main
-from wisardq.commands.gym import _config, train_and_evaluate
+from wisardq.cli.commands.gym import _config, train_and_evaluate
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.hybrid.gym_agent import AutoWiSARDQAgent, pose_change
 

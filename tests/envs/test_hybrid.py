@@ -8,7 +8,7 @@ import pytest
 from gymnasium import spaces
 
 from wisardq.cli import main
-from wisardq.commands.gym import episodes_needed
+from wisardq.cli.commands.gym import episodes_needed
 from wisardq.encoding import ThermometerEncoder
 from wisardq.hybrid.gym_agent import (
     AutoWiSARDQAgent,

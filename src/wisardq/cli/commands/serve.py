@@ -37,7 +37,7 @@ from wisardq.bridge import (
     check_bind,
 )
 from wisardq.cli import echo
-from wisardq.cliargs import int_in, seconds, seed
+from wisardq.cli.argtypes import int_in, seconds, seed
 from wisardq.config.presets import ROBOTS
 from wisardq.errors import UsageError
 

@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int, seed
+from wisardq.cli.argtypes import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.files import manifest
 from wisardq.rl.intrinsic import REWARD_MODES

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int
+from wisardq.cli.argtypes import positive_int
 from wisardq.errors import UsageError
 
 

@@ -12,7 +12,7 @@ import argparse
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int, seed
+from wisardq.cli.argtypes import positive_int, seed
 from wisardq.config.presets import PRESETS, ROBOTS
 from wisardq.errors import UsageError
 from wisardq.loop.session import DEFAULT_WORLD, resolve_world

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int, seed
+from wisardq.cli.argtypes import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.rl.intrinsic import REWARD_MODES
 

@@ -32,7 +32,8 @@ from tqdm import tqdm
 
 from wisardq import knowledge
 from wisardq.cli import echo
-from wisardq.cliargs import positive_int, seed
+from wisardq.cli.argtypes import positive_int, seed
+from wisardq.cli.stopping import StopRequests, exit_code
 from wisardq.config import settings as S
 from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS, AgentConfig
 from wisardq.errors import UsageError
@@ -57,7 +58,6 @@ from wisardq.output.runfolder import (
 from wisardq.output.trace_stream import TraceWriter
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.sim.world import World
-from wisardq.stopping import StopRequests, exit_code
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
 KNOWLEDGE = "knowledge.json"
@@ -290,7 +290,7 @@ def start(args: argparse.Namespace, world_name: str, world: World, cycles: int, 
 def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[str, Any]) -> int:
     """Advance to the end, checkpointing every ``checkpoint_every`` cycles if asked, then write the results.
 
-    SIGINT and SIGTERM (:mod:`wisardq.stopping`) stop the run between two chunks: it saves a resumable
+    SIGINT and SIGTERM (:mod:`wisardq.cli.stopping`) stop the run between two chunks: it saves a resumable
     checkpoint and exits with 130 or 143; one that arrives while the results are written waits for them.
     """
     return guarded(session, place, saved, lambda: advance_and_finish(args, session, place, saved))

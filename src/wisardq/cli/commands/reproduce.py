@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import int_in
+from wisardq.cli.argtypes import int_in
 from wisardq.errors import UsageError
 from wisardq.experiments.reproduce import PAPER_SUMMARY, paper_summary, report, run_all
 from wisardq.experiments.seeds import REPORT_SEEDS

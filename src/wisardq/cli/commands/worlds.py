@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from wisardq.cli import echo
-from wisardq.cliargs import seed as seed_arg
+from wisardq.cli.argtypes import seed as seed_arg
 from wisardq.errors import UsageError
 from wisardq.files import manifest, target_lock
 from wisardq.files.disk import cannot_write

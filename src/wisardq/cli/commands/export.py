@@ -20,13 +20,13 @@ from typing import Any
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.cli import echo
-from wisardq.cliargs import seed
+from wisardq.cli.argtypes import seed
 from wisardq.config.presets import preset
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import cannot_write
 
-REPO = Path(__file__).resolve().parents[3]  # the source checkout, for the leJOS Maven project
+REPO = Path(__file__).resolve().parents[4]  # the source checkout, for the leJOS Maven project
 
 EV3DEV_README = """wisardq for ev3dev (docs/ev3dev.md)
 

@@ -3,7 +3,7 @@
 Exit codes: 0 success, 2 bad input (the message names the file, key or value and what was
 expected; no traceback), 74 a full or read-only disk (``ENOSPC``, ``EFBIG``, ``EDQUOT``, ``EROFS``:
 one line naming the path and what was kept; :mod:`wisardq.files.disk`), 130/143 stopped by
-SIGINT/SIGTERM, 1 a bug. Each subcommand lives in :mod:`wisardq.commands` as a module
+SIGINT/SIGTERM, 1 a bug. Each subcommand lives in :mod:`wisardq.cli.commands` as a module
 with ``add_parser(subparsers)`` and ``run(args) -> int``.
 """
 
@@ -54,7 +54,7 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
     for name, help_text in COMMANDS.items():
         if name == chosen:
-            importlib.import_module(f"wisardq.commands.{name}").add_parser(sub)
+            importlib.import_module(f"wisardq.cli.commands.{name}").add_parser(sub)
         else:
             sub.add_parser(name, help=help_text)
     return parser
