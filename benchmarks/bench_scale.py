@@ -4,9 +4,9 @@
     .venv/bin/python benchmarks/bench_scale.py --quick --out /tmp/x  # smoke sizes
     .venv/bin/wisardq bench --render docs/bench/ --into docs/benchmarks.md   # its tables in the docs
 
-* world size: :func:`wisardq.bench.poly_world` (the peer world's layout, its 10 obstacles as regular
+* world size: :func:`harness.bench.poly_world` (the peer world's layout, its 10 obstacles as regular
   polygons) with 10 to 100,004 segments; one robot, not recorded; ns per cycle.
-* robot count: 1 to 65,536 paper-sim robots in the peer world (:func:`wisardq.bench.peer_world`),
+* robot count: 1 to 65,536 paper-sim robots in the peer world (:func:`harness.bench.peer_world`),
   batched parallel rollout, each point after :data:`WARMUP` untimed cycles; ns per robot-cycle and
   bytes of state per robot. Robots past
   :data:`DISTINCT` are copies of the first ones (same seeds, so the same paths): building 65,536
@@ -14,7 +14,7 @@
 * sweep: the 1,000-run sweep of docs/sweeps.md (``bench-env1-1000.yaml``, 500 cycles each) run with the
   local backend and on a local Ray cluster of several worker processes on this machine, plus what
   limits a cluster: the driver's Ray tasks per second and the table writer's rows per second. From
-  those, :func:`wisardq.scalereport.ray_estimate` gives runs/s for N machines.
+  those, :func:`harness.scale_report.ray_estimate` gives runs/s for N machines.
 
 Each point is the median of ``--repeats`` fresh runs (min-max beside it), each after an untimed warm-up.
 """
@@ -35,9 +35,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from harness.bench import machine, make_arrays, peer_world, poly_world, rollout_rate
 from matplotlib.figure import Figure
 
-from wisardq.bench import machine, make_arrays, peer_world, poly_world, rollout_rate
 from wisardq.loop.rollout import AgentArrays
 
 ROOT = Path(__file__).resolve().parent.parent

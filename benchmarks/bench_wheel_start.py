@@ -11,7 +11,7 @@ builds the wheel of the checkout once (``pip wheel --no-deps``) and then, per re
 
 * a fresh venv and ``pip install`` of the wheel (its dependencies from the package index, or pip's
   own cache, as for any user; timed, but not part of the start-up);
-* the README's default run (:data:`wisardq.bench.DEFAULT_RUN`) twice, from an empty folder, with a
+* the README's default run (:data:`harness.bench.DEFAULT_RUN`) twice, from an empty folder, with a
   fresh ``HOME`` and an environment of only ``PATH`` and ``HOME``: the first is the cold start,
   the second the warm one;
 * side by side, the cold start as ``wisardq bench`` times it (this checkout, an empty
@@ -32,9 +32,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from harness.bench import DEFAULT_RUN, Stat, program
 from raw_json import run_script, script_raw, timed, write_script_raw
-
-from wisardq.bench import DEFAULT_RUN, Stat, program
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "wheel_start.json"

@@ -45,9 +45,9 @@ from typing import Any
 
 import numba
 import numpy as np
+from harness.bench import autowisard_step, machine
 from sklearn.datasets import load_digits
 
-from wisardq.bench import autowisard_step, machine
 from wisardq.errors import UsageError
 from wisardq.output import docsection
 from wisardq.wnn import WiSARD
@@ -141,7 +141,7 @@ def supervised(x_tr: np.ndarray, y_tr: np.ndarray, x_te: np.ndarray, y_te: np.nd
 
 
 def online_step(patterns: np.ndarray, repeats: int, **cfg: Any) -> dict[str, Any]:
-    """wisardq.bench.autowisard_step for an AutoWiSARD of 30 bits with ``cfg`` over its defaults."""
+    """harness.bench.autowisard_step for an AutoWiSARD of 30 bits with ``cfg`` over its defaults."""
     r = autowisard_step(patterns, repeats, AutoWiSARDConfig(input_bits=30, **cfg))
     compiled = r.pop("compiled").to_dict()
     return {"config": cfg, "compiled_us": {k: compiled[k] for k in ("median", "min", "max")}, **r}
@@ -469,7 +469,7 @@ def main() -> None:
     x, y, tr, te = digits()
     res["digits"] = [supervised(x[tr], y[tr], x[te], y[te], ts, reps) for ts in (2, 4, 8, 16, 32)]
     stream = online30(1000 + (500 if args.quick else 100_000))
-    from wisardq.bench import peer_world, robot_patterns
+    from harness.bench import peer_world, robot_patterns
 
     robot = robot_patterns(peer_world(), 1_000 if args.quick else 100_000)
     res["online"] = {

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/perf_profile.py                     # docs/bench/perf.json and perf.md
     .venv/bin/python benchmarks/perf_profile.py --cycles 2000 --out /tmp/x
 
-``wisardq.benchstages`` times each stage alone; this samples the fused rollout as it runs, so it
+``harness.stages`` times each stage alone; this samples the fused rollout as it runs, so it
 also sees what no stage owns: calls between kernels and numba's reference counting (``NRT_incref``
 and ``NRT_decref``). It needs ``perf`` (Debian: linux-perf) and exits 2 without it.
 
@@ -86,8 +86,8 @@ def write_perf_map(path: Path) -> int:
 def child(args: argparse.Namespace) -> None:
     """Compile, warm up, write the perf map, then run the timed batch with sampling switched on."""
     import numba
+    from harness import bench
 
-    from wisardq import bench
     from wisardq.loop.rollout import run_batch
 
     numba.set_num_threads(1)

@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from wisardq.bench import ProcessFailed, machine
+from harness.bench import ProcessFailed, machine
 
 
 def script_raw(script: str, argv: list[str]) -> dict[str, Any]:

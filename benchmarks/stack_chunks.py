@@ -4,7 +4,7 @@
     .venv/bin/python benchmarks/stack_chunks.py --repeats 1 --out /tmp/x
     .venv/bin/wisardq bench --render docs/bench --into docs/benchmarks.md  # its table in the docs
 
-The README's default run (:data:`wisardq.bench.DEFAULT_RUN`) through the ``wisardq`` console script,
+The README's default run (:data:`harness.bench.DEFAULT_RUN`) through the ``wisardq`` console script,
 each time with an empty ``NUMBA_CACHE_DIR``, with the roomy stack on and off
 (``WISARDQ_ROOMY_STACK=0``), the two alternating within each repeat:
 
@@ -27,9 +27,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from harness.bench import DEFAULT_RUN, ProcessFailed, Stat, program
 from raw_json import run_script, script_raw, timed, write_script_raw
-
-from wisardq.bench import DEFAULT_RUN, ProcessFailed, Stat, program
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT_NAME = "stack_chunks.json"

@@ -28,8 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from harness.bench import machine
 
-from wisardq.bench import machine
 from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import encode_sonar13
 from wisardq.output import docsection

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from harness import bench
+from harness.report import table
 
-from wisardq import bench
-from wisardq.benchreport import table
 from wisardq.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

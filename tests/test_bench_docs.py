@@ -6,9 +6,9 @@ import shutil
 from pathlib import Path
 
 import pytest
+from harness import report as benchreport
 
 from doc_figures import NUMBER, json_numbers
-from wisardq import benchreport
 from wisardq.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from harness.bench import peer_world
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wisardq.bench import peer_world
 from wisardq.sim.clearance import MAX_ITEMS, NOTHING_PROVED, nearest_item
 from wisardq.sim.geometry import clear_of, disc_collides, disc_collides_brute
 from wisardq.sim.grid import build_grid

@@ -85,7 +85,8 @@ def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
     """The rollout skips the learn step when the pattern is the one the last step recognized
     (rollout.recognized_again). Over a long run, where most steps are such repeats, the fused
     rollout still equals the step-by-step agent, which learns every cycle."""
-    from wisardq.benchstages import encode_stage, rays_stage
+    from harness.stages import encode_stage, rays_stage
+
     from wisardq.wnn.autowisard_kernels import RECOGNIZED
 
     w, seed, cycles = resolve_world("env1"), 6, 4000

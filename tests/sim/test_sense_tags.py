@@ -3,9 +3,9 @@ the model at run time, for every model; and run_batch picks the model its robots
 
 import numpy as np
 import pytest
+from harness.bench import poly_world
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.bench import poly_world
 from wisardq.config.presets import preset, preset_body
 from wisardq.loop import rollout as R
 from wisardq.sim.robot import SimRobot

@@ -73,7 +73,8 @@ def test_the_mirror_scores_as_the_rams_do():
 
 def test_the_fused_rollout_keeps_its_mirror_true_to_its_rams():
     """After thousands of learn steps in a batch, the mirror the kernels kept is the one the RAMs give."""
-    from wisardq import bench
+    from harness import bench
+
     from wisardq.loop.rollout import run_batch
 
     world = bench.peer_world()

@@ -1,6 +1,9 @@
 """``wisardq bench``: our speed and, where their venvs exist, the peers' on the same task, with ratios.
 
-The task (:mod:`wisardq.bench`): one 13-beam differential-drive robot in a 10 x 10 m world with
+The harness lives in the source checkout (``benchmarks/harness/``), not in the installed library:
+this command finds it beside the package and says so when there is none.
+
+The task (``benchmarks/harness/bench.py``): one 13-beam differential-drive robot in a 10 x 10 m world with
 4 walls and 10 obstacles, headless. Ours runs the whole self-learning loop per cycle; IR-SIM and
 irsim-x step physics and read the lidar; wisardpkg's ClusWisard is timed against one AutoWiSARD
 step. Peers run from ``benchmarks/.venv-*`` (``bash benchmarks/peers.sh``) when run from the
@@ -10,10 +13,12 @@ repository. Figures are medians (min-max) of repeated fresh runs; ``--json`` pri
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import shlex
 import sys
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 from wisardq.cli import echo
@@ -41,6 +46,24 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
+CHECKOUT = Path(__file__).resolve().parents[4]  # src/wisardq/cli/commands/bench.py -> the checkout
+
+
+def load_harness() -> ModuleType:
+    """The benchmark harness package of the source checkout (``benchmarks/harness``), imported."""
+    folder = CHECKOUT / "benchmarks"
+    if not (folder / "harness" / "__init__.py").is_file():
+        raise UsageError("wisardq bench runs the benchmark harness of a source checkout (benchmarks/harness/), and "
+                         f"this installation has none (looked in {folder}); clone the repository, `pip install -e .` "
+                         "it and run `make bench`")  # fmt: skip
+    if str(folder) not in sys.path:
+        sys.path.insert(0, str(folder))
+    harness = importlib.import_module("harness")
+    for part in ("bench", "report"):
+        importlib.import_module(f"harness.{part}")
+    return harness
+
+
 def command_line(args: argparse.Namespace) -> str:
     """The ``wisardq bench`` command that reproduces this run."""
     parts = ["wisardq", "bench"]
@@ -54,7 +77,8 @@ def command_line(args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wisardq import benchreport
+    harness = load_harness()
+    benchreport = harness.report
 
     if args.render:
         if not args.into:
@@ -64,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.into:
         raise UsageError("--into goes with --render DIR")
-    from wisardq import bench
+    bench = harness.bench
 
     budget = bench.Budget.quick() if args.quick else bench.Budget()
     if args.repeats:

@@ -1,6 +1,6 @@
 """``benchmarks/bench_scale.py``'s raw JSON (``docs/bench/scale.json``) as the Markdown of docs/benchmarks.md.
 
-Three sections (:mod:`wisardq.benchreport` draws them into the marked parts of the docs): cost per
+Three sections (:mod:`harness.report` draws them into the marked parts of the docs): cost per
 cycle against world size, against robot count (with the state each robot holds), and what a Ray
 cluster of N machines would do for a sweep, estimated from what was measured on this machine.
 Only the standard library.
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from wisardq.benchreport import fmt
+from harness.report import fmt
 
 CLUSTER_SIZES = (1, 2, 4, 8, 16, 32, 64, 128)
 

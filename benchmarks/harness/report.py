@@ -323,7 +323,7 @@ def sections(folder: Path) -> dict[str, Callable[[], str]]:
         def draw() -> str:
             import importlib
 
-            report = importlib.import_module("wisardq.scalereport")
+            report = importlib.import_module("harness.scale_report")
             return str(getattr(report, part)(read_json(folder / SCALE, "python benchmarks/bench_scale.py --out")))
 
         return draw

@@ -20,7 +20,7 @@ Figures (each the median and min-max of ``repeats`` fresh runs, each run after a
   cycles, figures written) as a process of the ``wisardq`` console script (:func:`program`, as
   ``make run`` runs it) with an empty / a filled ``NUMBA_CACHE_DIR``, and
   ``startup_parts``, where a warm one spends its time;
-* ``profile`` - each stage of a batch cycle timed alone (:mod:`wisardq.benchstages`).
+* ``profile`` - each stage of a batch cycle timed alone (:mod:`harness.stages`).
 
 The peers run as subprocesses in their own venvs (``benchmarks/.venv-*``, made by
 ``benchmarks/peers.sh``); a peer whose venv is missing is reported as skipped.
@@ -515,7 +515,7 @@ def run_all(budget: Budget, *, peers: bool = True, starts: bool = True,
     log(f"{big.segments.shape[0]} segments")
     fig["cycles_per_s_10000_segments"] = rollout_rate(big, 1, b.segments_cycles, b.repeats, record=True)
     log(f"per-stage profile, batch {b.batch}, one thread")
-    from wisardq import benchstages
+    from harness import stages as benchstages
 
     res["profile"] = benchstages.profile(world, make_arrays, b.batch, b.profile_cycles, repeats=min(b.repeats, 3))
     log("AutoWiSARD step")

@@ -184,7 +184,7 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         "learn_steps_skipped": skipped[0] / n,  # recognized repeats (rollout.recognized_again)
         "note": (f"One thread, {batch:,} paper-sim robots x {cycles:,} cycles in the peer world, best of {repeats}. "
                  "Each stage runs alone over the recorded data with the rollout's own kernels "
-                 "(wisardq.benchstages); the whole cycle is the fused rollout on the same robots. A robot's "
+                 "(harness.stages); the whole cycle is the fused rollout on the same robots. A robot's "
                  f"state is {sum(per_robot.values()):,} bytes: {per_robot['rams']:,} of AutoWiSARD's RAMs, "
                  f"{per_robot['mirrors']:,} of their fired mirror. {skipped[0] / n:.1%} of the learn steps were "
                  "patterns the step before had recognized, which the rollout does not learn again."),
