@@ -27,6 +27,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from harness import scale_report
+from harness.numbers import fmt, ratio
 from wisardq.errors import UsageError
 from wisardq.output import docsection
 
@@ -42,19 +44,6 @@ HISTORY = "history"
 
 PREFIX = "bench-"  # the docsection names of the bench's sections
 COMMAND = "wisardq bench --render docs/bench --into README.md docs/benchmarks.md"
-
-
-def fmt(v: float) -> str:
-    """How every figure is printed: thousands with commas, then 1 decimal from 10, 3 digits below."""
-    if abs(v) >= 1000:
-        return f"{v:,.0f}"
-    if abs(v) >= 10:
-        return f"{v:.1f}"
-    return f"{v:.3g}"
-
-
-def ratio(v: float) -> str:
-    return f"{v:,.0f}x" if v >= 100 else f"{v:.2f}x"
 
 
 def _stat(d: dict[str, Any]) -> str:
@@ -321,10 +310,7 @@ def sections(folder: Path) -> dict[str, Callable[[], str]]:
 
     def scale(part: str) -> Callable[[], str]:
         def draw() -> str:
-            import importlib
-
-            report = importlib.import_module("harness.scale_report")
-            return str(getattr(report, part)(read_json(folder / SCALE, "python benchmarks/bench_scale.py --out")))
+            return str(getattr(scale_report, part)(read_json(folder / SCALE, "python benchmarks/bench_scale.py --out")))
 
         return draw
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from harness.report import fmt
+from harness.numbers import fmt
 
 CLUSTER_SIZES = (1, 2, 4, 8, 16, 32, 64, 128)
 
