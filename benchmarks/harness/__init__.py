@@ -5,6 +5,6 @@ source checkout (``benchmarks/`` on the path), and the scripts beside this folde
 - :mod:`harness.bench`: the timed tasks, ours and the peers' (from ``benchmarks/.venv-*``);
 - :mod:`harness.stages`: the per-stage profile of one cycle;
 - :mod:`harness.report`: the raw JSON's tables and the generated sections of README and docs;
-- :mod:`harness.scale_report`: the scaling figures' tables.
+- :mod:`harness.scale_report`: the scaling figures' tables;
 - :mod:`harness.numbers`: how every figure is printed.
 """
