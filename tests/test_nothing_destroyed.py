@@ -19,8 +19,8 @@ import yaml
 
 from scratch_fs import read_only
 from wisardq.cli import main
+from wisardq.errors import EXIT_DISK
 from wisardq.files import manifest, removal, target_lock
-from wisardq.files.disk import EXIT_DISK
 from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.sim.worldgen import world_yaml
 

@@ -49,6 +49,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from wisardq.errors import BindError, LineTimeout, ProtocolError
 from wisardq.robot import ACTIONS, EV3Reading, Outcome, Reading, Robot, SonarReading
 
 MAX_LINE = 64 * 1024  # bytes per request line, newline included
@@ -63,14 +64,6 @@ _REFUSE_LINGER_S = 1.0  # how long a refused connection is drained so its client
 
 RobotFactory = Callable[[int], Robot]
 Log = Callable[[str], None]
-
-
-class ProtocolError(ValueError):
-    """A request the server refuses; the message becomes the ``error`` of the reply."""
-
-
-class BindError(ValueError):
-    """A listening address or token the server refuses to start with (``wisardq serve`` exits 2)."""
 
 
 def is_loopback(host: str) -> bool:
@@ -191,10 +184,6 @@ class RobotService:
         return {"ok": True}  # close: the connection handler hangs up after replying
 
 
-class _Timeout(Exception):
-    """No complete line before the deadline."""
-
-
 class _TooLong:
     """The marker :meth:`_LineReader.readline` returns for a line over the limit."""
 
@@ -218,7 +207,7 @@ class _LineReader:
     def readline(self, deadline: float) -> bytes | _TooLong | None:
         """The next line (with its newline), TOO_LONG, or None at end of stream (a partial line is dropped).
 
-        :raises _Timeout: no complete line by ``deadline`` (``time.monotonic()``).
+        :raises LineTimeout: no complete line by ``deadline`` (``time.monotonic()``).
         :raises OSError: the connection failed (reset by the peer, ...).
         """
         while True:
@@ -243,12 +232,12 @@ class _LineReader:
                 return TOO_LONG
             remaining = deadline - time.monotonic()
             if remaining <= 0:
-                raise _Timeout
+                raise LineTimeout
             self.sock.settimeout(remaining)
             try:
                 chunk = self.sock.recv(65536)
             except TimeoutError:  # socket.timeout
-                raise _Timeout from None
+                raise LineTimeout from None
             if not chunk:
                 return None
             self.buf += chunk
@@ -274,7 +263,7 @@ class _Handler(socketserver.BaseRequestHandler):
         while True:
             try:
                 line = reader.readline(deadline)
-            except _Timeout:
+            except LineTimeout:
                 self._time_out(greeted, hello_by)
                 return
             except OSError as e:  # reset by the peer, ...

@@ -33,6 +33,7 @@ import numpy as np
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import ROBOTS, AgentConfig, EncoderConfig
 from wisardq.encoding import PATTERN_BITS
+from wisardq.errors import KnowledgeError
 from wisardq.files import atomic, safe_read
 from wisardq.files.strict import StrictReader
 from wisardq.rl.intrinsic import IntrinsicConfig
@@ -62,10 +63,6 @@ ORIGIN_KEYS = frozenset({"preset", "settings"})  # optional: what the agent was 
 # optional: beyond the paper's pairing (absent for it, so the brick controllers read the file)
 PAIRING_KEYS = frozenset({"reward", "intrinsic", "state_maker", "state_options", "learner", "learner_options",
                           "states"})  # fmt: skip
-
-
-class KnowledgeError(ValueError):
-    """A knowledge file that cannot be loaded; the message names the file, key and expectation."""
 
 
 # -- writing ------------------------------------------------------------------------------------

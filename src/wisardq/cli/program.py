@@ -61,22 +61,17 @@ def build_parser(argv: Sequence[str] = ()) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from wisardq.errors import WisardqError
-    from wisardq.files.disk import EXIT_DISK, describe, is_disk_error
-    from wisardq.knowledge import KnowledgeError
-    from wisardq.sim.world import WorldError
+    from wisardq.errors import EXIT_DISK, WisardqError
+    from wisardq.files.disk import describe, is_disk_error
 
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except WisardqError as e:
+    except WisardqError as e:  # every error wisardq reports (wisardq.errors), with its exit code
         print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
         return e.exit_code
-    except (KnowledgeError, WorldError) as e:
-        print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
-        return 2
     except OSError as e:
         if not is_disk_error(e):
             raise

@@ -15,6 +15,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from wisardq.files.disk import is_disk_error
+
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -39,7 +41,7 @@ def atomic_output(path: str | Path, staging: Path | None = None) -> Iterator[Pat
         os.replace(tmp, target)
     except OSError as e:
         tmp.unlink(missing_ok=True)
-        if e.filename is None or e.filename == str(tmp):  # a failed write names no file: name the one meant
+        if is_disk_error(e) and e.filename in (None, str(tmp)):  # a failed write names no file: name the one meant
             raise OSError(e.errno, e.strerror, str(target)) from e
         raise
     except BaseException:

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import errno
 
-from wisardq.errors import UsageError, WisardqError
+from wisardq.errors import DiskError, UsageError, WisardqError
 
-EXIT_DISK = 74  # sysexits.h EX_IOERR
 DISK_ERRNOS = frozenset({errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS})
 
 
@@ -25,12 +24,6 @@ def describe(e: OSError) -> str:
     """``cannot write PATH: [Errno 28] No space left on device`` (the path the system named, if any)."""
     where = f" {e.filename}" if e.filename else ""
     return f"cannot write{where}: [Errno {e.errno}] {e.strerror or errno.errorcode.get(e.errno or 0, '')}"
-
-
-class DiskError(WisardqError):
-    """A write failed for want of room (or on a read-only file system); the message says what was kept."""
-
-    exit_code = EXIT_DISK
 
 
 def cannot_write(e: OSError, what: str) -> WisardqError:

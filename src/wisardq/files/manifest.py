@@ -27,7 +27,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from wisardq.errors import UsageError
+from wisardq.errors import ManifestDamaged, UsageError
 from wisardq.files import atomic, safe_read
 from wisardq.files.removal import folders_of
 
@@ -60,10 +60,6 @@ class Manifest(BaseModel):
     def model_post_init(self, context: object) -> None:
         for f in self.files:
             _relative(f)
-
-
-class ManifestDamaged(UsageError):
-    """A manifest that cannot be read or does not validate: its folder counts as not wisardq's."""
 
 
 def read(folder: Path) -> set[str] | None:

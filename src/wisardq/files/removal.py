@@ -19,7 +19,7 @@ import stat
 from collections.abc import Callable, Collection, Iterable, Sequence
 from pathlib import Path
 
-from wisardq.errors import UsageError
+from wisardq.errors import NotRemovable
 
 _OPEN_FOLDER = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
 _GONE = (errno.ENOENT,)
@@ -27,10 +27,6 @@ _GONE = (errno.ENOENT,)
 # Test hook: called with each folder's path just before it is opened, so a test can swap the folder
 # for a symbolic link at the worst moment (tests/test_nothing_destroyed.py). None in normal runs.
 before_open: Callable[[Path], None] | None = None
-
-
-class NotRemovable(UsageError):
-    """The path to remove is a symbolic link, or not a folder: nothing was removed."""
 
 
 def _open(name: str, parent_fd: int | None, shown: Path) -> int | None:

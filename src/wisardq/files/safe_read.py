@@ -24,7 +24,7 @@ import stat
 from pathlib import Path
 from typing import Any
 
-from wisardq.errors import UsageError
+from wisardq.errors import FileRefused
 
 # Largest file of each kind, in bytes. A 1,000-class knowledge file is well under 1 MiB; a world
 # of sim.world.MAX_OBJECTS objects is under 1 MiB of YAML.
@@ -41,10 +41,6 @@ _CHUNK = 1 << 20
 _STRUCTURE = b'"[]{}'
 _NOT_STRUCTURE = bytes(b for b in range(256) if b not in _STRUCTURE)
 _BRACES_AS_BRACKETS = bytes.maketrans(b"{}", b"[]")
-
-
-class FileRefused(UsageError):
-    """A file that wisardq will not read: wrong type, too large, not UTF-8, or a hostile document."""
 
 
 _KINDS = (

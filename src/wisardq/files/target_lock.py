@@ -19,14 +19,10 @@ from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
 
-from wisardq.errors import UsageError
+from wisardq.errors import TargetBusy
 from wisardq.files.disk import cannot_write
 
 _OPEN = os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC
-
-
-class TargetBusy(UsageError):
-    """Another process holds the target's lock."""
 
 
 def lock_path(target: Path) -> Path:

@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field, Strict, ValidationError
 
+from wisardq.errors import WorldError
 from wisardq.files import safe_read
 from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document
 from wisardq.rng import SplitMix64
@@ -55,21 +56,6 @@ MAX_SIDE_M = 200.0
 MAX_OBJECTS = 2_000  # walls + boxes + circles + polygons
 MAX_POINTS = 20_000  # all wall and polygon points (the benchmark's poly_world has 10,000)
 MAX_POLYGON_POINTS = 1_000  # the self-intersection check is quadratic: 0.3 s for 1,000 points
-
-
-class WorldError(ValueError):
-    """A world that cannot be used. ``problems`` holds (key path, line or None, what is wrong)."""
-
-    def __init__(
-        self,
-        message: str,
-        *,
-        source: str | None = None,
-        problems: list[tuple[str, int | None, str]] | None = None,
-    ) -> None:
-        super().__init__(message)
-        self.source = source
-        self.problems = problems or []
 
 
 # ---------------------------------------------------------------------------------------- schema

@@ -63,7 +63,7 @@ from wisardq.config.settings import coerce as _coerce
 from wisardq.config.settings import is_int as _is_int
 from wisardq.config.settings import is_number as _is_number
 from wisardq.config.settings import suggest as _suggest
-from wisardq.errors import UsageError
+from wisardq.errors import SpecError
 from wisardq.files import safe_read
 from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
 from wisardq.loop.session import DEFAULT_CYCLES, MAX_CYCLES
@@ -92,10 +92,6 @@ __all__ = [
     "run_id",
     "shape_key",
 ]
-
-
-class SpecError(UsageError):
-    """A sweep spec that cannot be used; the message names the file, line and key."""
 
 
 @dataclass(frozen=True)
