@@ -22,7 +22,7 @@ run: $(STAMP)
 test: $(STAMP) java-test
 	$(VENV)/bin/ruff check src tests benchmarks
 	$(VENV)/bin/mypy
-	$(VENV)/bin/pytest -q
+	$(VENV)/bin/pytest -q -n auto --dist worksteal --durations=15
 
 ## java-test: the leJOS controller's JUnit tests (brick/lejos; Maven fetches its dependencies);
 ## with the venv in place they include the closed loop against `wisardq serve` / `wisardq run`

@@ -64,14 +64,14 @@ def test_every_score_and_training_has_the_rollouts_tags(n_rams: int) -> None:
 
 def test_the_child_fills_an_empty_cache_with_the_learn_step(tmp_path: Path) -> None:
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    code = ("from wisardq.sim import compile_ahead as C; "
+    code = ("from wisardq.loop import compile_ahead as C; "
             "fired, relative = (C.learn_signature(*C.learn_step_tags(s, 'full', 15)) for s in ('fired', 'relative')); "
             "print(C.learn_step_cached(fired)); C.compile_learn_step('fired', 'full', 15); "
             "print(C.learn_step_cached(fired), C.learn_step_cached(relative))")  # fmt: skip
     before_after = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert before_after.stdout.split() == ["False", "True", "False"]  # only the signature compiled is cached
     # a second process finds the learn step in that cache and starts no child
-    code = "from wisardq.sim import compile_ahead as C; print(C.start('fired', 'full', 15).process is None)"
+    code = "from wisardq.loop import compile_ahead as C; print(C.start('fired', 'full', 15).process is None)"
     warm = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert warm.stdout.split() == ["True"]
 
