@@ -50,8 +50,9 @@ def imported(path: Path, name: str) -> set[str]:
             out.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
             base = node.module or ""
-            if node.level:
-                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1] + ([base] if base else []))
+            if node.level:  # a relative import: the package ``level - 1`` steps up
+                parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*parts, base] if base else parts)
             out.add(base)
             out.update(f"{base}.{a.name}" for a in node.names)  # ``from wisardq.files import atomic``
     return {m for m in out if m.startswith("wisardq") and m in modules_cache}
