@@ -22,13 +22,14 @@ import numpy as np
 
 from wisardq.config.presets import AgentConfig
 from wisardq.encoding import encode_ev3, encode_sonar13
-from wisardq.rl.intrinsic import IntrinsicState, intrinsic_reward, odometry_step
+from wisardq.rl.intrinsic import IntrinsicState
 from wisardq.rl.learners import make_learner
 from wisardq.rl.rewards import NO_SPIN, next_last_spin, reward
 from wisardq.robot import FORWARD, EV3Reading, Reading, Robot, SonarReading
 from wisardq.wnn.autowisard import AutoWiSARD
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, make_state_maker
+from wisardq.wnn.state_makers import max_score as best_possible_score
 
 EVENT_CODES = {name: i for i, name in enumerate(EVENT_NAMES)}
 
@@ -88,10 +89,8 @@ class SelfLearningAgent:
         s = self.state
         s_next, event = self._learn(next_bits)
         if self.intrinsic is not None:
-            i = self.intrinsic
-            odometry_step(i.odometry, action, float(moved_m), float(turned_deg))
-            r = float(intrinsic_reward(self.intrinsic_weights, blocked, i.odometry, i.keys, i.habit, i.last, i.meta,
-                                       self.states.last_score, self.max_score))  # fmt: skip
+            r = self.intrinsic.step_reward(self.intrinsic_weights, action, blocked, moved_m, turned_deg,
+                                           self.states.last_score, self.max_score)  # fmt: skip
         self.q.update(s, action, r, s_next)
         return r, s_next, event
 
@@ -151,10 +150,8 @@ class SelfLearningAgent:
 
     @property
     def max_score(self) -> int:
-        """The best score a reading can get: whole RAMs for an AutoWiSARD, matched bits for the others."""
-        if isinstance(self.states, AutoWiSARD):
-            return self.states.config.rams
-        return int(self.config.autowisard.input_bits)
+        """The best score a reading can get (:func:`~wisardq.wnn.state_makers.max_score`)."""
+        return best_possible_score(self.states, self.config.autowisard.input_bits)
 
     @property
     def fused(self) -> bool:

@@ -44,13 +44,14 @@ import numpy as np
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.encoding import OneHotEncoder, ThermometerEncoder
 from wisardq.rl import qlearning as Q
-from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig, IntrinsicState, intrinsic_reward, odometry_step
+from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig, IntrinsicState
 from wisardq.rl.learners import LEARNERS, LearnerOptions, make_learner
 from wisardq.rl.qlearning import QConfig, QLearner
 from wisardq.robot import FORWARD
-from wisardq.wnn.autowisard import SCORES, AutoWiSARD, AutoWiSARDConfig
+from wisardq.wnn.autowisard import SCORES, AutoWiSARDConfig
 from wisardq.wnn.leader import DEFAULT_RADIUS
 from wisardq.wnn.state_makers import STATE_MAKERS, StateMaker, StateMakerOptions, make_state_maker
+from wisardq.wnn.state_makers import max_score as best_possible_score
 
 SCHEDULES = ("constant", "linear", "exponential")
 EVAL_SEED_OFFSET = 1_000_003  # evaluation episodes use other env seeds than training ones
@@ -446,10 +447,8 @@ class AutoWiSARDQAgent:
 
     @property
     def max_score(self) -> int:
-        """The best score a reading can get: whole RAMs for an AutoWiSARD, matched bits for the others."""
-        if isinstance(self.state_maker, AutoWiSARD):
-            return self.state_maker.config.rams
-        return int(self.encoder.bits)
+        """The best score a reading can get (:func:`~wisardq.wnn.state_makers.max_score`)."""
+        return best_possible_score(self.state_maker, self.encoder.bits)
 
     def intrinsic_step(self, action: int, info: dict[str, Any], before: Any) -> float:
         """The robot agent's intrinsic reward for a step (``action`` as the env has it), after :meth:`observe`."""
@@ -457,10 +456,9 @@ class AutoWiSARDQAgent:
         if i is None:
             raise RuntimeError("intrinsic_step needs reward='intrinsic'")
         moved, turned = pose_change(before, info["pose"])
-        odometry_step(i.odometry, int(action), moved, turned)
         blocked = bool(info["hit"]) and action == FORWARD
-        return float(intrinsic_reward(self.intrinsic_weights, blocked, i.odometry, i.keys, i.habit, i.last, i.meta,
-                                      self.state_maker.last_score, self.max_score))  # fmt: skip
+        return i.step_reward(self.intrinsic_weights, int(action), blocked, moved, turned, self.state_maker.last_score,
+                             self.max_score)  # fmt: skip
 
     def _need_body(self, info: dict[str, Any], where: str) -> None:
         missing = missing_body_signals(info)

@@ -198,6 +198,14 @@ class IntrinsicState:
         """In the order the kernels take them."""
         return self.odometry, self.keys, self.habit, self.last, self.meta
 
+    def step_reward(self, weights: np.ndarray, action: int, blocked: bool, moved_m: float, turned_deg: float,
+                    score: int, max_score: int) -> float:  # fmt: skip
+        """One cycle of the intrinsic reward after the move and the learn step: dead reckoning, then the
+        reward (the Python drivers' form of what the fused rollout runs in its kernel)."""
+        odometry_step(self.odometry, action, float(moved_m), float(turned_deg))
+        return float(intrinsic_reward(weights, blocked, self.odometry, self.keys, self.habit, self.last, self.meta,
+                                      score, max_score))  # fmt: skip
+
     def reset(self) -> None:
         """A new run: a new odometry frame, no habituation."""
         for a in self.arrays():

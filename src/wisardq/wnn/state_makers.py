@@ -98,6 +98,13 @@ def effective_autowisard_config(name: str, aw_config: AutoWiSARDConfig) -> AutoW
     raise ValueError(f"state_maker {name!r} is not an AutoWiSARD")
 
 
+def max_score(maker: StateMaker, input_bits: int) -> int:
+    """The best score a reading can get: whole RAMs for an AutoWiSARD, matched bits for the others."""
+    if isinstance(maker, AutoWiSARD):
+        return maker.config.rams
+    return int(input_bits)
+
+
 def make_state_maker(
     name: str, aw_config: AutoWiSARDConfig, options: StateMakerOptions | None = None
 ) -> AutoWiSARD | LeaderClusterer | OnlineKMeans | ExactStates:
