@@ -574,9 +574,45 @@ class AgentArrays:
                     mine[:] = stacked[b]
 
 
+@dataclass(frozen=True)
+class RecordField:
+    """One record a run keeps: its type, its value before it is written, and whether it has one entry
+    per reading (index 0 is the reading before the first cycle) or one per cycle."""
+
+    dtype: type
+    fill: int
+    per_reading: bool
+    width: int = 0  # a vector per entry (poses: x, y, heading), else a scalar
+
+
+# The records of :class:`BatchTrace` and of the session's single-robot Trace, in their order.
+RECORDS = {
+    "states": RecordField(np.int64, 0, True),
+    "events": RecordField(np.int64, 0, True),
+    "n_classes": RecordField(np.int64, 0, True),
+    "actions": RecordField(np.int64, 0, False),
+    "hits": RecordField(np.bool_, 0, False),
+    "rewards": RecordField(np.float64, 0, False),
+    "poses": RecordField(np.float64, 0, True, 3),
+    "scores": RecordField(np.int64, -1, True),
+}
+CYCLE_FIELDS = tuple(k for k, f in RECORDS.items() if not f.per_reading)  # ("actions", "hits", "rewards")
+ROW_FIELDS = tuple(k for k, f in RECORDS.items() if f.per_reading)  # states, events, n_classes, poses, scores
+
+
+def record_arrays(lead: tuple[int, ...], cycles: int, min_cycles: int = 0) -> dict[str, np.ndarray]:
+    """Every record for ``cycles`` cycles, each shaped ``lead + (entries,) [+ (width,)]``, at its fill value;
+    the per-cycle ones get at least ``min_cycles`` entries."""
+    out = {}
+    for name, f in RECORDS.items():
+        n = cycles + 1 if f.per_reading else max(cycles, min_cycles)
+        out[name] = np.full((*lead, n, *((f.width,) if f.width else ())), f.fill, dtype=f.dtype)
+    return out
+
+
 @dataclass
 class BatchTrace:
-    """Per-robot records of one batched call: rows b, columns cycles."""
+    """Per-robot records of one batched call (:data:`RECORDS`): rows b, columns cycles."""
 
     states: np.ndarray  # (B, C + 1)
     events: np.ndarray  # (B, C + 1), -1 where no reading was learned at row 0
@@ -589,17 +625,7 @@ class BatchTrace:
 
     @classmethod
     def empty(cls, b: int, cycles: int, record: bool = True) -> BatchTrace:
-        c = cycles if record else 0
-        return cls(
-            states=np.zeros((b, c + 1), dtype=np.int64),
-            events=np.zeros((b, c + 1), dtype=np.int64),
-            n_classes=np.zeros((b, c + 1), dtype=np.int64),
-            actions=np.zeros((b, max(c, 1)), dtype=np.int64),
-            hits=np.zeros((b, max(c, 1)), dtype=np.bool_),
-            rewards=np.zeros((b, max(c, 1)), dtype=np.float64),
-            poses=np.zeros((b, c + 1, 3), dtype=np.float64),
-            scores=np.full((b, c + 1), -1, dtype=np.int64),
-        )
+        return cls(**record_arrays((b,), cycles if record else 0, min_cycles=1))
 
 
 def run_batch(world_index: GridIndex, arrays: AgentArrays, cycles: int, record: bool = True) -> BatchTrace:

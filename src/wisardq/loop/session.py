@@ -18,7 +18,7 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
 from wisardq.errors import UsageError
-from wisardq.loop.rollout import AgentArrays, BatchTrace, run_batch
+from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
 from wisardq.rng import derive_seed
@@ -35,7 +35,8 @@ MAX_CYCLES = 10**15
 
 @dataclass
 class Trace:
-    """Per-cycle record of a run; index 0 is the reading before the first cycle for states/poses."""
+    """Per-cycle record of a run (the :data:`~wisardq.loop.rollout.RECORDS` of one robot); index 0 is the
+    reading before the first cycle for the per-reading ones."""
 
     states: np.ndarray  # (C + 1,) state after each learn
     events: np.ndarray  # (C + 1,) event code of each learn
@@ -48,28 +49,15 @@ class Trace:
 
     @classmethod
     def empty(cls, cycles: int) -> Trace:
-        return cls(
-            states=np.empty(cycles + 1, dtype=np.int64),
-            events=np.empty(cycles + 1, dtype=np.int64),
-            n_classes=np.empty(cycles + 1, dtype=np.int64),
-            actions=np.empty(cycles, dtype=np.int64),
-            hits=np.zeros(cycles, dtype=np.bool_),
-            rewards=np.empty(cycles, dtype=np.float64),
-            poses=np.empty((cycles + 1, 3), dtype=np.float64),
-            scores=np.full(cycles + 1, -1, dtype=np.int64),
-        )
+        return cls(**record_arrays((), cycles))
 
     def fill(self, out: BatchTrace, b: int, done: int, n: int) -> None:
         """Copy robot b's rows of a batched chunk of n cycles that starts after ``done`` cycles."""
         first = 0 if done == 0 else 1  # row 0 of a later chunk repeats the previous chunk's last row
-        self.states[done + first : done + n + 1] = out.states[b, first : n + 1]
-        self.events[done + first : done + n + 1] = out.events[b, first : n + 1]
-        self.n_classes[done + first : done + n + 1] = out.n_classes[b, first : n + 1]
-        self.poses[done + first : done + n + 1] = out.poses[b, first : n + 1]
-        self.scores[done + first : done + n + 1] = out.scores[b, first : n + 1]
-        self.actions[done : done + n] = out.actions[b, :n]
-        self.hits[done : done + n] = out.hits[b, :n]
-        self.rewards[done : done + n] = out.rewards[b, :n]
+        for name in ROW_FIELDS:
+            getattr(self, name)[done + first : done + n + 1] = getattr(out, name)[b, first : n + 1]
+        for name in CYCLE_FIELDS:
+            getattr(self, name)[done : done + n] = getattr(out, name)[b, :n]
 
 
 @dataclass

@@ -19,13 +19,11 @@ import numpy as np
 
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest
-from wisardq.loop.rollout import BatchTrace
+from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, BatchTrace
 from wisardq.loop.session import Trace
 
 FOLDER = "trace"
 FLUSH_CYCLES = 100_000  # ~7 MB held at most
-CYCLE_FIELDS = ("actions", "hits", "rewards")
-ROW_FIELDS = ("states", "events", "n_classes", "poses", "scores")
 BYTES_PER_CYCLE = 8 + 1 + 8 + 8 + 8 + 8 + 24 + 8  # what one cycle's rows take in the files
 _NAME = re.compile(r"^trace-(\d{12,})-(\d{12,})\.npz$")
 
