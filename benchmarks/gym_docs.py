@@ -134,7 +134,7 @@ def encoder_of(env_id: str, cfg: dict[str, Any]) -> dict[str, Any]:
     """The observation space and the agent's encoder for it under ``cfg`` (as AutoWiSARDQAgent makes it)."""
     import gymnasium as gym
 
-    from wisardq.hybrid.gym_agent import make_encoder
+    from wisardq.hybrid import make_encoder
 
     space = gym.make(env_id).observation_space
     bounds = None if cfg["bounds"] is None else [None if b is None else tuple(b) for b in cfg["bounds"]]

@@ -11,7 +11,7 @@ rate; ties go to fewer model bytes. (Fewest hits alone would crown a robot that 
 
 Gymnasium tasks (FrozenLake-v1, CartPole-v1): each pairing runs ``wisardq gym ENV --seed 3000
 --seeds 2 --json --set state_maker=X --set learner=Y`` with the environment's tuned preset
-(``wisardq.hybrid.gym_agent.GYM_PRESETS``); the outputs are collected in ``docs/pairings/gym.json`` (a pairing
+(``wisardq.hybrid.config.GYM_PRESETS``); the outputs are collected in ``docs/pairings/gym.json`` (a pairing
 already there is not run again, so a killed collection carries on). The best: the highest mean
 evaluation figure (FrozenLake's success rate, CartPole's mean return), then the fewest training
 episodes to the target (an unsolved seed counts its whole budget), then the fewest model bytes.

@@ -15,7 +15,7 @@ import wisardq.envs  # noqa: F401 - registers the robot environments
 from wisardq.cli import main
 from wisardq.cli.commands.gym import _config, train_and_evaluate
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
-from wisardq.hybrid.gym_agent import AutoWiSARDQAgent, pose_change
+from wisardq.hybrid import AutoWiSARDQAgent, pose_change
 
 SONAR = "wisardq/SonarRobot-v0"
 ENV_ARGS = {"observation": "bits", "random_start": True}  # Table 1 patterns; starts all over env1

@@ -13,7 +13,7 @@ import pytest
 
 from wisardq.cli import main
 from wisardq.cli.commands.gym import _config, train_and_evaluate
-from wisardq.hybrid.gym_agent import AutoWiSARDQAgent, HybridConfig, config_for
+from wisardq.hybrid import AutoWiSARDQAgent, HybridConfig, config_for
 from wisardq.rl.learners import LEARNERS
 from wisardq.wnn.state_makers import STATE_MAKERS
 

@@ -10,7 +10,7 @@ from gymnasium import spaces
 from wisardq.cli import main
 from wisardq.cli.commands.gym import episodes_needed
 from wisardq.encoding import ThermometerEncoder
-from wisardq.hybrid.gym_agent import (
+from wisardq.hybrid import (
     AutoWiSARDQAgent,
     BoxEncoder,
     DiscreteEncoder,

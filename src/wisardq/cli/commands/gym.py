@@ -2,7 +2,7 @@
 
 Any environment with a Discrete action space; the encoder follows the observation space
 (thermometer for Box, one-hot for Discrete, bits for MultiBinary). Tuned defaults for FrozenLake-v1
-and CartPole-v1 live in ``wisardq.hybrid.gym_agent.GYM_PRESETS``; ``--set key=value`` overrides any of them.
+and CartPole-v1 live in ``wisardq.hybrid.config.GYM_PRESETS``; ``--set key=value`` overrides any of them.
 Training episodes explore (epsilon schedule); evaluation episodes are greedy and do not learn.
 
 Examples::
@@ -88,7 +88,7 @@ def _pairs(items: list[str], what: str) -> dict[str, Any]:
 
 
 def _config(env_id: str, overrides: dict[str, Any]) -> Any:
-    from wisardq.hybrid.gym_agent import HybridConfig, config_for
+    from wisardq.hybrid import HybridConfig, config_for
     from wisardq.rl.intrinsic import IntrinsicConfig
 
     names = {f.name for f in fields(HybridConfig)}
@@ -142,7 +142,7 @@ def episodes_needed(returns: list[float], target: float | None, window: int = CU
 
 def check_body_signals(env_id: str, env: Any, cfg: Any, seed_value: int) -> None:
     """``--reward intrinsic`` before anything is trained: the reset's info must carry "hit" and "pose"."""
-    from wisardq.hybrid.gym_agent import missing_body_signals
+    from wisardq.hybrid import missing_body_signals
 
     if cfg.reward != "intrinsic":
         return
@@ -158,7 +158,7 @@ def check_body_signals(env_id: str, env: Any, cfg: Any, seed_value: int) -> None
 
 def train_and_evaluate(env_id: str, cfg: Any, seed_value: int, episodes: int, eval_episodes: int,
                        env_args: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
-    from wisardq.hybrid.gym_agent import AutoWiSARDQAgent
+    from wisardq.hybrid import AutoWiSARDQAgent
 
     env = _make(env_id, env_args)
     check_body_signals(env_id, env, cfg, seed_value)
