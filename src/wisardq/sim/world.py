@@ -248,17 +248,44 @@ def world_from_dict(
 ) -> World:
     """Validate a parsed world mapping (the YAML format above) and build the :class:`World`.
 
+    Four steps, each reporting every problem it finds before the next runs: the schema
+    (:func:`_validated`), the size and the counts, the shapes (:func:`_shapes`), the start pose.
+
     :param radius_m: the robot disc the start pose must fit (default: the largest default robot).
     :param lines: key path -> YAML line, for error messages.
     """
     problems = Problems(source, lines or {}, _world_error)
+    spec = _validated(data, problems)
+    for k, v in enumerate(spec.size):
+        if v <= 0:
+            problems.add(("size", k), f"must be > 0, got {v} (expected {_EXPECTED['size']})")
+        elif v > MAX_SIDE_M:
+            problems.add(("size", k), f"must be at most {MAX_SIDE_M:g} m (the world size limit), got {v}")
+    _check_counts(spec, problems)
+    problems.raise_if_any()
+    segments, solids = _shapes(spec, problems)
+    problems.raise_if_any()
+    world = _built(spec, segments, solids, spec.name if spec.name is not None else default_name, path)
+    start = world.start
+    if start is not None and not world.is_free(start[0], start[1], radius_m):
+        problems.add(
+            ("start",),
+            f"the robot disc (radius {radius_m} m) at ({start[0]}, {start[1]}) overlaps an obstacle "
+            "or leaves the world (expected a free pose)",
+        )
+        problems.raise_if_any()
+    return world
+
+
+def _validated(data: Any, problems: Problems) -> _Spec:
+    """The mapping checked against the schema; every key that is wrong becomes a problem (then raised)."""
     if not isinstance(data, dict):
         problems.add((), f"expected {_expected(())}, got {type(data).__name__}")
         problems.raise_if_any()
     # An empty list written as a bare key ("walls:") means no items.
     data = {k: ([] if v is None and k in ("walls", "boxes", "circles", "polygons") else v) for k, v in data.items()}
     try:
-        spec = _Spec.model_validate(data)
+        return _Spec.model_validate(data)
     except ValidationError as exc:
         for err in exc.errors():
             loc: KeyPath = tuple(err["loc"])
@@ -272,15 +299,14 @@ def world_from_dict(
             hint = _expected(loc)
             problems.add(loc, what + (f" (expected {hint})" if hint else ""))
         problems.raise_if_any()
+        raise AssertionError("unreachable: a validation error adds a problem") from None
 
+
+def _shapes(spec: _Spec, problems: Problems) -> tuple[list[tuple[float, float, float, float]],
+                                                      list[list[tuple[float, float]]]]:  # fmt: skip
+    """The boundary and wall segments, and the solid outlines (boxes, polygons), of a valid-size spec;
+    a shape outside the world, degenerate or self-intersecting becomes a problem."""
     w, h = spec.size
-    for k, v in enumerate(spec.size):
-        if v <= 0:
-            problems.add(("size", k), f"must be > 0, got {v} (expected {_EXPECTED['size']})")
-        elif v > MAX_SIDE_M:
-            problems.add(("size", k), f"must be at most {MAX_SIDE_M:g} m (the world size limit), got {v}")
-    _check_counts(spec, problems)
-    problems.raise_if_any()
 
     def inside(p: tuple[float, float] | list[float], r: float = 0.0) -> bool:
         lo, hi_x, hi_y = -BOUNDS_EPS, w + BOUNDS_EPS, h + BOUNDS_EPS
@@ -334,8 +360,13 @@ def world_from_dict(
             problems.add(("polygons", i), f"self-intersecting: edges {crossing[0]} and {crossing[1]} meet")
             continue
         solids.append(pts)
-    problems.raise_if_any()
+    return segments, solids
 
+
+def _built(spec: _Spec, segments: list[tuple[float, float, float, float]], solids: list[list[tuple[float, float]]],
+           name: str, path: Path | None) -> World:  # fmt: skip
+    """The :class:`World` of checked shapes: every segment (the solids' edges too), the grid index, the start."""
+    segments = list(segments)
     for pts in solids:
         n = len(pts)
         segments += [(pts[k][0], pts[k][1], pts[(k + 1) % n][0], pts[(k + 1) % n][1]) for k in range(n)]
@@ -349,9 +380,9 @@ def world_from_dict(
     if spec.start is not None:
         # the rule itself, run by Python: a one-off need not compile it (cold start, issue 17)
         start = (spec.start[0], spec.start[1], float(normalize_deg.py_func(spec.start[2])))
-    world = World(
-        name=spec.name if spec.name is not None else default_name,
-        size=(w, h),
+    return World(
+        name=name,
+        size=(spec.size[0], spec.size[1]),
         segments=index.segments,
         circles=index.circles,
         start=start,
@@ -360,14 +391,6 @@ def world_from_dict(
         solid_xy=_readonly(solid_xy),
         solid_start=_readonly(solid_start),
     )
-    if start is not None and not world.is_free(start[0], start[1], radius_m):
-        problems.add(
-            ("start",),
-            f"the robot disc (radius {radius_m} m) at ({start[0]}, {start[1]}) overlaps an obstacle "
-            "or leaves the world (expected a free pose)",
-        )
-        problems.raise_if_any()
-    return world
 
 
 def _check_counts(spec: _Spec, problems: Problems) -> None:
