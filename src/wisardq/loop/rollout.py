@@ -606,7 +606,9 @@ def record_arrays(lead: tuple[int, ...], cycles: int, min_cycles: int = 0) -> di
     out = {}
     for name, f in RECORDS.items():
         n = cycles + 1 if f.per_reading else max(cycles, min_cycles)
-        out[name] = np.full((*lead, n, *((f.width,) if f.width else ())), f.fill, dtype=f.dtype)
+        shape = (*lead, n, *((f.width,) if f.width else ()))
+        # zeros come from calloc's untouched pages: a large batch does not pay to write them
+        out[name] = np.zeros(shape, dtype=f.dtype) if f.fill == 0 else np.full(shape, f.fill, dtype=f.dtype)
     return out
 
 
