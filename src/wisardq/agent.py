@@ -155,7 +155,7 @@ class SelfLearningAgent:
 
     @property
     def fused(self) -> bool:
-        """True when the fused rollout runs this pairing (sim/rollout.py); the others run cycle by cycle."""
+        """True when the fused rollout runs this pairing (loop/rollout.py); the others run cycle by cycle."""
         return self.config.state_maker in AUTOWISARD_MAKERS and self.config.learner == "q"
 
     def event_counts(self) -> dict[str, int]:

@@ -1,4 +1,4 @@
-"""The cold-start helper (sim/compile_ahead.py): the child compiles exactly the learn step the rollout
+"""The cold-start helper (loop/compile_ahead.py): the child compiles exactly the learn step the rollout
 loads, the parent compiles exactly the body it calls, and nothing starts when there is nothing to gain."""
 
 from __future__ import annotations

@@ -19,10 +19,21 @@ from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
 
-from wisardq.errors import TargetBusy
+from wisardq.errors import TargetBusy, UsageError
 from wisardq.files.disk import cannot_write
 
 _OPEN = os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC
+
+
+def refuse_link(target: Path, what: str) -> None:
+    """wisardq writes through no symbolic link: a target that is one is exit 2 (``what``: ``--out x``).
+
+    The link's target is some other folder or file, not one the user named; the parents of a target
+    may be links (``runs -> /big/disk``), as the user chose them.
+    """
+    if target.is_symlink():
+        raise UsageError(f"{what}: is a symbolic link (to {os.readlink(target)}); wisardq does not write through a "
+                         "link: give the folder or file itself, or a new name")  # fmt: skip
 
 
 def lock_path(target: Path) -> Path:

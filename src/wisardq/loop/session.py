@@ -188,7 +188,7 @@ class Session:
         self.cycles, self.done = cycles, done
         self.tallies = tallies or []
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
-        # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (sim/stepwise.py)
+        # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
         self.arrays = AgentArrays.stack(agents, robots) if all(a.fused for a in agents) else None
 
     @classmethod

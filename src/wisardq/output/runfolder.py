@@ -61,14 +61,10 @@ def default_run_folder(world_name: str, robot: str, seed: int) -> Path:
 def check_target(out: Path, overwrite: bool) -> None:
     """Refuse, before any work, a target that exists and may not be replaced or cannot be written.
 
-    ``--out LINK`` is refused, whatever the link points to: wisardq writes only into the folder a
-    user names, and a link's target (``out -> /data/experiments``) is someone's else folder. A link
-    among the parents (``runs -> /big/disk``) is fine.
+    ``--out LINK`` is refused, whatever the link points to (:func:`~wisardq.files.target_lock.refuse_link`).
     """
     full = out.absolute()
-    if out.is_symlink():
-        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); wisardq does not write through "
-                         "a link: give the folder itself, or a new name")  # fmt: skip
+    target_lock.refuse_link(out, f"--out {out}")
     if full.resolve() == Path.cwd().resolve() or full.resolve().parent == full.resolve() or not out.name \
             or out.name in (".", ".."):  # fmt: skip
         raise UsageError(f"--out {out}: a run needs a folder of its own (not the current folder, '..' or /)")

@@ -1,7 +1,7 @@
 """SimRobot: a round robot in a :class:`~wisardq.sim.world.World`, implementing the Robot protocol.
 
 The per-cycle rules are compiled kernels over a pose array ``[x, y, heading_deg]`` (float64), so
-that the fused rollout (``sim/rollout.py``) runs exactly the same code (DESIGN §3):
+that the fused rollout (``loop/rollout.py``) runs exactly the same code (DESIGN §3):
 
 - :func:`move_kernel` - forward moves ``step_m`` along the heading; if the disc then overlaps an
   obstacle the move is undone and it is a hit (DESIGN §6, as in the paper's simulator). Spin left
@@ -170,7 +170,7 @@ def sonar13_sense(
 
 
 # The three sensor models of sonar13_kernel, each on its own so that a fused rollout compiles only
-# the one its robots use (sim/rollout.py, SENSE_*; issue 17: a cold start compiles what it runs).
+# the one its robots use (loop/rollout.py, SENSE_*; issue 17: a cold start compiles what it runs).
 
 
 @njit(cache=True, inline="always")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass
@@ -62,8 +61,7 @@ def run_sweep(
     if address is not None and backend != "ray":
         raise UsageError("--address is for --backend ray")
     table = out or default_table(spec, fmt)
-    if table.is_symlink():
-        raise UsageError(f"{table}: is a symbolic link (to {os.readlink(table)}); give the table itself")
+    target_lock.refuse_link(table, str(table))
     try:
         table.absolute().parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:

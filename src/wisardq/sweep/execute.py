@@ -74,7 +74,7 @@ def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
     """Cut pending runs (in :meth:`Spec.runs` order) into chunks of at most ``chunk`` that share world and shapes.
 
     A chunk also holds one pairing (state maker, learner): the paper's runs in the fused rollout only
-    when every robot of its batch does (runner.Session), and a job's cycles per second is one pairing's.
+    when every robot of its batch does (loop.session.Session), and a job's cycles per second is one pairing's.
     """
     jobs: list[Job] = []
     group: list[RunSpec] = []

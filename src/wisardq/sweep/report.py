@@ -14,7 +14,6 @@ settings whose mean state count is within ``tolerance`` of the target, and of th
 from __future__ import annotations
 
 import itertools
-import os
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -25,7 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from wisardq.errors import UsageError
-from wisardq.files import manifest
+from wisardq.files import manifest, target_lock
 from wisardq.files.disk import cannot_write
 from wisardq.knowledge import write_atomic
 from wisardq.sweep.spec import PARAMS
@@ -243,8 +242,7 @@ def _row(names: list[str], g: Group) -> str:
 
 def claim_report_folder(out: Path, names: list[str]) -> None:
     """Make ``out`` and list ``names`` in its manifest; refuse a link or files there that wisardq did not write."""
-    if out.is_symlink():
-        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); give the folder itself")
+    target_lock.refuse_link(out, f"--out {out}")
     if out.is_dir():  # a report written before is replaced; a file of the user's own never is
         manifest.check_claim(out, names, overwrite=True, what=f"--out {out}")
     try:

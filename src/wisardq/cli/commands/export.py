@@ -82,8 +82,7 @@ def lejos_jar() -> Path:
 
 def check_dir(out: Path) -> None:
     """DIR is a folder (or can be made as one), and not a link: wisardq writes through no link."""
-    if out.is_symlink():
-        raise UsageError(f"{out}: is a symbolic link (to {os.readlink(out)}); give the folder itself")
+    target_lock.refuse_link(out, str(out))
     if out.exists() and not out.is_dir():
         raise UsageError(f"{out}: exists and is not a folder")
     for parent in out.absolute().parents:

@@ -230,7 +230,7 @@ def resolve_settings(
 
 
 def compile_ahead_for(args: argparse.Namespace) -> compile_ahead.LearnAhead:
-    """Start compiling the run's learn step in a second process (sim/compile_ahead.py, on a cold cache).
+    """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
 
     Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
     that do not parse (resolve_settings reports them), starts nothing.
@@ -445,8 +445,7 @@ def rescue_knowledge(session: Session, place: Place, saved: dict[str, Any]) -> P
 def resume(args: argparse.Namespace) -> int:
     """Continue a run stopped after a checkpoint; it finishes exactly as if never interrupted."""
     out = Path(args.resume)
-    if out.is_symlink():
-        raise UsageError(f"--resume {out}: is a symbolic link (to {os.readlink(out)}); give the run folder itself")
+    target_lock.refuse_link(out, f"--resume {out}")
     if not out.absolute().parent.is_dir():
         raise UsageError(f"--resume {out}: no such run folder")
     with target_lock.exclusive(out):

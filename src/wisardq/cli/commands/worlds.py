@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from pathlib import Path
 from typing import Any
 
@@ -82,8 +81,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _check_out(out: Path, overwrite: bool) -> None:
     """Fail before writing anything: --out must be a file path whose folders are folders."""
-    if out.is_symlink():
-        raise UsageError(f"--out {out}: is a symbolic link (to {os.readlink(out)}); wisardq writes through no link")
+    target_lock.refuse_link(out, f"--out {out}")
     if out.is_dir():
         raise UsageError(f"--out {out}: is a folder; expected the path of a world file to write, e.g. {out / 'w.yaml'}")
     for parent in out.parents:
