@@ -36,13 +36,16 @@ COMMANDS = {
 
 def echo(*values: object, file: TextIO | None = None, flush: bool = False) -> None:
     """The one place the commands write to the console (stdout, or ``file`` such as stderr)."""
-    print(*values, file=file if file is not None else sys.stdout, flush=flush)
+    out = file if file is not None else sys.stdout
+    out.write(" ".join(str(v) for v in values) + "\n")
+    if flush:
+        out.flush()
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        echo(f"{self.prog}: error: {message}", file=sys.stderr)
         raise SystemExit(2)
 
 
@@ -70,15 +73,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except WisardqError as e:  # every error wisardq reports (wisardq.errors), with its exit code
-        print(f"wisardq {args.command}: error: {e}", file=sys.stderr)
+        echo(f"wisardq {args.command}: error: {e}", file=sys.stderr)
         return e.exit_code
     except OSError as e:
         if not is_disk_error(e):
             raise
-        print(f"wisardq {args.command}: error: {describe(e)}; what was there before is unchanged", file=sys.stderr)
+        echo(f"wisardq {args.command}: error: {describe(e)}; what was there before is unchanged", file=sys.stderr)
         return EXIT_DISK
     except KeyboardInterrupt:
-        print(f"wisardq {args.command}: interrupted", file=sys.stderr)
+        echo(f"wisardq {args.command}: interrupted", file=sys.stderr)
         return 130
 
 

@@ -26,9 +26,9 @@ from __future__ import annotations
 import ctypes
 import errno
 import json
+import logging
 import os
 import re
-import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
@@ -39,6 +39,7 @@ from wisardq.files import manifest, target_lock
 from wisardq.files.disk import DiskError, cannot_write
 from wisardq.files.removal import NotRemovable, remove_listed, remove_tree
 
+log = logging.getLogger(__name__)
 OWNER = ".wisardq-owner"  # {"pid": N}: which process writes this temporary folder; "replaced": an old output
 RUNS = Path("runs")  # the parent of default run folders
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.+-]+")
@@ -252,8 +253,8 @@ def _discard_old(old: Path, out: Path) -> None:
         owned_folder(old, replaced=True)  # if killed before it is removed, the next run removes it
     left = remove_old(old)
     if left:
-        print(f"wisardq: kept {old}: the folder {out} replaced held {manifest.describe_foreign(left)} "
-              "(it appeared after the check)", file=sys.stderr)  # fmt: skip
+        log.warning("kept %s: the folder %s replaced held %s (it appeared after the check)", old, out,
+                    manifest.describe_foreign(left))
 
 
 class Place:
