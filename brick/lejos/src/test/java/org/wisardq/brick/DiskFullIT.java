@@ -6,10 +6,8 @@ import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
 import java.io.BufferedReader;
-import java.io.ByteArrayOutputStream;
 import java.io.File;
 import java.io.IOException;
-import java.io.InputStream;
 import java.io.InputStreamReader;
 import java.io.OutputStream;
 import java.nio.charset.StandardCharsets;
@@ -87,17 +85,6 @@ class DiskFullIT {
         String err;
     }
 
-    private static byte[] read(InputStream in) throws IOException {
-        try (InputStream i = in) {
-            ByteArrayOutputStream b = new ByteArrayOutputStream();
-            byte[] buf = new byte[8192];
-            int n;
-            while ((n = i.read(buf)) > 0) {
-                b.write(buf, 0, n);
-            }
-            return b.toByteArray();
-        }
-    }
 
     /** The command: java -jar wisardq-brick.jar ARGS, under {@code prlimit --fsize=N} unless fileSize < 0. */
     static List<String> command(long fileSize, String... args) {
@@ -122,8 +109,8 @@ class DiskFullIT {
         try (FakeServer server = new FakeServer(world)) {
             Process p = new ProcessBuilder(command(fileSize, args(server, out, cycles))).directory(tmp.toFile()).start();
             p.getOutputStream().close();
-            r.out = new String(read(p.getInputStream()), StandardCharsets.UTF_8);
-            r.err = new String(read(p.getErrorStream()), StandardCharsets.UTF_8);
+            r.out = new String(Streams.readAll(p.getInputStream()), StandardCharsets.UTF_8);
+            r.err = new String(Streams.readAll(p.getErrorStream()), StandardCharsets.UTF_8);
             assertTrue(p.waitFor(120, TimeUnit.SECONDS), "the controller did not end");
             r.code = p.exitValue();
         }
@@ -244,7 +231,7 @@ class DiskFullIT {
                     rest.append(line).append('\n');
                 }
                 r.out = rest.toString();
-                r.err = new String(read(p.getErrorStream()), StandardCharsets.UTF_8);
+                r.err = new String(Streams.readAll(p.getErrorStream()), StandardCharsets.UTF_8);
                 assertTrue(p.waitFor(60, TimeUnit.SECONDS), "the controller did not end");
                 r.code = p.exitValue();
             } finally {
@@ -259,7 +246,7 @@ class DiskFullIT {
     private static int sh(String... cmd) throws Exception {
         Process p = new ProcessBuilder(cmd).redirectErrorStream(true).start();
         p.getOutputStream().close();
-        read(p.getInputStream());
+        Streams.readAll(p.getInputStream());
         assertTrue(p.waitFor(60, TimeUnit.SECONDS));
         return p.exitValue();
     }
@@ -270,7 +257,7 @@ class DiskFullIT {
         Files.createDirectory(where);
         Process p = new ProcessBuilder("mount", "-t", "tmpfs", "-o", "size=" + size + ",mode=0755", "wisardq-test", where.toString())
                 .redirectErrorStream(true).start();
-        String said = new String(read(p.getInputStream()), StandardCharsets.UTF_8).trim();
+        String said = new String(Streams.readAll(p.getInputStream()), StandardCharsets.UTF_8).trim();
         assertTrue(p.waitFor(60, TimeUnit.SECONDS));
         Assumptions.assumeTrue(p.exitValue() == 0, "mounting a tmpfs is not permitted here: " + said);
     }

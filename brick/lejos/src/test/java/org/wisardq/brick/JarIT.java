@@ -4,7 +4,6 @@ import static org.junit.jupiter.api.Assertions.assertEquals;
 import static org.junit.jupiter.api.Assertions.assertFalse;
 import static org.junit.jupiter.api.Assertions.assertTrue;
 
-import java.io.ByteArrayOutputStream;
 import java.io.DataInputStream;
 import java.io.File;
 import java.io.IOException;
@@ -83,7 +82,7 @@ class JarIT {
             }
             ZipEntry licence = z.getEntry("META-INF/LICENSE-gson.txt");
             assertTrue(licence != null, "Gson's licence travels with it");
-            String text = new String(read(z.getInputStream(licence)), StandardCharsets.UTF_8);
+            String text = new String(Streams.readAll(z.getInputStream(licence)), StandardCharsets.UTF_8);
             assertTrue(text.contains("Gson 2.11.0") && text.contains("Apache License") && text.contains("Version 2.0, January 2004"));
         }
         assertEquals(new TreeSet<String>(Arrays.asList("FormattingStyle.class", "Strictness.class",
@@ -106,12 +105,12 @@ class JarIT {
                 if (e.getName().startsWith(SHADED) && e.getName().endsWith(".class")) {
                     Path f = dir.resolve(e.getName());
                     Files.createDirectories(f.getParent());
-                    Files.write(f, read(z.getInputStream(e)));
+                    Files.write(f, Streams.readAll(z.getInputStream(e)));
                 }
             }
         }
         Process p = new ProcessBuilder(jdeps.toString(), "-verbose:class", dir.toString()).redirectErrorStream(true).start();
-        String out = new String(read(p.getInputStream()), StandardCharsets.UTF_8);
+        String out = new String(Streams.readAll(p.getInputStream()), StandardCharsets.UTF_8);
         assertTrue(p.waitFor(120, TimeUnit.SECONDS));
         assertEquals(0, p.exitValue(), out);
         List<String> missing = new ArrayList<String>();
@@ -192,7 +191,7 @@ class JarIT {
             cmd.addAll(Arrays.asList(MainTest.simArgs(r, server, out)));
             cmd.add("--quiet");
             Process p = new ProcessBuilder(cmd).directory(tmp.toFile()).redirectErrorStream(true).start();
-            String output = new String(read(p.getInputStream()), StandardCharsets.UTF_8);
+            String output = new String(Streams.readAll(p.getInputStream()), StandardCharsets.UTF_8);
             assertTrue(p.waitFor(60, TimeUnit.SECONDS));
             assertEquals(0, p.exitValue(), output);
             assertTrue(output.startsWith("done: "), output);
@@ -206,7 +205,7 @@ class JarIT {
         Process p = new ProcessBuilder(Paths.get(System.getProperty("java.home"), "bin", "java").toString(), "-Xverify:all", "-jar",
                 jar().toString(), "--knowledge-in", bad.toString(), "--knowledge-out", tmp.resolve("o.json").toString())
                 .redirectErrorStream(true).start();
-        String output = new String(read(p.getInputStream()), StandardCharsets.UTF_8);
+        String output = new String(Streams.readAll(p.getInputStream()), StandardCharsets.UTF_8);
         assertTrue(p.waitFor(60, TimeUnit.SECONDS));
         assertEquals(2, p.exitValue(), output);
         assertEquals("wisardq-brick: error: " + bad + ": not valid JSON (NaN is not a number JSON allows at line 1 column 12 ($.format))",
@@ -214,15 +213,4 @@ class JarIT {
         assertFalse(new File(tmp.toFile(), "o.json").exists());
     }
 
-    private static byte[] read(InputStream in) throws IOException {
-        try (InputStream i = in) {
-            ByteArrayOutputStream b = new ByteArrayOutputStream();
-            byte[] buf = new byte[8192];
-            int n;
-            while ((n = i.read(buf)) > 0) {
-                b.write(buf, 0, n);
-            }
-            return b.toByteArray();
-        }
-    }
 }
