@@ -471,3 +471,63 @@ def test_generated_world_files_are_recorded_so_they_can_be_replaced(tmp_path):
     assert manifest.read(tmp_path) == {"w.yaml"}
     assert main(["worlds", "generate", "--seed", "6", "--out", str(out), "--overwrite"]) == 0
     assert out.read_text() == world_yaml(6, "mixed")
+
+
+# -- every command that replaces or removes, against links of every kind and a file-size limit ---------
+
+SPEC_TEXT = yaml.safe_dump(SPEC, sort_keys=False)
+
+
+def command_argv(name: str, target: Path, spec: Path) -> list[str]:
+    """``name``'s command line writing (with --overwrite where it has one) into ``target``."""
+    return {
+        "run": ["run", "--cycles", "50", "--quiet", "--overwrite", "--out", str(target)],
+        "reproduce": ["reproduce", "--seeds", "1", "--learning-seeds", "0", "--quiet", "--overwrite", "--out",
+                      str(target)],
+        "sweep": ["sweep", str(spec), "--quiet", "--overwrite", "--out", str(target)],
+        "export": ["export", "--brick", "ev3dev", "--overwrite", str(target)],
+        "worlds": ["worlds", "generate", "--seed", "1", "--overwrite", "--out", str(target)],
+        "sweep report": ["sweep", "report", str(spec.with_name("t.parquet")), "--quiet", "--out", str(target)],
+    }[name]  # fmt: skip
+
+
+COMMANDS = ["run", "reproduce", "sweep", "export", "worlds", "sweep report"]
+
+
+@pytest.mark.parametrize("kind", ["folder", "file", "nothing"])
+@pytest.mark.parametrize("name", COMMANDS)
+def test_no_command_writes_through_a_link_of_any_kind(tmp_path, capsys, name, kind):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC_TEXT)
+    if name == "sweep report":
+        assert main(["sweep", str(spec), "--out", str(tmp_path / "t.parquet"), "--quiet"]) == 0
+    data = precious(tmp_path / "data")
+    target = {"folder": data, "file": data / "precious.txt", "nothing": tmp_path / "gone"}[kind]
+    (tmp_path / "link").symlink_to(target)
+    before = tree(tmp_path)
+    assert main(command_argv(name, tmp_path / "link", spec)) == 2
+    err = capsys.readouterr().err
+    assert "is a symbolic link" in err and "Traceback" not in err, err
+    assert tree(tmp_path) == before  # the link, what it points to and everything beside it
+
+
+@pytest.mark.parametrize("name", ["reproduce", "sweep", "export", "worlds"])
+def test_every_command_under_a_file_size_limit_is_exit_74_and_changes_nothing(tmp_path, name):
+    """``RLIMIT_FSIZE`` of 64 bytes in a real process: every output file fails with EFBIG (a lock's pid
+    and numba's semaphores, a few bytes each, still fit)."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC_TEXT)
+    target = tmp_path / ("w.yaml" if name == "worlds" else "out")
+    before = tree(tmp_path)
+
+    def limited() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (64, 64))
+
+    p = subprocess.run([sys.executable, "-m", "wisardq", *command_argv(name, target, spec)], capture_output=True,
+                       text=True, env=ENV, preexec_fn=limited, timeout=300)  # fmt: skip
+    assert p.returncode == EXIT_DISK, p.stderr
+    assert "File too large" in p.stderr and "Traceback" not in p.stderr and p.stderr.count("\n") == 1, p.stderr
+    assert str(target) in p.stderr  # the message names where the write failed
+    after = tree(tmp_path)
+    assert {k: v for k, v in after.items() if k != target.name and v != "dir"} == \
+        {k: v for k, v in before.items() if v != "dir"}  # fmt: skip

@@ -36,7 +36,7 @@ from pathlib import Path
 
 from wisardq.errors import UsageError
 from wisardq.files import manifest, target_lock
-from wisardq.files.disk import DiskError, cannot_write
+from wisardq.files.disk import DiskError, cannot_write, is_disk_error
 from wisardq.files.removal import NotRemovable, remove_listed, remove_tree
 
 log = logging.getLogger(__name__)
@@ -307,6 +307,22 @@ def run_folder(out: Path, overwrite: bool = False) -> Iterator[Path]:
         try:
             yield tmp
             commit(tmp, out)
+        except OSError as e:
+            remove_owned(tmp)
+            if is_disk_error(e):
+                raise as_written(e, tmp, out) from e
+            raise
         except BaseException:
             remove_owned(tmp)
             raise
+
+
+def as_written(e: OSError, tmp: Path, out: Path) -> OSError:
+    """``e`` naming the path as the user knows it: ``out/NAME`` for a file of the temporary folder
+    ``tmp``, ``out`` itself for a write that named no file."""
+    if not e.filename:
+        return OSError(e.errno, e.strerror, str(out))
+    path = Path(e.filename)
+    if path.is_relative_to(tmp):
+        return OSError(e.errno, e.strerror, str(out / path.relative_to(tmp)))
+    return e

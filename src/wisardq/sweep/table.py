@@ -32,6 +32,7 @@ import pyarrow.parquet as pq
 
 from wisardq.errors import UsageError
 from wisardq.files import safe_read
+from wisardq.files.disk import is_disk_error
 from wisardq.files.manifest import describe_foreign
 from wisardq.files.removal import remove_listed
 from wisardq.sweep.spec import PARAMS
@@ -218,10 +219,15 @@ class TableWriter:
         fresh = [r for r in rows if r["run_id"] not in self.done]
         if not fresh:
             return
-        if self.fmt == "parquet":
-            self._write_parquet(fresh)
-        else:
-            self._write_csv(fresh)
+        try:
+            if self.fmt == "parquet":
+                self._write_parquet(fresh)
+            else:
+                self._write_csv(fresh)
+        except OSError as e:  # a full disk names the table (pyarrow's error names no file)
+            if is_disk_error(e) and not e.filename:
+                raise OSError(e.errno, e.strerror, str(self.path)) from e
+            raise
         self.done.update(r["run_id"] for r in fresh)
         self.rows_written += len(fresh)
 

@@ -45,6 +45,7 @@ from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve
 from wisardq.output import checkpoint, figures, metrics, trace_stream
 from wisardq.output.runfolder import (
     Place,
+    as_written,
     check_target,
     clean_stale,
     commit,
@@ -387,8 +388,8 @@ def room_ran_out(session: Session, place: Place, saved: dict[str, Any], e: OSErr
     every place that was kept. The run folder itself is as it was before the run.
     """
     kept: list[str] = []
-    if place.tmp is not None and e.filename and Path(e.filename).parent == place.tmp:  # as the user knows it
-        e = OSError(e.errno, e.strerror, str(place.out / Path(e.filename).name))
+    if place.tmp is not None:
+        e = as_written(e, place.tmp, place.out)
     if session.done == 0:
         kept.append("no cycle had run, so nothing was learned")
     elif rescued := rescue_knowledge(session, place, saved):
