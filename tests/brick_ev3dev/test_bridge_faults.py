@@ -497,6 +497,18 @@ def test_serve_beyond_loopback_with_flag_and_token_demands_it(via: str, monkeypa
         assert _stop(proc) == 0
 
 
+def _sense_once(address: tuple[str, int]) -> dict[str, Any]:
+    """One connection, one sense. While a slot is still taken the server either says it is busy or, when
+    its refusal threads are all busy too, hangs up at once: both read as a refusal here."""
+    b = Client(address)
+    try:
+        return b(op="sense")
+    except (json.JSONDecodeError, ConnectionError):
+        return {"ok": False, "error": "hung up"}
+    finally:
+        b.close()
+
+
 def test_serve_timeout_and_max_clients_options():
     # 5 s, not 2: the busy check below must come before a's idle limit even on a loaded machine
     proc, host, port = _serve("--timeout", "5", "--max-clients", "1")
@@ -512,13 +524,10 @@ def test_serve_timeout_and_max_clients_options():
         a.close()
         deadline = time.monotonic() + SAFETY_S
         while True:  # until a's slot is free (a safety-bounded retry, not a timing assertion)
-            b = Client((host, port))
-            reply = b(op="sense")
-            if reply["ok"] or time.monotonic() > deadline:
+            reply = _sense_once((host, port))
+            if reply.get("ok") or time.monotonic() > deadline:
                 break
-            b.close()
         assert reply["ok"] is True
-        b.close()
     finally:
         proc.send_signal(2)
         _out, err = proc.communicate(timeout=SAFETY_S)
