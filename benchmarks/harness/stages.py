@@ -22,14 +22,7 @@ from numba import njit
 
 from wisardq.encoding import PATTERN_BITS, TABLE1_IS_LE, TABLE1_SENSOR, encode_sonar13_kernel
 from wisardq.loop.rollout import (
-    P_ALPHA,
-    P_EPS,
-    P_GAMMA,
-    P_RADIUS,
-    P_RANGE,
-    P_SPIN,
-    P_STEP,
-    P_THRESHOLD,
+    LearnerArrays,
     learn_state,
     learn_tags,
     no_pattern_recognized,
@@ -44,23 +37,23 @@ from wisardq.wnn import autowisard_kernels as AW
 
 
 @njit(cache=True)
-def rays_stage(segments: np.ndarray, circles: np.ndarray, poses: np.ndarray, par: np.ndarray,
+def rays_stage(segments: np.ndarray, circles: np.ndarray, poses: np.ndarray, rows: np.ndarray,
                out: np.ndarray) -> None:  # fmt: skip
     for b in range(poses.shape[0]):
         fan = new_fan()  # each robot keeps its directions from cycle to cycle, as in the rollout
         for c in range(poses.shape[1]):
-            sonar13_rays_fan(segments, circles, poses[b, c], par[b, P_RADIUS], par[b, P_RANGE], fan, out[b, c])
+            sonar13_rays_fan(segments, circles, poses[b, c], rows[b].radius_m, rows[b].range_m, fan, out[b, c])
 
 
 @njit(cache=True)
-def encode_stage(ranges: np.ndarray, par: np.ndarray, out: np.ndarray) -> None:
+def encode_stage(ranges: np.ndarray, rows: np.ndarray, out: np.ndarray) -> None:
     for b in range(ranges.shape[0]):
         for c in range(ranges.shape[1]):
-            encode_sonar13_kernel(ranges[b, c], par[b, P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, out[b, c])
+            encode_sonar13_kernel(ranges[b, c], rows[b].threshold, TABLE1_SENSOR, TABLE1_IS_LE, out[b, c])
 
 
 @njit(cache=True)
-def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, par: np.ndarray) -> int:
+def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, rows: np.ndarray) -> int:
     hits = 0
     pose = np.empty(3)
     for b in range(actions.shape[0]):
@@ -68,14 +61,14 @@ def move_stage(index: GridIndex, poses: np.ndarray, actions: np.ndarray, par: np
         for c in range(actions.shape[1]):
             pose[:] = poses[b, c]
             sonar13_directions(pose[2], fan)  # recomputed only after a spin (the rays stage pays that too)
-            hits += move_kernel(index, pose, actions[b, c], par[b, P_STEP], par[b, P_SPIN], par[b, P_RADIUS], fan)
+            row = rows[b]
+            hits += move_kernel(index, pose, actions[b, c], row.step_m, row.spin_deg, row.radius_m, fan)
     return hits
 
 
 @njit(cache=True)
-def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors: np.ndarray, counts: np.ndarray,
-                awmeta: np.ndarray, mappings: np.ndarray, par: np.ndarray, ipar: np.ndarray, bits: np.ndarray,
-                aw_rng: np.ndarray) -> tuple[int, int]:  # fmt: skip
+def learn_stage(score: np.ndarray, train: np.ndarray, learners: LearnerArrays, rows: np.ndarray,
+                bits: np.ndarray) -> tuple[int, int]:  # fmt: skip
     """The rollout's learn step (its tags, the fired mirror) over each robot's recorded patterns.
 
     As in the rollout, a pattern the last step recognized is not learned again
@@ -83,35 +76,36 @@ def learn_stage(score: np.ndarray, train: np.ndarray, rams: np.ndarray, mirrors:
     """
     total = 0
     skipped = 0
+    lr = learners
     for b in range(bits.shape[0]):
-        addr = np.empty(mappings.shape[1], dtype=np.int64)
-        scratch = AW.new_scratch(rams[b])
+        addr = np.empty(lr.mapping.shape[1], dtype=np.int64)
+        scratch = AW.new_scratch(lr.rams[b])
         last_bits = no_pattern_recognized()
         s = 0
         # one robot's arrays taken once, as the batch hands them to its rollout (a view per call
         # would time numba's reference counting of nine views, not the learn step)
-        ram, mirror, count, meta, mapping = rams[b], mirrors[b], counts[b], awmeta[b], mappings[b]
-        row, irow, rng, patterns = par[b], ipar[b], aw_rng[b], bits[b]
+        robot = LearnerArrays(lr.rams[b], lr.mirror[b], lr.counts[b], lr.awmeta[b], lr.mapping[b], lr.aw_rng[b],
+                              lr.table[b], lr.q_rng[b], lr.rewards[b])  # fmt: skip
+        row, patterns = rows[b], bits[b]
         for c in range(bits.shape[1]):
             if recognized_again(patterns[c], last_bits):
                 skipped += 1
             else:
-                s, e = learn_state(score, train, ram, mirror, count, meta, mapping, row, irow, patterns[c], rng, addr,
-                                   scratch)  # fmt: skip
+                s, e = learn_state(score, train, robot, row, patterns[c], addr, scratch)
                 remember(patterns[c], e, last_bits)
             total += s
     return total, skipped
 
 
 @njit(cache=True)
-def q_stage(tables: np.ndarray, states: np.ndarray, actions: np.ndarray, rewards: np.ndarray, par: np.ndarray,
+def q_stage(tables: np.ndarray, states: np.ndarray, actions: np.ndarray, rewards: np.ndarray, rows: np.ndarray,
             rng: np.ndarray) -> int:  # fmt: skip
     total = 0
     for b in range(actions.shape[0]):
         for c in range(actions.shape[1]):
-            total += Q.act(tables[b], states[b, c], par[b, P_EPS], rng[b])
-            Q.update(tables[b], states[b, c], actions[b, c], rewards[b, c], states[b, c + 1], par[b, P_ALPHA],
-                     par[b, P_GAMMA])  # fmt: skip
+            row = rows[b]
+            total += Q.act(tables[b], states[b, c], row.epsilon, rng[b])
+            Q.update(tables[b], states[b, c], actions[b, c], rewards[b, c], states[b, c + 1], row.alpha, row.gamma)
     return total
 
 
@@ -153,23 +147,22 @@ def profile(world: Any, make_arrays: Any, batch: int, cycles: int, repeats: int 
         def ns(run: Any) -> dict[str, float]:
             return {"ns": _best_of(repeats, run) / n * 1e9}
 
-        stages["13 rays (cast_fan_brute)"] = ns(lambda: rays_stage(seg, circ, poses, warm.par, ranges))
-        stages["Table 1 encoding"] = ns(lambda: encode_stage(ranges, warm.par, bits))
-        stages["move and collision"] = ns(lambda: move_stage(world.index, before, tr.actions, warm.par))
+        stages["13 rays (cast_fan_brute)"] = ns(lambda: rays_stage(seg, circ, poses, warm.rows, ranges))
+        stages["Table 1 encoding"] = ns(lambda: encode_stage(ranges, warm.rows, bits))
+        stages["move and collision"] = ns(lambda: move_stage(world.index, before, tr.actions, warm.rows))
 
         skipped = [0]
 
         def learn_all() -> None:
             a = make_arrays(world, batch, first_seed=0)
-            skipped[0] = learn_stage(*learn_tags(a.ipar, a.rams.shape[1]), a.rams, a.mirrors, a.counts, a.awmeta,
-                                     a.mappings, a.par, a.ipar, bits, a.aw_rng)[1]  # fmt: skip
+            skipped[0] = learn_stage(*learn_tags(a.rows, a.rams.shape[1]), a.learners, a.rows, bits)[1]
 
         stages["AutoWiSARD learn"] = {"ns": (_best_of(repeats, learn_all) - _best_of(repeats, setup_only)) / n * 1e9}
         tables = warm.tables.copy()
         rng = warm.q_rng.copy()
-        stages["Q act and update"] = ns(lambda: q_stage(tables, tr.states, tr.actions, tr.rewards, warm.par, rng))
+        stages["Q act and update"] = ns(lambda: q_stage(tables, tr.states, tr.actions, tr.rewards, warm.rows, rng))
         per_robot = {name: int(getattr(warm, name).nbytes // batch) for name in
-                     ("poses", "par", "ipar", "rams", "mirrors", "counts", "awmeta", "mappings", "aw_rng", "tables",
+                     ("poses", "rows", "rams", "mirrors", "counts", "awmeta", "mappings", "aw_rng", "tables",
                       "q_rng", "rewards")}  # fmt: skip
     finally:
         numba.set_num_threads(threads)

@@ -10,17 +10,11 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from wisardq.config.presets import preset
 from wisardq.loop import compile_ahead
-from wisardq.loop.rollout import (
-    I_PARTIAL,
-    I_RELATIVE,
-    N_IPAR,
-    learn_tags,
-)
+from wisardq.loop.rollout import learn_tags, robot_rows
 
 
 def _overloads(cache: Path, kernel: str) -> int:
@@ -56,10 +50,10 @@ def test_a_cold_run_uses_what_the_child_compiled_and_writes_the_same_knowledge(
 def test_every_score_and_training_has_the_rollouts_tags(n_rams: int) -> None:
     for score in compile_ahead.SCORES:
         for training in compile_ahead.TRAININGS:
-            ipar = np.zeros((1, N_IPAR), dtype=np.int64)
-            ipar[0, I_RELATIVE] = score == "relative"
-            ipar[0, I_PARTIAL] = training == "partial"
-            assert learn_tags(ipar, n_rams) == compile_ahead.learn_step_tags(score, training, n_rams)
+            rows = robot_rows(1)
+            rows["relative"] = score == "relative"
+            rows["partial"] = training == "partial"
+            assert learn_tags(rows, n_rams) == compile_ahead.learn_step_tags(score, training, n_rams)
 
 
 def test_the_child_fills_an_empty_cache_with_the_learn_step(tmp_path: Path) -> None:

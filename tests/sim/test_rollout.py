@@ -108,8 +108,8 @@ def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
     poses = np.ascontiguousarray(trace.poses)
     ranges = np.empty((1, cycles + 1, 13))
     bits = np.empty((1, cycles + 1, 30), dtype=np.uint8)
-    rays_stage(w.index.segments, w.index.circles, poses, arrays.par, ranges)
-    encode_stage(ranges, arrays.par, bits)
+    rays_stage(w.index.segments, w.index.circles, poses, arrays.rows, ranges)
+    encode_stage(ranges, arrays.rows, bits)
     repeats = (bits[0, 1:] == bits[0, :-1]).all(axis=1) & (trace.events[0, :-1] == RECOGNIZED)
     assert repeats.mean() > 0.5, repeats.mean()
 

@@ -30,7 +30,7 @@ def batch(world_name: str, kind: str, preset_name: str, n: int = 3) -> tuple:
 def test_a_model_tag_runs_as_the_run_time_choice(case, monkeypatch):
     world_name, kind, preset_name, tag = CASES[case]
     world, arrays = batch(world_name, kind, preset_name)
-    assert R.sense_tag(world.index, arrays.par, arrays.ipar) is tag
+    assert R.sense_tag(world.index, arrays.rows) is tag
     tagged = R.run_batch(world.index, arrays, 300)
     world, arrays_any = batch(world_name, kind, preset_name)
     monkeypatch.setattr(R, "sense_tag", lambda *a: R.SENSE_ANY)
@@ -44,6 +44,5 @@ def test_a_model_tag_runs_as_the_run_time_choice(case, monkeypatch):
 def test_a_mixed_batch_chooses_at_run_time():
     world, rays = batch("env1", "sonar13", "paper-sim", 2)
     _, cones = batch("env1", "sonar13", "nav", 2)
-    par = np.concatenate([rays.par, cones.par])
-    ipar = np.concatenate([rays.ipar, cones.ipar])
-    assert R.sense_tag(world.index, par, ipar) is R.SENSE_ANY
+    rows = np.concatenate([rays.rows, cones.rows])
+    assert R.sense_tag(world.index, rows) is R.SENSE_ANY

@@ -4,7 +4,7 @@ step, bit for bit, for every combination; and the fused rollout picks the tags i
 import numpy as np
 import pytest
 
-from wisardq.loop.rollout import I_PARTIAL, I_RELATIVE, learn_tags
+from wisardq.loop.rollout import learn_tags, robot_rows
 from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.autowisard import AutoWiSARD
 
@@ -44,16 +44,16 @@ def test_tagged_learn_equals_the_run_time_choice(relative, partial, mirrored):
 
 
 def test_batch_tags_are_shared_or_any():
-    ipar = np.zeros((3, 10), dtype=np.int64)
-    score, train = learn_tags(ipar, 15)
+    rows = robot_rows(3)
+    score, train = learn_tags(rows, 15)
     assert score is AW.SCORE_MIRRORED and train is AW.TRAIN_FULL
-    assert learn_tags(ipar, AW.MIRROR_MAX_RAMS + 1)[0] is AW.SCORE_FIRED  # counts that would not fit a byte
-    ipar[:, I_RELATIVE] = 1
-    ipar[:, I_PARTIAL] = 1
-    score, train = learn_tags(ipar, 15)
+    assert learn_tags(rows, AW.MIRROR_MAX_RAMS + 1)[0] is AW.SCORE_FIRED  # counts that would not fit a byte
+    rows["relative"] = 1
+    rows["partial"] = 1
+    score, train = learn_tags(rows, 15)
     assert score is AW.SCORE_RELATIVE and train is AW.TRAIN_PARTIAL
-    ipar[0, I_PARTIAL] = 0
-    assert learn_tags(ipar, 15)[1] is AW.TRAIN_ANY
+    rows[0]["partial"] = 0
+    assert learn_tags(rows, 15)[1] is AW.TRAIN_ANY
 
 
 def test_the_mirror_scores_as_the_rams_do():

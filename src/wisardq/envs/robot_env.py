@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from wisardq.config.presets import SONAR_THRESHOLD_M
 from wisardq.encoding import EV3_OBSTACLE_CM, PATTERN_BITS
-from wisardq.loop.rollout import KIND_CODES, N_PAR, P_BEAM, P_RADIUS, P_RANGE, P_REACH, P_SPIN, P_STEP, P_THRESHOLD
+from wisardq.loop.rollout import body_row, robot_rows
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot
@@ -93,13 +93,8 @@ class RobotConfig:
         self.reward_table = rewards if rewards is not None else (TABLE2_SIM if sonar else TABLE5_EV3)
         self.rewards = self.reward_table.as_array()
         self.random_start = bool(random_start)
-        self.kind_code = KIND_CODES[kind]
-        par = np.zeros(N_PAR, dtype=np.float64)
-        rb = self.robot
-        par[P_STEP], par[P_SPIN], par[P_RADIUS] = rb.step_m, rb.spin_deg, rb.radius_m
-        par[P_RANGE], par[P_REACH], par[P_THRESHOLD] = rb.max_range_m, rb.touch_reach_m, self.threshold
-        par[P_BEAM] = rb.beam_deg
-        self.par = par
+        self.rows = robot_rows(1)  # the body and encoder the kernels read (one ROBOT_ROW record)
+        body_row(self.rows[0], self.robot, self.threshold)
         self.n_sensors = 13 if sonar else 3
 
     def observation_space(self) -> spaces.Space[Any]:
@@ -178,7 +173,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         x, y, h = self.cfg.start_pose(self.np_random, options)
         self.cfg.robot.reset((x, y, h))
         self._last_spin[0] = NO_SPIN
-        sense_one(self.world.index, self.cfg.kind_code, self._pose, self.cfg.par, self._sensors, self._bits)
+        sense_one(self.world.index, self._pose, self.cfg.rows[0], self._sensors, self._bits)
         self._trail = [(float(self._pose[0]), float(self._pose[1]))]
         self._hits = []
         if self.render_mode == "human":
@@ -189,7 +184,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be 0 (forward), 1 (spin left) or 2 (spin right), got {action!r}")
         r, hit = step_one(
-            self.world.index, self.cfg.kind_code, self._pose, int(action), self.cfg.par, self.cfg.rewards,
+            self.world.index, self._pose, int(action), self.cfg.rows[0], self.cfg.rewards,
             self._last_spin, self._sensors, self._bits,
         )  # fmt: skip
         if hit:

@@ -128,7 +128,7 @@ class _RobotVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
 
     def _run(self, actions: np.ndarray, sense_only: np.ndarray) -> None:
         step_batch(
-            self.world.index, self.cfg.kind_code, self._poses, actions, sense_only, self.cfg.par, self.cfg.rewards,
+            self.world.index, self._poses, actions, sense_only, self.cfg.rows, self.cfg.rewards,
             self._last_spin, self._sensors, self._bits, self._rewards, self._hits,
         )  # fmt: skip
 

@@ -63,21 +63,7 @@ from wisardq.config.presets import preset
 from wisardq.encoding import PATTERN_BITS
 from wisardq.experiments.common import Estimate, mean_ci
 from wisardq.experiments.navigation import generated_worlds
-from wisardq.loop.rollout import (
-    I_EPS_CYCLES,
-    I_KIND,
-    I_LAST_SPIN,
-    I_QSTATES,
-    I_STATE,
-    N_IPAR,
-    P_ALPHA,
-    P_GAMMA,
-    SENSE_ANY,
-    AgentArrays,
-    body_cycle,
-    choose_action,
-    sense_encode,
-)
+from wisardq.loop.rollout import SENSE_ANY, AgentArrays, act_and_sense, robot_rows, sense_encode
 from wisardq.loop.session import Session, Trace, make_robot, resolve_world
 from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
@@ -97,11 +83,12 @@ TRAIN_CYCLES = 20_000
 TARGET_CYCLES = 1_000
 HASH_SLOTS = 1 << 15  # > 2 * TABULAR_MAX_STATES: the probe sequences stay short
 CREATED = EVENT_CODES["created"]
+CARRIED = ("n_states", "steps", "last_spin")  # a tabular learner's counters that go on from world to world
 
 
 # -- the tabular learner, compiled ----------------------------------------------------------------
 @njit(cache=True)
-def tabular_state(keys: np.ndarray, vals: np.ndarray, ipar: np.ndarray, bits: np.ndarray) -> tuple[int, bool]:
+def tabular_state(keys: np.ndarray, vals: np.ndarray, row: Any, bits: np.ndarray) -> tuple[int, bool]:
     """The state of pattern ``bits``: its row if seen before, else a new row (returns (state, created))."""
     key = 0
     for i in range(bits.shape[0]):
@@ -112,12 +99,12 @@ def tabular_state(keys: np.ndarray, vals: np.ndarray, ipar: np.ndarray, bits: np
         h = (h + 1) % n
     if keys[h] == key:
         return vals[h], False
-    s = ipar[I_QSTATES]
+    s = row.n_states
     if s >= TABULAR_MAX_STATES:
         raise ValueError("tabular Q: more distinct patterns than rows")
     keys[h] = key
     vals[h] = s
-    ipar[I_QSTATES] = s + 1
+    row.n_states = s + 1
     return s, True
 
 
@@ -125,8 +112,7 @@ def tabular_state(keys: np.ndarray, vals: np.ndarray, ipar: np.ndarray, bits: np
 def tabular_rollout_kernel(
     index: GridIndex,
     pose: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
+    row: Any,
     keys: np.ndarray,
     vals: np.ndarray,
     table: np.ndarray,
@@ -142,28 +128,23 @@ def tabular_rollout_kernel(
     ``out_states`` / ``out_created`` have C + 1 entries (entry 0: the first reading, when the robot
     had no state yet; else -1 / False), ``out_hits`` C.
     """
-    kind = ipar[I_KIND]
-    sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
+    sensor_buf = np.empty(13 if row.kind == 0 else 3, dtype=np.float64)
     fan = new_fan()  # SENSE_ANY keeps no directions: body_cycle's slot for them
     bits = np.empty(PATTERN_BITS, dtype=np.uint8)
     out_states[0] = -1
     out_created[0] = False
-    if ipar[I_STATE] < 0:
-        sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
-        s0, c0 = tabular_state(keys, vals, ipar, bits)
-        ipar[I_STATE] = s0
+    if row.state < 0:
+        sense_encode(index, pose, row, fan, sensor_buf, bits)
+        s0, c0 = tabular_state(keys, vals, row, bits)
+        row.state = s0
         out_states[0] = s0
         out_created[0] = c0
     for i in range(cycles):
-        s = ipar[I_STATE]
-        a = choose_action(table, s, par, ipar, q_rng)
-        r, hit, last_spin = body_cycle(
-            SENSE_ANY, index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan, sensor_buf, bits
-        )
-        ipar[I_LAST_SPIN] = last_spin
-        s1, c1 = tabular_state(keys, vals, ipar, bits)
-        ipar[I_STATE] = s1
-        Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
+        s = row.state
+        a, r, hit = act_and_sense(SENSE_ANY, index, pose, row, table, q_rng, rewards, fan, sensor_buf, bits)
+        s1, c1 = tabular_state(keys, vals, row, bits)
+        row.state = s1
+        Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         out_states[i + 1] = s1
         out_created[i + 1] = c1
         out_hits[i] = hit
@@ -173,8 +154,7 @@ def tabular_rollout_kernel(
 def tabular_batch_kernel(
     index: GridIndex,
     poses: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
+    rows: np.ndarray,
     keys: np.ndarray,
     vals: np.ndarray,
     tables: np.ndarray,
@@ -188,7 +168,7 @@ def tabular_batch_kernel(
     """:func:`tabular_rollout_kernel` for B robots in parallel threads (row b = robot b)."""
     for b in prange(poses.shape[0]):
         tabular_rollout_kernel(
-            index, poses[b], par[b], ipar[b], keys[b], vals[b], tables[b], q_rng[b], rewards[b], cycles,
+            index, poses[b], rows[b], keys[b], vals[b], tables[b], q_rng[b], rewards[b], cycles,
             out_states[b], out_created[b], out_hits[b],
         )  # fmt: skip
 
@@ -206,7 +186,7 @@ class TabularLearners:
 
     preset: str
     seeds: list[int]
-    ipar: np.ndarray  # (B, N_IPAR): the rollout's layout; I_QSTATES = patterns seen, I_STEPS, I_LAST_SPIN
+    counters: np.ndarray  # (B,) ROBOT_ROW: n_states (patterns seen), steps and last_spin are what carries over
     keys: np.ndarray  # (B, HASH_SLOTS) int64, -1 empty
     vals: np.ndarray  # (B, HASH_SLOTS) int64, the state of each key
     tables: np.ndarray  # (B, TABULAR_MAX_STATES, 3)
@@ -217,35 +197,36 @@ class TabularLearners:
         """Knowing nothing; the epsilon-greedy generator is seeded as the agent's (sub-stream 2)."""
         agents = _fresh_agents(preset_name, seeds)
         b = len(seeds)
-        ipar = np.zeros((b, N_IPAR), dtype=np.int64)
-        for i, ag in enumerate(agents):
-            ipar[i, I_LAST_SPIN] = ag.last_spin
-        return cls(preset_name, list(seeds), ipar, np.full((b, HASH_SLOTS), -1, dtype=np.int64),
+        counters = robot_rows(b)
+        counters["last_spin"] = [ag.last_spin for ag in agents]
+        return cls(preset_name, list(seeds), counters, np.full((b, HASH_SLOTS), -1, dtype=np.int64),
                    np.zeros((b, HASH_SLOTS), dtype=np.int64), np.zeros((b, TABULAR_MAX_STATES, 3)),
                    np.stack([a.q.rng.state for a in agents]))  # fmt: skip
 
     def copy(self) -> TabularLearners:
-        return TabularLearners(self.preset, list(self.seeds), self.ipar.copy(), self.keys.copy(), self.vals.copy(),
+        return TabularLearners(self.preset, list(self.seeds), self.counters.copy(), self.keys.copy(), self.vals.copy(),
                                self.tables.copy(), self.q_rng.copy())  # fmt: skip
 
     @property
     def n_states(self) -> np.ndarray:
-        return self.ipar[:, I_QSTATES].copy()
+        return self.counters["n_states"].copy()
 
     def run(self, world: World, cycles: int) -> TabularTrace:
         """Place robot b in ``world`` (start pose of seed b, a new reading) and run ``cycles`` cycles."""
         robots = [make_robot(world, "sonar13", s, None, self.preset) for s in self.seeds]
-        arrays = AgentArrays.stack(_fresh_agents(self.preset, self.seeds), robots)  # body + Q parameter columns
-        kind = arrays.ipar[:, I_KIND]
-        self.ipar[:, I_KIND] = kind
-        self.ipar[:, I_EPS_CYCLES] = arrays.ipar[:, I_EPS_CYCLES]
-        self.ipar[:, I_STATE] = -1  # a new run starts from a new reading
+        arrays = AgentArrays.stack(_fresh_agents(self.preset, self.seeds), robots)  # body + Q parameters
+        rows = arrays.rows
+        for name in CARRIED:
+            rows[name] = self.counters[name]
+        rows["state"] = -1  # a new run starts from a new reading
         b = len(self.seeds)
         out = TabularTrace(np.zeros((b, cycles + 1), dtype=np.int64), np.zeros((b, cycles + 1), dtype=np.bool_),
                            np.zeros((b, cycles), dtype=np.bool_))  # fmt: skip
         kernel: Any = tabular_batch_kernel  # numba's Dispatcher stubs cannot type the world.index call
-        kernel(world.index, arrays.poses, arrays.par, self.ipar, self.keys, self.vals, self.tables, self.q_rng,
-               arrays.rewards, cycles, out.states, out.created, out.hits)  # fmt: skip
+        kernel(world.index, arrays.poses, rows, self.keys, self.vals, self.tables, self.q_rng, arrays.rewards, cycles,
+               out.states, out.created, out.hits)  # fmt: skip
+        for name in CARRIED:
+            self.counters[name] = rows[name]
         return out
 
 

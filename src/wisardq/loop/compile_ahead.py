@@ -27,7 +27,7 @@ import numpy as np
 
 from wisardq.config.presets import AgentConfig
 from wisardq.encoding import PATTERN_BITS
-from wisardq.loop.rollout import I_KIND, N_IPAR, N_PAR, AgentArrays, body_cycle, learn_state, sense_tag
+from wisardq.loop.rollout import AgentArrays, LearnerArrays, body_cycle, learn_state, robot_rows, sense_tag
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import FAN_CACHE_SIZE
 from wisardq.wnn import autowisard_kernels as AW
@@ -50,19 +50,18 @@ def learn_signature(score: np.ndarray, train: np.ndarray) -> tuple[Any, ...]:
     Only dtypes, dimensions and layouts make a numba signature, so small arrays stand in for a
     robot's (the types of :class:`~wisardq.loop.rollout.AgentArrays` rows and the rollout's scratch).
     """
-    i64 = np.zeros(3, dtype=np.int64)
+    i64, u64, f64 = np.zeros(3, dtype=np.int64), np.zeros(1, dtype=np.uint64), np.zeros((1, 3))
     rams, mirror = np.zeros((1, 1, 1), dtype=np.uint32), np.zeros((1, 1, 1), dtype=np.uint64)
-    args = (score, train, rams, mirror, i64, i64, np.zeros((1, 1), dtype=np.int64), np.zeros(N_PAR),
-            np.zeros(N_IPAR, dtype=np.int64), np.zeros(PATTERN_BITS, dtype=np.uint8), np.zeros(1, dtype=np.uint64),
-            i64, i64)  # fmt: skip
+    learners = LearnerArrays(rams, mirror, i64, i64, np.zeros((1, 1), dtype=np.int64), u64, f64, u64, np.zeros(4))
+    args = (score, train, learners, robot_rows(1)[0], np.zeros(PATTERN_BITS, dtype=np.uint8), i64, i64)
     return tuple(numba.typeof(a) for a in args)
 
 
 def body_signature(index: GridIndex, arrays: AgentArrays) -> tuple[Any, ...]:
     """The argument types the fused rollout of ``arrays`` in this world calls ``body_cycle`` with."""
     a = arrays
-    args = (sense_tag(index, a.par, a.ipar), index, int(a.ipar[0, I_KIND]), a.poses[0], 0, 0, a.par[0], a.rewards[0],
-            np.empty(FAN_CACHE_SIZE), np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
+    args = (sense_tag(index, a.rows), index, a.poses[0], 0, 0, a.rows[0], a.rewards[0], np.empty(FAN_CACHE_SIZE),
+            np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
     return tuple(numba.typeof(x) for x in args)
 
 

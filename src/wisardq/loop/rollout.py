@@ -8,13 +8,16 @@ and poses for a seed (tested). :func:`batch_rollout_kernel` runs B independent r
 its own learners and generators, in parallel threads over the same world.
 
 The learner state lives in an :class:`AgentArrays` (a batch of one for a single robot), which can
-be built from and written back to :class:`SelfLearningAgent` objects.
+be built from and written back to :class:`SelfLearningAgent` objects. The kernels take it as named
+tuples, as the world's :class:`~wisardq.sim.grid.GridIndex` is: :class:`LearnerArrays`,
+:class:`IntrinsicArrays`, :class:`RolloutTags` and the records of a :class:`BatchTrace`; and each
+robot's settings and counters as one structured row of :data:`ROBOT_ROW` (fields by name).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit, prange, types
@@ -63,13 +66,63 @@ def borrowing_kernel(fn: Any) -> Any:
 
 KIND_CODES = {"sonar13": 0, "ev3": 1}
 
-# Columns of the per-robot float parameter row (body, sensors, learners).
-(P_STEP, P_SPIN, P_RADIUS, P_RANGE, P_REACH, P_THRESHOLD, P_THETA, P_ALPHA, P_GAMMA, P_EPS, P_BEAM,
- P_EPS_END) = range(12)  # fmt: skip
-N_PAR = 12
-# Columns of the per-robot integer state row.
-I_KIND, I_WMIN, I_WMAX, I_PARTIAL, I_QSTATES, I_LAST_SPIN, I_STATE, I_RELATIVE, I_EPS_CYCLES, I_STEPS = range(10)
-N_IPAR = 10
+_F, _I = np.float64, np.int64
+# One robot's settings and counters, a record per robot: the kernels read them by name (row.step_m).
+ROBOT_ROW = np.dtype(
+    [
+        # the body and its sensors (wisardq.sim.robot.SimRobot)
+        ("kind", _I), ("step_m", _F), ("spin_deg", _F), ("radius_m", _F), ("range_m", _F), ("reach_m", _F),
+        ("beam_deg", _F),
+        ("threshold", _F),  # the encoder's (Table 1: metres; Table 4: centimetres)
+        # AutoWiSARD (Figure 6), as AutoWiSARDConfig resolves it
+        ("theta", _F), ("w_min", _I), ("w_max", _I), ("partial", _I), ("relative", _I),
+        # Q-learning (Table 3) and its exploration schedule
+        ("alpha", _F), ("gamma", _F), ("epsilon", _F), ("epsilon_end", _F), ("epsilon_cycles", _I),
+        # what the run changes: Q-table rows in use, the last spin (Tables 2/5), the state, actions taken
+        ("n_states", _I), ("last_spin", _I), ("state", _I), ("steps", _I),
+    ],
+    align=True,
+)  # fmt: skip
+
+
+def robot_rows(n: int) -> np.ndarray:
+    """``n`` zeroed :data:`ROBOT_ROW` records."""
+    return np.zeros(n, dtype=ROBOT_ROW)
+
+
+class LearnerArrays(NamedTuple):
+    """A robot's learners as the kernels take them (a batch's: the same arrays stacked, row b = robot b)."""
+
+    rams: np.ndarray  # AutoWiSARD's RAMs (N, 2**n, K) uint32
+    mirror: np.ndarray  # their fired mirror (AW.new_mirror), kept by the learn steps that write the RAMs
+    counts: np.ndarray  # (K,) patterns trained into each class
+    awmeta: np.ndarray  # (3,) classes, cap events, last score
+    mapping: np.ndarray  # (N, n) the input bits of each RAM
+    aw_rng: np.ndarray  # (1,) uint64, AutoWiSARD's generator
+    table: np.ndarray  # (K, 3) the Q-table
+    q_rng: np.ndarray  # (1,) uint64, the epsilon-greedy generator
+    rewards: np.ndarray  # (4,) the reward table (Tables 2 / 5)
+
+
+class IntrinsicArrays(NamedTuple):
+    """The intrinsic reward's state (:class:`~wisardq.rl.intrinsic.IntrinsicState`) and weights
+    (``IntrinsicConfig.as_array``), in the order :func:`~wisardq.rl.intrinsic.intrinsic_reward` takes them."""
+
+    odometry: np.ndarray
+    keys: np.ndarray
+    habit: np.ndarray
+    last: np.ndarray
+    meta: np.ndarray
+    weights: np.ndarray
+
+
+class RolloutTags(NamedTuple):
+    """What one compiled rollout is specialised to (empty arrays whose dtype tells numba; see below)."""
+
+    sensor: np.ndarray  # SENSE_*
+    score: np.ndarray  # AW.SCORE_*
+    train: np.ndarray  # AW.TRAIN_*
+    reward: np.ndarray  # REWARD_*
 
 # Which sensor model a compiled rollout runs, told to numba by the dtype of an empty "tag" array
 # (one compiled rollout per tag): a cold run compiles only the model its robots use instead of all
@@ -82,14 +135,15 @@ SENSE_CONES = np.empty(0, dtype=np.uint32)  # sonar13, beam cones
 SENSE_EV3 = np.empty(0, dtype=np.int8)  # ev3: ultrasonic and two bumpers
 
 
-def sense_tag(world_index: GridIndex, par: np.ndarray, ipar: np.ndarray) -> np.ndarray:
-    """The tag of the one sensor model all robots of a batch use in this world, else SENSE_ANY."""
-    kinds = set(ipar[:, I_KIND].tolist())
+def sense_tag(world_index: GridIndex, rows: np.ndarray) -> np.ndarray:
+    """The tag of the one sensor model all robots of a batch (their :data:`ROBOT_ROW` s) use in this world,
+    else SENSE_ANY."""
+    kinds = set(rows["kind"].tolist())
     if kinds == {1}:
         return SENSE_EV3
     if kinds != {0}:
         return SENSE_ANY
-    cones = par[:, P_BEAM] > 0.0
+    cones = rows["beam_deg"] > 0.0
     if cones.all():
         return SENSE_CONES
     if cones.any():
@@ -108,13 +162,13 @@ def reward_tag(intrinsic: bool) -> np.ndarray:
     return REWARD_INTRINSIC if intrinsic else REWARD_TABLE
 
 
-def learn_tags(ipar: np.ndarray, n_rams: int) -> tuple[np.ndarray, np.ndarray]:
+def learn_tags(rows: np.ndarray, n_rams: int) -> tuple[np.ndarray, np.ndarray]:
     """AutoWiSARD's score and training tags (AW.SCORE_*, AW.TRAIN_*) if all robots share them, else *_ANY.
 
     The paper's score reads the fired mirror (AW.SCORE_MIRRORED) when its ``n_rams`` fit a byte.
     """
-    relative = set(ipar[:, I_RELATIVE].tolist())
-    partial = set(ipar[:, I_PARTIAL].tolist())
+    relative = set(rows["relative"].tolist())
+    partial = set(rows["partial"].tolist())
     score = AW.score_tag(bool(relative.pop()), n_rams) if len(relative) == 1 else AW.SCORE_ANY
     train = AW.train_tag(bool(partial.pop())) if len(partial) == 1 else AW.TRAIN_ANY
     return score, train
@@ -123,29 +177,28 @@ def learn_tags(ipar: np.ndarray, n_rams: int) -> tuple[np.ndarray, np.ndarray]:
 @njit(cache=True)
 def sense_encode(
     index: GridIndex,
-    kind: int,
     pose: np.ndarray,
-    par: np.ndarray,
+    row: Any,
     fan: np.ndarray,
     sensor_buf: np.ndarray,
     bits: np.ndarray,
 ) -> None:
-    """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``; ``fan`` is a direction cache
-    and scratch (:func:`~wisardq.sim.robot.new_fan`), so that it allocates nothing."""
-    if kind == 0:
-        sonar13_sense(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], fan, sensor_buf)
-        encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
+    """robot.sense() then the Table 1 / Table 4 encoder, into ``bits``, for the body of ``row`` (a
+    :data:`ROBOT_ROW`); ``fan`` is a direction cache and scratch (:func:`~wisardq.sim.robot.new_fan`),
+    so that it allocates nothing."""
+    if row.kind == 0:
+        sonar13_sense(index, pose, row.radius_m, row.range_m, row.beam_deg, fan, sensor_buf)
+        encode_sonar13_kernel(sensor_buf, row.threshold, TABLE1_SENSOR, TABLE1_IS_LE, bits)
     else:
-        ev3_sense_kernel(index, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH], sensor_buf)
-        encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES, bits)
+        ev3_sense_kernel(index, pose, row.radius_m, row.range_m, row.reach_m, sensor_buf)
+        encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, row.threshold, TABLE4_CODES, bits)
 
 
 def sense_for(
     tag: np.ndarray,
     index: GridIndex,
-    kind: int,
     pose: np.ndarray,
-    par: np.ndarray,
+    row: Any,
     fan: np.ndarray,
     sensor_buf: np.ndarray,
     bits: np.ndarray,
@@ -154,67 +207,66 @@ def sense_for(
 
     ``fan`` is the sonar direction cache (:func:`~wisardq.sim.robot.new_fan`) that SENSE_RAYS_FAN keeps.
     """
-    sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
+    sense_encode(index, pose, row, fan, sensor_buf, bits)
 
 
 @overload(sense_for)  # compiled once per tag, shared by the first reading and body_cycle
-def _sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits):
+def _sense_for(tag, index, pose, row, fan, sensor_buf, bits):
     dtype = tag.dtype
     if dtype == types.uint8:
 
-        def rays_fan(tag, index, kind, pose, par, fan, sensor_buf, bits):
-            sonar13_rays_fan(index.segments, index.circles, pose, par[P_RADIUS], par[P_RANGE], fan, sensor_buf)
-            encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
+        def rays_fan(tag, index, pose, row, fan, sensor_buf, bits):
+            sonar13_rays_fan(index.segments, index.circles, pose, row.radius_m, row.range_m, fan, sensor_buf)
+            encode_sonar13_kernel(sensor_buf, row.threshold, TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return rays_fan
     if dtype == types.uint16:
 
-        def rays_grid(tag, index, kind, pose, par, fan, sensor_buf, bits):
-            sonar13_rays_grid(index, pose, par[P_RADIUS], par[P_RANGE], sensor_buf)
-            encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
+        def rays_grid(tag, index, pose, row, fan, sensor_buf, bits):
+            sonar13_rays_grid(index, pose, row.radius_m, row.range_m, sensor_buf)
+            encode_sonar13_kernel(sensor_buf, row.threshold, TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return rays_grid
     if dtype == types.uint32:
 
-        def cones(tag, index, kind, pose, par, fan, sensor_buf, bits):
-            sonar13_cones(index, pose, par[P_RADIUS], par[P_RANGE], par[P_BEAM], cone_edges(fan), sensor_buf)
-            encode_sonar13_kernel(sensor_buf, par[P_THRESHOLD], TABLE1_SENSOR, TABLE1_IS_LE, bits)
+        def cones(tag, index, pose, row, fan, sensor_buf, bits):
+            sonar13_cones(index, pose, row.radius_m, row.range_m, row.beam_deg, cone_edges(fan), sensor_buf)
+            encode_sonar13_kernel(sensor_buf, row.threshold, TABLE1_SENSOR, TABLE1_IS_LE, bits)
 
         return cones
     if dtype == types.int8:
 
-        def ev3(tag, index, kind, pose, par, fan, sensor_buf, bits):
-            ev3_sense_kernel(index, pose, par[P_RADIUS], par[P_RANGE], par[P_REACH], sensor_buf)
-            encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, par[P_THRESHOLD], TABLE4_CODES,
+        def ev3(tag, index, pose, row, fan, sensor_buf, bits):
+            ev3_sense_kernel(index, pose, row.radius_m, row.range_m, row.reach_m, sensor_buf)
+            encode_ev3_kernel(sensor_buf[0], sensor_buf[1] > 0.5, sensor_buf[2] > 0.5, row.threshold, TABLE4_CODES,
                               bits)  # fmt: skip
 
         return ev3
 
-    def any_model(tag, index, kind, pose, par, fan, sensor_buf, bits):
-        sense_encode(index, kind, pose, par, fan, sensor_buf, bits)
+    def any_model(tag, index, pose, row, fan, sensor_buf, bits):
+        sense_encode(index, pose, row, fan, sensor_buf, bits)
 
     return any_model
 
 
 @borrowing_kernel
 def first_reading(
-    tag: np.ndarray, index: GridIndex, kind: int, pose: np.ndarray, par: np.ndarray, fan: np.ndarray,
-    sensor_buf: np.ndarray, bits: np.ndarray,
+    tag: np.ndarray, index: GridIndex, pose: np.ndarray, row: Any, fan: np.ndarray, sensor_buf: np.ndarray,
+    bits: np.ndarray,
 ) -> None:  # fmt: skip
     """:func:`sense_for` for the rollout's first reading, compiled as :func:`body_cycle` is (without
     reference counting), so that both share one compile of the sensor model."""
-    sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits)
+    sense_for(tag, index, pose, row, fan, sensor_buf, bits)
 
 
 @borrowing_kernel
 def body_cycle(
     tag: np.ndarray,
     index: GridIndex,
-    kind: int,
     pose: np.ndarray,
     action: int,
     last_spin: int,
-    par: np.ndarray,
+    row: Any,
     rewards: np.ndarray,
     fan: np.ndarray,
     sensor_buf: np.ndarray,
@@ -223,77 +275,86 @@ def body_cycle(
     """What the body does in a cycle: act, reward (Tables 2/5), sense and encode the new reading.
 
     Returns (reward, hit, the remembered spin direction). Shared by the fused rollout and the
-    Gymnasium environments (wisardq.envs.kernels); ``tag`` is a SENSE_* array (:func:`sense_for`).
+    Gymnasium environments (wisardq.envs.kernels); ``tag`` is a SENSE_* array (:func:`sense_for`);
+    ``row`` a :data:`ROBOT_ROW` whose body fields it reads.
     ``fan`` is the sonar direction cache (:func:`~wisardq.sim.robot.new_fan`): the fused rollout
     keeps one from cycle to cycle; a caller without one passes a fresh one.
     """
-    hit = move_kernel(index, pose, action, par[P_STEP], par[P_SPIN], par[P_RADIUS], fan)
+    hit = move_kernel(index, pose, action, row.step_m, row.spin_deg, row.radius_m, fan)
     r = reward(rewards, action, last_spin, hit and action == FORWARD)
-    sense_for(tag, index, kind, pose, par, fan, sensor_buf, bits)
+    sense_for(tag, index, pose, row, fan, sensor_buf, bits)
     return r, hit, next_last_spin(action, last_spin)
 
 
 def reward_for(
-    tag: np.ndarray, r: float, intrinsic: tuple[np.ndarray, ...], action: int, hit: bool, par: np.ndarray,
-    score: int, max_score: int,
-) -> float:
+    tag: np.ndarray, r: float, intrinsic: IntrinsicArrays, action: int, hit: bool, row: Any, score: int,
+    max_score: int,
+) -> float:  # fmt: skip
     """The cycle's reward: ``r`` (the table's) for REWARD_TABLE, the intrinsic reward for REWARD_INTRINSIC."""
     return r
 
 
 @overload(reward_for)
-def _reward_for(tag, r, intrinsic, action, hit, par, score, max_score):
+def _reward_for(tag, r, intrinsic, action, hit, row, score, max_score):
     if tag.dtype == types.float64:
 
-        def intrinsic_mode(tag, r, intrinsic, action, hit, par, score, max_score):
-            odo, keys, habit, last, imeta, weights = intrinsic
-            moved = par[P_STEP] if action == FORWARD and not hit else 0.0
-            turned = par[P_SPIN] if action == SPIN_LEFT else -par[P_SPIN] if action == SPIN_RIGHT else 0.0
-            odometry_step(odo, action, moved, turned)
-            return intrinsic_reward(weights, hit and action == FORWARD, odo, keys, habit, last, imeta, score,
-                                    max_score)  # fmt: skip
+        def intrinsic_mode(tag, r, intrinsic, action, hit, row, score, max_score):
+            moved = row.step_m if action == FORWARD and not hit else 0.0
+            turned = row.spin_deg if action == SPIN_LEFT else -row.spin_deg if action == SPIN_RIGHT else 0.0
+            odometry_step(intrinsic.odometry, action, moved, turned)
+            return intrinsic_reward(intrinsic.weights, hit and action == FORWARD, intrinsic.odometry, intrinsic.keys,
+                                    intrinsic.habit, intrinsic.last, intrinsic.meta, score, max_score)  # fmt: skip
 
         return intrinsic_mode
 
-    def table_mode(tag, r, intrinsic, action, hit, par, score, max_score):
+    def table_mode(tag, r, intrinsic, action, hit, row, score, max_score):
         return r
 
     return table_mode
 
 
 @njit(cache=True, inline="always")
-def choose_action(table: np.ndarray, s: int, par: np.ndarray, ipar: np.ndarray, q_rng: np.ndarray) -> int:
+def choose_action(table: np.ndarray, s: int, row: Any, q_rng: np.ndarray) -> int:
     """QLearner.act: epsilon-greedy at the schedule's epsilon for this action, then the clock ticks."""
-    eps = Q.epsilon_at(par[P_EPS], par[P_EPS_END], ipar[I_EPS_CYCLES], ipar[I_STEPS])
+    eps = Q.epsilon_at(row.epsilon, row.epsilon_end, row.epsilon_cycles, row.steps)
     a = Q.act(table, s, eps, q_rng)
-    ipar[I_STEPS] += 1
+    row.steps += 1
     return a
+
+
+@njit(cache=True, inline="always")
+def act_and_sense(
+    tag: np.ndarray, index: GridIndex, pose: np.ndarray, row: Any, table: np.ndarray, q_rng: np.ndarray,
+    rewards: np.ndarray, fan: np.ndarray, sensor_buf: np.ndarray, bits: np.ndarray,
+) -> tuple[int, float, bool]:  # fmt: skip
+    """The first half of a Figure 7 cycle, shared by every fused rollout: choose an action in the robot's
+    state (:func:`choose_action`), act, take the table's reward and sense (:func:`body_cycle`).
+    Returns (action, reward, hit); the new reading is in ``bits``."""
+    a = choose_action(table, row.state, row, q_rng)
+    r, hit, last_spin = body_cycle(tag, index, pose, a, row.last_spin, row, rewards, fan, sensor_buf, bits)
+    row.last_spin = last_spin
+    return a, r, hit
 
 
 @borrowing_kernel
 def learn_state(
     score_tag: np.ndarray,
     train_tag: np.ndarray,
-    rams: np.ndarray,
-    mirror: np.ndarray,
-    counts: np.ndarray,
-    awmeta: np.ndarray,
-    mapping: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
+    learners: LearnerArrays,
+    row: Any,
     bits: np.ndarray,
-    aw_rng: np.ndarray,
     addr: np.ndarray,
     scratch: np.ndarray,
 ) -> tuple[int, int]:
     """AutoWiSARD.learn, then grow the Q-table to the state (SelfLearningAgent._learn)."""
+    lr = learners
     s, e = AW.learn_tagged(
-        score_tag, train_tag, rams, mirror, counts, awmeta, mapping, ipar[I_WMIN], ipar[I_WMAX], par[P_THETA],
-        ipar[I_PARTIAL] != 0, ipar[I_RELATIVE] != 0, bits, aw_rng, addr, scratch,
+        score_tag, train_tag, lr.rams, lr.mirror, lr.counts, lr.awmeta, lr.mapping, row.w_min, row.w_max, row.theta,
+        row.partial != 0, row.relative != 0, bits, lr.aw_rng, addr, scratch,
     )  # fmt: skip
-    if s + 1 > ipar[I_QSTATES]:
-        ipar[I_QSTATES] = s + 1
-    ipar[I_STATE] = s
+    if s + 1 > row.n_states:
+        row.n_states = s + 1
+    row.state = s
     return s, e
 
 
@@ -341,132 +402,94 @@ def remember(bits: np.ndarray, e: int, last_bits: np.ndarray) -> None:
 
 @njit(cache=True)
 def rollout_kernel(
-    tags: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    tags: RolloutTags,
     index: GridIndex,
     pose: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
-    rams: np.ndarray,
-    mirror: np.ndarray,
-    counts: np.ndarray,
-    awmeta: np.ndarray,
-    mapping: np.ndarray,
-    aw_rng: np.ndarray,
-    table: np.ndarray,
-    q_rng: np.ndarray,
-    rewards: np.ndarray,
-    intrinsic: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    row: Any,
+    learners: LearnerArrays,
+    intrinsic: IntrinsicArrays,
     cycles: int,
-    out_states: np.ndarray,
-    out_events: np.ndarray,
-    out_classes: np.ndarray,
-    out_actions: np.ndarray,
-    out_hits: np.ndarray,
-    out_rewards: np.ndarray,
-    out_poses: np.ndarray,
-    out_scores: np.ndarray,
+    out: BatchTrace,
     record: bool,
 ) -> None:
     """Run ``cycles`` Figure 7 cycles; if the robot has no state yet, learn its first reading first.
 
-    Outputs (when ``record``) have C + 1 rows for states/events/classes/poses/scores (row 0 = before
-    the first cycle of this call) and C rows for actions/hits/rewards. ``out_scores`` is the winning
-    score of each learn step in whole RAMs (-1 when there was no class yet). ``tags`` are the
-    sensor model's, the score's, the training's and the reward's (:func:`run_batch` picks them);
-    ``mirror`` is AutoWiSARD's fired mirror (:attr:`AgentArrays.mirrors`, kept up to date here);
-    ``intrinsic`` is the intrinsic reward's (odometry, cell keys, habituation, last visit, table meta,
-    weights: :class:`~wisardq.rl.intrinsic.IntrinsicState` and ``IntrinsicConfig.as_array``).
+    ``row`` is the robot's :data:`ROBOT_ROW` (its counters are updated), ``learners`` its learners.
+    ``out`` holds one robot's records (when ``record``): C + 1 entries for states/events/n_classes/
+    poses/scores (entry 0 = before the first cycle of this call) and C for actions/hits/rewards;
+    ``scores`` is the winning score of each learn step in whole RAMs (-1 when there was no class yet).
+    ``tags`` are the sensor model's, the score's, the training's and the reward's (:func:`run_batch`
+    picks them); the learners' ``mirror`` is kept up to date here.
     """
     sensor_model, score_tag, train_tag, reward_mode = tags  # taken once: a tuple item per cycle is a counted reference
-    kind = ipar[I_KIND]
-    n = mapping.shape[0]
-    addr = np.empty(n, dtype=np.int64)
-    scratch = AW.new_scratch(rams)
-    sensor_buf = np.empty(13 if kind == 0 else 3, dtype=np.float64)
+    table, awmeta = learners.table, learners.awmeta
+    n_rams = learners.mapping.shape[0]
+    addr = np.empty(n_rams, dtype=np.int64)
+    scratch = AW.new_scratch(learners.rams)
+    sensor_buf = np.empty(13 if row.kind == 0 else 3, dtype=np.float64)
     fan = new_fan()
     bits = filled_bits(0)  # zeros: a sensor model with fewer bits leaves the rest equal
     last_bits = no_pattern_recognized()
-    if ipar[I_STATE] < 0:
-        first_reading(sensor_model, index, kind, pose, par, fan, sensor_buf, bits)
-        e_first = learn_state(score_tag, train_tag, rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
-                              addr, scratch)[1]  # fmt: skip
+    if row.state < 0:
+        first_reading(sensor_model, index, pose, row, fan, sensor_buf, bits)
+        e_first = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)[1]
         remember(bits, e_first, last_bits)
     else:
         e_first = -1
     if record:
-        out_states[0] = ipar[I_STATE]
-        out_events[0] = e_first
-        out_classes[0] = awmeta[AW.META_CLASSES]
-        out_poses[0, 0] = pose[0]
-        out_poses[0, 1] = pose[1]
-        out_poses[0, 2] = pose[2]
-        out_scores[0] = awmeta[AW.META_LAST_SCORE] if e_first >= 0 else -1
+        out.states[0] = row.state
+        out.events[0] = e_first
+        out.n_classes[0] = awmeta[AW.META_CLASSES]
+        out.poses[0, 0] = pose[0]
+        out.poses[0, 1] = pose[1]
+        out.poses[0, 2] = pose[2]
+        out.scores[0] = awmeta[AW.META_LAST_SCORE] if e_first >= 0 else -1
     for i in range(cycles):
-        s = ipar[I_STATE]
-        a = choose_action(table, s, par, ipar, q_rng)
-        r, hit, last_spin = body_cycle(sensor_model, index, kind, pose, a, ipar[I_LAST_SPIN], par, rewards, fan,
-                                        sensor_buf, bits)  # fmt: skip
-        ipar[I_LAST_SPIN] = last_spin
+        s = row.state
+        a, r, hit = act_and_sense(sensor_model, index, pose, row, table, learners.q_rng, learners.rewards, fan,
+                                  sensor_buf, bits)  # fmt: skip
         if recognized_again(bits, last_bits):  # most cycles of a robot that has learned (docs/benchmarks.md)
             s1, e = s, AW.RECOGNIZED
         else:
-            s1, e = learn_state(score_tag, train_tag, rams, mirror, counts, awmeta, mapping, par, ipar, bits, aw_rng,
-                                addr, scratch)  # fmt: skip
+            s1, e = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)
             remember(bits, e, last_bits)
-        r = reward_for(reward_mode, r, intrinsic, a, hit, par, awmeta[AW.META_LAST_SCORE], mapping.shape[0])
-        Q.update(table, s, a, r, s1, par[P_ALPHA], par[P_GAMMA])
+        r = reward_for(reward_mode, r, intrinsic, a, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)
+        Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         if record:
-            out_actions[i] = a
-            out_hits[i] = hit
-            out_rewards[i] = r
-            out_states[i + 1] = s1
-            out_events[i + 1] = e
-            out_classes[i + 1] = awmeta[AW.META_CLASSES]
-            out_poses[i + 1, 0] = pose[0]
-            out_poses[i + 1, 1] = pose[1]
-            out_poses[i + 1, 2] = pose[2]
-            out_scores[i + 1] = awmeta[AW.META_LAST_SCORE]
+            out.actions[i] = a
+            out.hits[i] = hit
+            out.rewards[i] = r
+            out.states[i + 1] = s1
+            out.events[i + 1] = e
+            out.n_classes[i + 1] = awmeta[AW.META_CLASSES]
+            out.poses[i + 1, 0] = pose[0]
+            out.poses[i + 1, 1] = pose[1]
+            out.poses[i + 1, 2] = pose[2]
+            out.scores[i + 1] = awmeta[AW.META_LAST_SCORE]
 
 
 @njit(cache=True, parallel=True)
 def batch_rollout_kernel(
-    tags: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    tags: RolloutTags,
     index: GridIndex,
     poses: np.ndarray,
-    par: np.ndarray,
-    ipar: np.ndarray,
-    rams: np.ndarray,
-    mirrors: np.ndarray,
-    counts: np.ndarray,
-    awmeta: np.ndarray,
-    mappings: np.ndarray,
-    aw_rng: np.ndarray,
-    tables: np.ndarray,
-    q_rng: np.ndarray,
-    rewards: np.ndarray,
-    intrinsic: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    rows: np.ndarray,
+    learners: LearnerArrays,
+    intrinsic: IntrinsicArrays,
     cycles: int,
-    out_states: np.ndarray,
-    out_events: np.ndarray,
-    out_classes: np.ndarray,
-    out_actions: np.ndarray,
-    out_hits: np.ndarray,
-    out_rewards: np.ndarray,
-    out_poses: np.ndarray,
-    out_scores: np.ndarray,
+    out: BatchTrace,
     record: bool,
 ) -> None:
     """:func:`rollout_kernel` for B robots in parallel; row b of every array belongs to robot b."""
-    odo, keys, habit, last, imeta, weights = intrinsic
+    lr, it = learners, intrinsic
     for b in prange(poses.shape[0]):
-        rollout_kernel(
-            tags, index, poses[b], par[b], ipar[b], rams[b], mirrors[b], counts[b], awmeta[b], mappings[b], aw_rng[b],
-            tables[b],
-            q_rng[b], rewards[b],
-            (odo[b], keys[b], habit[b], last[b], imeta[b], weights[b]), cycles,
-            out_states[b], out_events[b], out_classes[b], out_actions[b], out_hits[b], out_rewards[b],
-            out_poses[b], out_scores[b], record,
-        )  # fmt: skip
+        robot_learners = LearnerArrays(lr.rams[b], lr.mirror[b], lr.counts[b], lr.awmeta[b], lr.mapping[b],
+                                       lr.aw_rng[b], lr.table[b], lr.q_rng[b], lr.rewards[b])  # fmt: skip
+        robot_intrinsic = IntrinsicArrays(it.odometry[b], it.keys[b], it.habit[b], it.last[b], it.meta[b],
+                                          it.weights[b])  # fmt: skip
+        robot_out = BatchTrace(out.states[b], out.events[b], out.n_classes[b], out.actions[b], out.hits[b],
+                               out.rewards[b], out.poses[b], out.scores[b])  # fmt: skip
+        rollout_kernel(tags, index, poses[b], rows[b], robot_learners, robot_intrinsic, cycles, robot_out, record)
 
 
 @dataclass
@@ -474,8 +497,7 @@ class AgentArrays:
     """The learner and body state of B robots as stacked arrays (row b = robot b)."""
 
     poses: np.ndarray  # (B, 3)
-    par: np.ndarray  # (B, N_PAR) float64, columns P_*
-    ipar: np.ndarray  # (B, N_IPAR) int64, columns I_*
+    rows: np.ndarray  # (B,) ROBOT_ROW: body, learner settings and counters
     rams: np.ndarray  # (B, N, 2**n, K) uint32
     # AutoWiSARD's fired mirror (AW.new_mirror, (B, N, 2**n, ceil(K / 8)) uint64): derived from the RAMs
     # here, kept by the learn steps that write them (AW.SCORE_MIRRORED), never written back
@@ -513,22 +535,19 @@ class AgentArrays:
         if len(shapes) != 1:
             raise ValueError("agents in one batch must share tuple size, class cap, input length and reward mode")
         places = [a.intrinsic or IntrinsicState.fresh(1) for a in agents]
-        par = np.zeros((len(agents), N_PAR))
-        ipar = np.zeros((len(agents), N_IPAR), dtype=np.int64)
-        for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
-            cfg, awc = ag.config, ag.autowisard.config  # awc: what the AutoWiSARD runs (cluswisard's own)
-            par[b] = [rb.step_m, rb.spin_deg, rb.radius_m, rb.max_range_m, rb.touch_reach_m,
-                      cfg.encoder.threshold, awc.theta_value, cfg.qlearning.alpha,
-                      cfg.qlearning.gamma, cfg.qlearning.epsilon, rb.beam_deg,
-                      cfg.qlearning.epsilon_end_value]  # fmt: skip
-            ipar[b] = [KIND_CODES[rb.kind], awc.w_min_count, awc.w_max_count,
-                       int(awc.partial), ag.q.n_states, ag.last_spin, ag.state,
-                       int(awc.score == "relative"), cfg.qlearning.epsilon_cycles,
-                       ag.q.steps]  # fmt: skip
+        rows = robot_rows(len(agents))
+        for row, ag, rb in zip(rows, agents, robots, strict=True):
+            body_row(row, rb, ag.config.encoder.threshold)
+            awc, q = ag.autowisard.config, ag.config.qlearning  # awc: what the AutoWiSARD runs (cluswisard's own)
+            row["theta"], row["w_min"], row["w_max"] = awc.theta_value, awc.w_min_count, awc.w_max_count
+            row["partial"], row["relative"] = awc.partial, awc.score == "relative"
+            row["alpha"], row["gamma"], row["epsilon"] = q.alpha, q.gamma, q.epsilon
+            row["epsilon_end"], row["epsilon_cycles"] = q.epsilon_end_value, q.epsilon_cycles
+            row["n_states"], row["steps"] = ag.q.n_states, ag.q.steps
+            row["last_spin"], row["state"] = ag.last_spin, ag.state
         return cls(
             poses=np.stack([rb.pose_array for rb in robots]).copy(),
-            par=par,
-            ipar=ipar,
+            rows=rows,
             rams=(rams := np.stack([a.autowisard.rams for a in agents])),
             mirrors=AW.new_mirror(rams),
             counts=np.stack([a.autowisard.counts for a in agents]),
@@ -552,8 +571,14 @@ class AgentArrays:
         return bool(self.cell_keys.shape[1] > 1)
 
     @property
-    def intrinsic(self) -> tuple[np.ndarray, ...]:
-        return (self.odometry, self.cell_keys, self.cell_habit, self.cell_last, self.cell_meta, self.intrinsic_weights)
+    def intrinsic(self) -> IntrinsicArrays:
+        return IntrinsicArrays(self.odometry, self.cell_keys, self.cell_habit, self.cell_last, self.cell_meta,
+                               self.intrinsic_weights)  # fmt: skip
+
+    @property
+    def learners(self) -> LearnerArrays:
+        return LearnerArrays(self.rams, self.mirrors, self.counts, self.awmeta, self.mappings, self.aw_rng,
+                             self.tables, self.q_rng, self.rewards)  # fmt: skip
 
     def unstack(self, agents: list[SelfLearningAgent], robots: list[SimRobot]) -> None:
         """Write the batch state back into the agents and robots it came from."""
@@ -565,10 +590,9 @@ class AgentArrays:
             ag.autowisard.rng.state[:] = self.aw_rng[b]
             ag.q.table[:] = self.tables[b]
             ag.q.rng.state[:] = self.q_rng[b]
-            ag.q.n_states = int(self.ipar[b, I_QSTATES])
-            ag.q.steps = int(self.ipar[b, I_STEPS])
-            ag.last_spin = int(self.ipar[b, I_LAST_SPIN])
-            ag.state = int(self.ipar[b, I_STATE])
+            row = self.rows[b]
+            ag.q.n_states, ag.q.steps = int(row["n_states"]), int(row["steps"])
+            ag.last_spin, ag.state = int(row["last_spin"]), int(row["state"])
             if ag.intrinsic is not None:
                 for mine, stacked in zip(ag.intrinsic.arrays(), self.intrinsic, strict=False):  # not the weights
                     mine[:] = stacked[b]
@@ -612,9 +636,9 @@ def record_arrays(lead: tuple[int, ...], cycles: int, min_cycles: int = 0) -> di
     return out
 
 
-@dataclass
-class BatchTrace:
-    """Per-robot records of one batched call (:data:`RECORDS`): rows b, columns cycles."""
+class BatchTrace(NamedTuple):
+    """Per-robot records of one batched call (:data:`RECORDS`): rows b, columns cycles. The kernels take
+    it as it is, and one robot's views of it (row b of each) for that robot's records."""
 
     states: np.ndarray  # (B, C + 1)
     events: np.ndarray  # (B, C + 1), -1 where no reading was learned at row 0
@@ -638,24 +662,25 @@ def run_batch(world_index: GridIndex, arrays: AgentArrays, cycles: int, record: 
     """
     out = BatchTrace.empty(arrays.size, cycles, record)
     a = arrays
-    score, train = learn_tags(a.ipar, a.rams.shape[1])
-    tags = (sense_tag(world_index, a.par, a.ipar), score, train, reward_tag(a.intrinsic_mode))
+    score, train = learn_tags(a.rows, a.rams.shape[1])
+    tags = RolloutTags(sense_tag(world_index, a.rows), score, train, reward_tag(a.intrinsic_mode))
     serial: Any = rollout_kernel  # numba's Dispatcher stubs cannot type the world_index call
     parallel: Any = batch_rollout_kernel
     if a.size == 1:  # one robot: the serial kernel on row 0's views
-        serial(
-            tags, world_index, a.poses[0], a.par[0], a.ipar[0], a.rams[0], a.mirrors[0], a.counts[0], a.awmeta[0],
-            a.mappings[0],
-            a.aw_rng[0], a.tables[0], a.q_rng[0], a.rewards[0], tuple(x[0] for x in a.intrinsic), cycles,
-            out.states[0], out.events[0],
-            out.n_classes[0], out.actions[0], out.hits[0], out.rewards[0], out.poses[0], out.scores[0], record,
-        )  # fmt: skip
+        serial(tags, world_index, a.poses[0], a.rows[0], first_of(a.learners), first_of(a.intrinsic), cycles,
+               first_of(out), record)  # fmt: skip
     else:
-        parallel(
-            tags, world_index, a.poses, a.par, a.ipar, a.rams, a.mirrors, a.counts, a.awmeta, a.mappings, a.aw_rng,
-            a.tables,
-            a.q_rng, a.rewards, a.intrinsic, cycles, out.states, out.events, out.n_classes, out.actions, out.hits,
-            out.rewards,
-            out.poses, out.scores, record,
-        )  # fmt: skip
+        parallel(tags, world_index, a.poses, a.rows, a.learners, a.intrinsic, cycles, out, record)
     return out
+
+
+def first_of(stacked: Any) -> Any:
+    """Robot 0's views of a named tuple of stacked arrays."""
+    return type(stacked)(*(x[0] for x in stacked))
+
+
+def body_row(row: Any, robot: SimRobot, threshold: float) -> None:
+    """Fill the body and encoder fields of a :data:`ROBOT_ROW` (the ones :func:`body_cycle` reads)."""
+    row["kind"], row["step_m"], row["spin_deg"] = KIND_CODES[robot.kind], robot.step_m, robot.spin_deg
+    row["radius_m"], row["range_m"], row["reach_m"] = robot.radius_m, robot.max_range_m, robot.touch_reach_m
+    row["beam_deg"], row["threshold"] = robot.beam_deg, threshold
