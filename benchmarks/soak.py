@@ -99,7 +99,7 @@ def fused_knowledge(cycles: int, seed: int) -> str:
         run_batch(world.index, session.arrays, n, record=False)
         done += n
     session.sync()
-    return knowledge.dumps(knowledge.to_dict(session.agents[0], session.presets[0], {}))
+    return knowledge.dumps(knowledge.to_dict(session.agents[0], session.robot_runs[0].preset, {}))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -84,6 +84,6 @@ def test_a_streamed_run_has_the_metrics_of_its_whole_trace():
     while not session.finished:
         session.advance(700)
     session.sync()
-    streamed = metrics.from_tally(session.tallies[0], session.robots[0], session.agents[0], preset=run.preset,
+    streamed = metrics.from_tally(session.robot_runs[0].tally, session.robots[0], session.agents[0], preset=run.preset,
                                   seed=5, states_before=0, world_name="env1")  # fmt: skip
     assert streamed == metrics.compute(run, world_name="env1")

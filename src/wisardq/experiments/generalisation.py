@@ -78,7 +78,7 @@ from wisardq.loop.rollout import (
     choose_action,
     sense_encode,
 )
-from wisardq.loop.session import Session, Trace, make_robot, resolve_world
+from wisardq.loop.session import RobotRun, Session, Trace, make_robot, resolve_world
 from wisardq.rl import qlearning as Q
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import new_fan
@@ -261,13 +261,14 @@ def run_agents(world: World, agents: list[SelfLearningAgent], preset_name: str, 
     robots = [make_robot(world, "sonar13", s, None, preset_name) for s in seeds]
     for a in agents:
         a.state = -1  # as Session.start: a new run starts from a new reading
-    session = Session(world, robots, agents, [preset_name] * len(seeds), list(seeds), [a.n_states for a in agents],
-                      [Trace.empty(cycles) for _ in seeds], cycles)  # fmt: skip
+    runs = [RobotRun(r, a, preset_name, s, a.n_states, Trace.empty(cycles))
+            for r, a, s in zip(robots, agents, seeds, strict=True)]  # fmt: skip
+    session = Session(world, runs, cycles)
     while not session.finished:
         session.advance(5_000)
     if keep:
         session.finish()
-    return session.traces
+    return [t for r in runs if (t := r.trace) is not None]
 
 
 def carry(agent: SelfLearningAgent, preset_name: str) -> SelfLearningAgent:

@@ -165,31 +165,38 @@ def simulate_batch(
     return session.finish()
 
 
+@dataclass
+class RobotRun:
+    """One robot of a :class:`Session`: its body, its learner and what the run keeps of it."""
+
+    robot: SimRobot
+    agent: SelfLearningAgent
+    preset: str  # the preset recorded (from a knowledge file: the one it was learned with)
+    seed: int
+    states_before: int  # the states the agent knew before the run (new states count from here)
+    trace: Trace | None = None  # every cycle (simulate, sweeps), or None
+    tally: RunTally | None = None  # only what metrics.json and the figures need (wisardq run), or None
+
+
 class Session:
     """Runs in progress: B robots advanced chunk by chunk, which a checkpoint can save and resume."""
 
-    def __init__(
-        self,
-        world: World,
-        robots: list[SimRobot],
-        agents: list[SelfLearningAgent],
-        presets: list[str],
-        seeds: list[int],
-        states_before: list[int],
-        traces: list[Trace],
-        cycles: int,
-        done: int = 0,
-        tallies: list[RunTally] | None = None,
-    ) -> None:
-        """``traces`` (one per robot, or [] to keep none) hold every cycle; ``tallies`` only what
+    def __init__(self, world: World, robot_runs: list[RobotRun], cycles: int, done: int = 0) -> None:
+        """One :class:`RobotRun` per robot; a robot's ``trace`` holds every cycle, its ``tally`` only what
         metrics.json and the figures need, in memory that does not grow with ``cycles``."""
-        self.world, self.robots, self.agents, self.presets = world, robots, agents, presets
-        self.seeds, self.states_before, self.traces = seeds, states_before, traces
+        self.world, self.robot_runs = world, robot_runs
         self.cycles, self.done = cycles, done
-        self.tallies = tallies or []
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
         # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
-        self.arrays = AgentArrays.stack(agents, robots) if all(a.fused for a in agents) else None
+        self.arrays = AgentArrays.stack(self.agents, self.robots) if all(a.fused for a in self.agents) else None
+
+    @property
+    def robots(self) -> list[SimRobot]:
+        return [r.robot for r in self.robot_runs]
+
+    @property
+    def agents(self) -> list[SelfLearningAgent]:
+        return [r.agent for r in self.robot_runs]
 
     @classmethod
     def start(
@@ -222,10 +229,12 @@ class Session:
             a.q.end_episode()  # (a next action SARSA or Q(lambda) chose at the old reading is dropped)
             if a.intrinsic is not None:
                 a.intrinsic.reset()  # and from a new odometry frame: no place is familiar yet
-        traces = [] if streamed else [Trace.empty(cycles) for _ in seeds]
-        tallies = [RunTally.for_run(cycles, world, r.radius_m, a.max_score)
-                   for r, a in zip(robots, agents, strict=True)] if streamed else None  # fmt: skip
-        return cls(world, robots, agents, [n for _, n in made], list(seeds), before, traces, cycles, 0, tallies)
+        runs = [
+            RobotRun(r, a, n, s, b, None if streamed else Trace.empty(cycles),
+                     RunTally.for_run(cycles, world, r.radius_m, a.max_score) if streamed else None)
+            for r, (a, n), s, b in zip(robots, made, seeds, before, strict=True)
+        ]  # fmt: skip
+        return cls(world, runs, cycles)
 
     @property
     def finished(self) -> bool:
@@ -239,11 +248,12 @@ class Session:
                 out = run_batch(self.world.index, self.arrays, n)
             else:
                 out = run_stepwise(self.agents, self.robots, n)
-            for b, t in enumerate(self.traces):
-                t.fill(out, b, self.done, n)
-            for b, tally in enumerate(self.tallies):
-                tally.add(out.events[b], out.n_classes[b], out.actions[b, :n], out.hits[b, :n], out.poses[b],
-                          out.scores[b])  # fmt: skip
+            for b, r in enumerate(self.robot_runs):
+                if r.trace is not None:
+                    r.trace.fill(out, b, self.done, n)
+                if r.tally is not None:
+                    r.tally.add(out.events[b], out.n_classes[b], out.actions[b, :n], out.hits[b, :n], out.poses[b],
+                                out.scores[b])  # fmt: skip
             if self.on_chunk is not None:
                 self.on_chunk(out, self.done, n)  # e.g. the trace streamed to disk (wisardq.output.trace_stream)
             self.done += n
@@ -255,10 +265,13 @@ class Session:
             self.arrays.unstack(self.agents, self.robots)
 
     def finish(self) -> list[Run]:
+        """Each robot's :class:`Run` (a session that keeps traces: a streamed one has tallies instead)."""
         self.sync()
         runs = []
-        for b, (ag, rb) in enumerate(zip(self.agents, self.robots, strict=True)):
-            t = self.traces[b]
-            ag.events[:] = np.bincount(t.events[t.events >= 0], minlength=3)
-            runs.append(Run(self.world, rb, ag, self.presets[b], self.seeds[b], self.states_before[b], t))
+        for r in self.robot_runs:
+            t = r.trace
+            if t is None:
+                raise ValueError("finish() needs every robot's trace; a streamed session keeps tallies")
+            r.agent.events[:] = np.bincount(t.events[t.events >= 0], minlength=3)
+            runs.append(Run(self.world, r.robot, r.agent, r.preset, r.seed, r.states_before, t))
         return runs

@@ -32,7 +32,7 @@ from wisardq import knowledge
 from wisardq.config.settings import check_mapping, robot_params
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, safe_read
-from wisardq.loop.session import MAX_CYCLES, Session, resolve_world
+from wisardq.loop.session import MAX_CYCLES, RobotRun, Session, resolve_world
 from wisardq.loop.tally import MAX_HIT_POINTS, RunTally
 from wisardq.sim.robot import SimRobot
 
@@ -46,16 +46,17 @@ def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | N
 
     ``staging`` is where temporary files are written (same filesystem, outside ``folder``).
     """
-    if len(session.agents) != 1 or len(session.tallies) != 1:
+    run = session.robot_runs[0] if len(session.robot_runs) == 1 else None
+    if run is None or run.tally is None:
         raise ValueError("checkpoints hold single-robot sessions that keep a tally")
     session.sync()
     done = session.done
     tally_name = f"tally-{done}.npz"
     manifest.record(folder, [tally_name, CHECKPOINT], staging)  # before the files: a kill between leaves them listed
     with atomic.atomic_output(folder / tally_name, staging) as tmp, open(tmp, "wb") as f:
-        arrays: dict[str, Any] = session.tallies[0].arrays()
+        arrays: dict[str, Any] = run.tally.arrays()
         np.savez(f, **arrays)
-    robot, agent = session.robots[0], session.agents[0]
+    robot, agent = run.robot, run.agent
     doc = {
         "format": FORMAT,
         "version": VERSION,
@@ -65,8 +66,8 @@ def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | N
         "tally": tally_name,
         "pose": list(robot.pose),
         "state": agent.state,
-        "states_before": session.states_before[0],
-        "preset": session.presets[0],
+        "states_before": run.states_before,
+        "preset": run.preset,
         "knowledge": knowledge.to_dict(agent),
         **({"intrinsic": agent.intrinsic.to_dict()} if agent.intrinsic is not None else {}),
     }
@@ -245,8 +246,8 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
         except ValueError as e:
             raise UsageError(str(e)) from None
     agent.state = doc.state
-    session = Session(world, [robot], [agent], [doc.preset], [doc.args.seed], [doc.states_before], [], doc.cycles,
-                      doc.done, [tally])  # fmt: skip
+    session = Session(world, [RobotRun(robot, agent, doc.preset, doc.args.seed, doc.states_before, tally=tally)],
+                      doc.cycles, doc.done)  # fmt: skip
     return session, doc.args.model_dump()
 
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from wisardq.config.presets import PRESETS
-from wisardq.loop.session import SIM_STREAM, Run, Session, Trace, make_agent
+from wisardq.loop.session import SIM_STREAM, RobotRun, Run, Session, Trace, make_agent
 from wisardq.output import metrics
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
@@ -126,7 +126,9 @@ def simulate_mixed(
     for a in agents:
         a.state = -1
     seeds = [seed for _, seed in items]
-    session = Session(world, robots, agents, names, seeds, before, [Trace.empty(cycles) for _ in items], cycles)
+    runs = [RobotRun(r, a, n, s, b, Trace.empty(cycles))
+            for r, a, n, s, b in zip(robots, agents, names, seeds, before, strict=True)]  # fmt: skip
+    session = Session(world, runs, cycles)
     while not session.finished:  # the fused rollout, or cycle by cycle for the other pairings (Session.advance)
         session.advance(5_000)
     return session.finish()

@@ -113,8 +113,10 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     The knowledge goes first: it is small and it is what a run exists for, so a disk that fills up
     part of the way keeps it (:func:`room_ran_out`).
     """
-    world, robot, agent, tally = session.world, session.robots[0], session.agents[0], session.tallies[0]
-    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=session.presets[0], settings=m.get("settings", {}))
+    world, run = session.world, session.robot_runs[0]
+    robot, agent, tally = run.robot, run.agent, run.tally
+    assert tally is not None  # a streamed session
+    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}))
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
     x = metrics.curve_points(m["cycles"])
@@ -269,7 +271,7 @@ def start(args: argparse.Namespace, world_name: str, world: World, cycles: int, 
                             knowledge_in=[args.knowledge], config=config, robot_params=robot_params,
                             streamed=True)  # fmt: skip
     ahead.finish(session.world.index, session.arrays)
-    session.presets = [label]  # from a knowledge file: the preset it was learned with
+    session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
     saved = {"world": world_name, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
              "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every,
              "settings": setting, "trace": bool(args.trace)}  # fmt: skip
@@ -339,9 +341,10 @@ def advance_and_finish(args: argparse.Namespace, session: Session, place: Place,
             return exit_code(stop.signum or 0)
         session.sync()
         elapsed = time.perf_counter() - start
-        m = with_settings(metrics.from_tally(session.tallies[0], session.robots[0], session.agents[0],
-                                             preset=session.presets[0], seed=session.seeds[0],
-                                             states_before=session.states_before[0], world_name=saved["world"],
+        run = session.robot_runs[0]
+        assert run.tally is not None  # a streamed session
+        m = with_settings(metrics.from_tally(run.tally, run.robot, run.agent, preset=run.preset, seed=run.seed,
+                                             states_before=run.states_before, world_name=saved["world"],
                                              elapsed_s=elapsed), saved.get("settings") or {})  # fmt: skip
         finish(session, place, m)
     if stop.signum is not None:
@@ -430,7 +433,7 @@ def rescue_knowledge(session: Session, place: Place, saved: dict[str, Any]) -> P
                     written.unlink()
             else:
                 session.sync()
-                knowledge.save(target, session.agents[0], preset=session.presets[0],
+                knowledge.save(target, session.agents[0], preset=session.robot_runs[0].preset,
                                settings=saved.get("settings") or {})  # fmt: skip
             return target
         except FileExistsError:
