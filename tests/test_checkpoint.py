@@ -31,7 +31,7 @@ def save_midway(out: Path, knowledge: Path | None, cycles: int = CYCLES, done: i
     out.mkdir(parents=True)
     args = {"world": "env1", "robot": "sonar13", "preset": None, "cycles": cycles, "seed": seed,
             "knowledge": None if knowledge is None else str(knowledge), "checkpoint_every": done, "settings": {}}
-    checkpoint.save(out, session, args)
+    checkpoint.save(out, session, checkpoint.RunArgs(**args))
 
 
 @pytest.fixture(scope="module")
@@ -240,7 +240,7 @@ def test_a_run_of_another_pairing_with_the_intrinsic_reward_resumes_exactly(tmp_
     cut.mkdir()
     args = {"world": "env1", "robot": "sonar13", "preset": "nav", "cycles": 3000, "seed": 6, "knowledge": None,
             "checkpoint_every": 1300, "settings": given}  # fmt: skip
-    checkpoint.save(cut, session, args)
+    checkpoint.save(cut, session, checkpoint.RunArgs(**args))
     doc = json.loads((cut / "checkpoint.json").read_text())
     assert doc["intrinsic"]["cells"] and doc["knowledge"]["learner"] == "sarsa"
     broken = tmp_path / "broken"

@@ -78,7 +78,7 @@ def save_checkpoint(folder: Path, cycles: int = 300, done: int = 100, seed: int 
     folder.mkdir(parents=True)
     args = {"world": "env1", "robot": "sonar13", "preset": None, "cycles": cycles, "seed": seed,
             "knowledge": None, "checkpoint_every": done, "settings": {}}  # fmt: skip
-    checkpoint.save(folder, session, args)
+    checkpoint.save(folder, session, checkpoint.RunArgs(**args))
 
 
 BASE_SPEC = "robot: sonar13\nworlds: [env1]\ncycles: 5\nseeds: 2\ngrid:\n  qlearning.alpha: [0.1, 0.2]\n"

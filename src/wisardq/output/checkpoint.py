@@ -20,8 +20,10 @@ kernels will use checked against the knowledge the checkpoint carries, before an
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import zipfile
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -41,7 +43,28 @@ FORMAT = "wisardq-checkpoint"
 VERSION = 2  # 1 held the whole per-cycle trace; 2 holds the run's tally
 
 
-def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | None = None) -> None:
+@dataclass(frozen=True)
+class RunArgs:
+    """The arguments of a ``wisardq run`` that its checkpoints keep: what ``--resume`` runs again.
+
+    ``checkpoint.json`` holds them as its ``args``, in this order (validated by ``_Args`` when read).
+    """
+
+    world: str  # the world's name or YAML path, as given
+    robot: str
+    preset: str | None  # as given (None: the robot's paper preset)
+    cycles: int
+    seed: int
+    knowledge: str | None  # the knowledge file the run started from
+    checkpoint_every: int | None  # None: a checkpoint is saved on a stop only
+    settings: dict[str, Any] = field(default_factory=dict)  # --set and --reward, and a knowledge file's own
+    trace: bool = False  # --trace: the per-cycle trace streams into trace/ (wisardq.output.trace_stream)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def save(folder: Path, session: Session, args: RunArgs, staging: Path | None = None) -> None:
     """Write a checkpoint of a single-robot session (its compiled state is synced first).
 
     ``staging`` is where temporary files are written (same filesystem, outside ``folder``).
@@ -60,7 +83,7 @@ def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | N
     doc = {
         "format": FORMAT,
         "version": VERSION,
-        "args": args,
+        "args": args.to_dict(),
         "done": done,
         "cycles": session.cycles,
         "tally": tally_name,
@@ -204,7 +227,7 @@ def _document(folder: Path) -> tuple[Path, _Checkpoint]:
     return path, doc
 
 
-def load(folder: Path) -> tuple[Session, dict[str, Any]]:
+def load(folder: Path) -> tuple[Session, RunArgs]:
     """Rebuild the session saved in ``folder``; returns it with the run's arguments.
 
     Everything is validated before any compiled code sees it: the schema, then every index the
@@ -248,7 +271,7 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
     agent.state = doc.state
     session = Session(world, [RobotRun(robot, agent, doc.preset, doc.args.seed, doc.states_before, tally=tally)],
                       doc.cycles, doc.done)  # fmt: skip
-    return session, doc.args.model_dump()
+    return session, RunArgs(**doc.args.model_dump())
 
 
 def clear(folder: Path) -> None:

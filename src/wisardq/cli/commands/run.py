@@ -43,6 +43,7 @@ from wisardq.knowledge import KnowledgeError
 from wisardq.loop import compile_ahead
 from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
 from wisardq.output import checkpoint, figures, metrics, trace_stream
+from wisardq.output.checkpoint import RunArgs
 from wisardq.output.runfolder import (
     Place,
     as_written,
@@ -272,9 +273,9 @@ def start(args: argparse.Namespace, world_name: str, world: World, cycles: int, 
                             streamed=True)  # fmt: skip
     ahead.finish(session.world.index, session.arrays)
     session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
-    saved = {"world": world_name, "robot": args.robot, "preset": args.preset, "cycles": cycles, "seed": args.seed,
-             "knowledge": args.knowledge, "checkpoint_every": args.checkpoint_every,
-             "settings": setting, "trace": bool(args.trace)}  # fmt: skip
+    saved = RunArgs(world=world_name, robot=args.robot, preset=args.preset, cycles=cycles, seed=args.seed,
+                    knowledge=args.knowledge, checkpoint_every=args.checkpoint_every, settings=setting,
+                    trace=bool(args.trace))  # fmt: skip
     if args.trace:
         trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles)
     figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
@@ -290,7 +291,7 @@ def start(args: argparse.Namespace, world_name: str, world: World, cycles: int, 
     return guarded(session, place, saved, first_checkpoint_then_drive)
 
 
-def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[str, Any]) -> int:
+def drive(args: argparse.Namespace, session: Session, place: Place, saved: RunArgs) -> int:
     """Advance to the end, checkpointing every ``checkpoint_every`` cycles if asked, then write the results.
 
     SIGINT and SIGTERM (:mod:`wisardq.cli.stopping`) stop the run between two chunks: it saves a resumable
@@ -299,7 +300,7 @@ def drive(args: argparse.Namespace, session: Session, place: Place, saved: dict[
     return guarded(session, place, saved, lambda: advance_and_finish(args, session, place, saved))
 
 
-def guarded(session: Session, place: Place, saved: dict[str, Any], work: Callable[[], int]) -> int:
+def guarded(session: Session, place: Place, saved: RunArgs, work: Callable[[], int]) -> int:
     """``work()``, with a disk that fills up turned into :func:`room_ran_out`'s error (exit 74)."""
     try:
         return work()
@@ -309,8 +310,8 @@ def guarded(session: Session, place: Place, saved: dict[str, Any], work: Callabl
         raise room_ran_out(session, place, saved, e) from None
 
 
-def advance_and_finish(args: argparse.Namespace, session: Session, place: Place, saved: dict[str, Any]) -> int:
-    every = saved.get("checkpoint_every")
+def advance_and_finish(args: argparse.Namespace, session: Session, place: Place, saved: RunArgs) -> int:
+    every = saved.checkpoint_every or 0  # 0: no checkpoints but on a stop
     next_save = (session.done // every + 1) * every if every else None
     writer = trace_writer(session, place, saved)
     bar = progress_bar(args, session.cycles)
@@ -344,8 +345,8 @@ def advance_and_finish(args: argparse.Namespace, session: Session, place: Place,
         run = session.robot_runs[0]
         assert run.tally is not None  # a streamed session
         m = with_settings(metrics.from_tally(run.tally, run.robot, run.agent, preset=run.preset, seed=run.seed,
-                                             states_before=run.states_before, world_name=saved["world"],
-                                             elapsed_s=elapsed), saved.get("settings") or {})  # fmt: skip
+                                             states_before=run.states_before, world_name=saved.world,
+                                             elapsed_s=elapsed), saved.settings)  # fmt: skip
         finish(session, place, m)
     if stop.signum is not None:
         echo(f"wisardq run: {stop.name} while the results were written: they are complete in {place.out}",
@@ -354,9 +355,9 @@ def advance_and_finish(args: argparse.Namespace, session: Session, place: Place,
     return report(args, m, place.out)
 
 
-def trace_writer(session: Session, place: Place, saved: dict[str, Any]) -> TraceWriter | None:
+def trace_writer(session: Session, place: Place, saved: RunArgs) -> TraceWriter | None:
     """The trace's writer (``--trace``): into the temporary folder, or beside the checkpoints (resumed there)."""
-    if not saved.get("trace"):
+    if not saved.trace:
         return None
     if place.tmp is not None:
         writer = TraceWriter(place.tmp, None)
@@ -382,7 +383,7 @@ def finish(session: Session, place: Place, m: dict[str, Any]) -> None:
         commit(place.work, place.out)  # the old folder is replaced only now
 
 
-def room_ran_out(session: Session, place: Place, saved: dict[str, Any], e: OSError) -> DiskError:
+def room_ran_out(session: Session, place: Place, saved: RunArgs, e: OSError) -> DiskError:
     """A disk that filled up (or a file over ``ulimit -f``, a quota, a read-only disk) mid-run or at its end.
 
     The learned knowledge is kept where it can be: a whole ``knowledge.json`` of the results is
@@ -414,7 +415,7 @@ def room_ran_out(session: Session, place: Place, saved: dict[str, Any], e: OSErr
     return DiskError(f"{describe(e)}; {'; '.join(kept)}; nothing else was changed")
 
 
-def rescue_knowledge(session: Session, place: Place, saved: dict[str, Any]) -> Path | None:
+def rescue_knowledge(session: Session, place: Place, saved: RunArgs) -> Path | None:
     """Put the run's knowledge in a new file beside the run folder (``OUT.knowledge.json``); None if it cannot.
 
     A whole ``knowledge.json`` already written is moved (a hard link and an unlink: no space needed,
@@ -434,7 +435,7 @@ def rescue_knowledge(session: Session, place: Place, saved: dict[str, Any]) -> P
             else:
                 session.sync()
                 knowledge.save(target, session.agents[0], preset=session.robot_runs[0].preset,
-                               settings=saved.get("settings") or {})  # fmt: skip
+                               settings=saved.settings)  # fmt: skip
             return target
         except FileExistsError:
             continue
