@@ -108,15 +108,15 @@ def test_overwrite_with_checkpoints_keeps_the_old_folder_until_the_new_one_is_co
 
 
 def test_a_signal_while_the_results_are_written_waits_for_them(tmp_path, monkeypatch, capsys, reference):
-    from wisardq.cli.commands import run as run_command
+    from wisardq.output import single_run
 
-    write = run_command.write_run_folder
+    write = single_run.write_run_folder
 
     def interrupted(folder, session, m, staging=None):
         os.kill(os.getpid(), signal.SIGTERM)  # e.g. kill during the final write
         write(folder, session, m, staging)
 
-    monkeypatch.setattr(run_command, "write_run_folder", interrupted)
+    monkeypatch.setattr(single_run, "write_run_folder", interrupted)
     out = tmp_path / "run"
     assert main(["run", "--cycles", CYCLES, "--seed", "3", "--out", str(out), "--quiet"]) == 143
     assert "SIGTERM while the results were written: they are complete" in capsys.readouterr().err

@@ -235,7 +235,8 @@ def mark(name, since):
     T[name] = T.get(name, 0.0) + time.perf_counter() - since
 t = time.perf_counter(); import numpy; mark("import numpy", t)
 t = time.perf_counter(); import numba; mark("import numba", t)
-t = time.perf_counter(); import wisardq.cli.commands.run as R; mark("import wisardq and its run command", t)
+t = time.perf_counter(); import wisardq.cli.commands.run; mark("import wisardq and its run command", t)
+import wisardq.output.single_run as R
 from wisardq.loop.numba_start import skip_blas_probe
 t = time.perf_counter(); skip_blas_probe(); mark("import numba's NumPy implementations (no BLAS probe)", t)
 import functools

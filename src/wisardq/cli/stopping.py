@@ -50,5 +50,10 @@ class StopRequests:
         self._old.clear()
 
     @property
+    def requested(self) -> bool:
+        """Whether a stop was asked for (what :func:`wisardq.output.single_run.run_to_folder` asks)."""
+        return self.signum is not None
+
+    @property
     def name(self) -> str:
         return signal.Signals(self.signum).name if self.signum is not None else ""

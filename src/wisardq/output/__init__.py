@@ -1,5 +1,6 @@
 """What a run leaves behind: its folder, its figures, its checkpoints and the docs' generated sections.
 
+- :mod:`~wisardq.output.single_run`: one run into its run folder (``RunRequest``, ``run_to_folder``: ``wisardq run``);
 - :mod:`~wisardq.output.runfolder`: run folders that appear whole or not at all;
 - :mod:`~wisardq.output.metrics`: ``metrics.json`` from a tally or a trace;
 - :mod:`~wisardq.output.figures`, :mod:`~wisardq.output.plots`: the paper's figures (Pillow) and

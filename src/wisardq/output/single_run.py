@@ -1,0 +1,487 @@
+"""One run into its run folder, the job behind ``wisardq run``: :func:`run_to_folder` and :func:`resume_folder`.
+
+A :class:`RunRequest` names the world, the robot, the preset and its settings, the seed and the
+cycles; the run writes ``knowledge.json``, ``metrics.json`` and the paper's four figures
+(:data:`RESULTS`) into a folder that appears whole or not at all (:mod:`wisardq.output.runfolder`).
+It keeps no per-cycle trace in memory: a :class:`~wisardq.loop.tally.RunTally` counts what the
+results need as the run goes. Asked to, it checkpoints (:mod:`wisardq.output.checkpoint`) and
+streams the trace to disk (:mod:`wisardq.output.trace_stream`).
+
+A stop (:class:`StopFlag`, e.g. the CLI's signal handler) is honoured between two chunks: the run
+saves a resumable checkpoint and returns; :func:`resume_folder` finishes it exactly as if it had
+never stopped. A disk that fills up keeps the learned knowledge where it can (:func:`room_ran_out`).
+The library prints nothing; the caller reports the :class:`RunResult`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import TracebackType
+from typing import Any, Literal, Protocol
+
+import numpy as np
+from tqdm import tqdm
+
+from wisardq import knowledge
+from wisardq.config import settings as S
+from wisardq.config.presets import DEFAULT_PRESET, PRESETS, AgentConfig
+from wisardq.errors import UsageError
+from wisardq.files import atomic, manifest, target_lock
+from wisardq.files.disk import DiskError, describe, is_disk_error
+from wisardq.knowledge import KnowledgeError
+from wisardq.loop import compile_ahead
+from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
+from wisardq.output import checkpoint, figures, metrics, trace_stream
+from wisardq.output.checkpoint import RunArgs
+from wisardq.output.runfolder import (
+    Place,
+    as_written,
+    check_target,
+    clean_stale,
+    commit,
+    default_run_folder,
+    held,
+    owned_folder,
+    remove_old,
+    remove_owned,
+    replacing_folder,
+)
+from wisardq.output.trace_stream import TraceWriter
+from wisardq.sim.world import World
+
+CHUNK = 5_000  # cycles per compiled call between progress-bar updates
+KNOWLEDGE = "knowledge.json"
+FIGURES = ("trace.png", "states.png", "hits.png", "patterns.png")
+RESULTS = (KNOWLEDGE, "metrics.json", *FIGURES)  # in the order they are written: the knowledge first
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """What one run is: the options of ``wisardq run`` (a ``None`` is that option left out)."""
+
+    world: str | None = None  # a built-in world's name or a YAML path (None: env1 for sonar13, ev3-arena for ev3)
+    robot: str = "sonar13"
+    preset: str | None = None  # None: the robot's paper preset (or a knowledge file's own)
+    cycles: int | None = None  # None: 500 for sonar13, 250 for ev3
+    seed: int = 0
+    settings: tuple[str, ...] = ()  # "KEY=VALUE" items, as --set (the keys of a sweep spec, docs/sweeps.md)
+    reward: str | None = None  # "table" or "intrinsic", as --reward (the same as the setting reward=MODE)
+    knowledge: str | Path | None = None  # start from this knowledge file
+    out: str | Path | None = None  # the run folder (None: runs/WORLD-ROBOT-seedS)
+    overwrite: bool = False  # replace an existing run folder, once the new one is complete
+    checkpoint_every: int | None = None  # save a checkpoint every N cycles into the run folder
+    trace: bool = False  # also write the per-cycle trace into OUT/trace/, streamed in chunks
+    progress: bool = False  # a progress bar on stderr while the cycles run (shown on a terminal only)
+
+
+Status = Literal["finished", "stopped", "stopped-at-end", "cleared"]
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """How a run ended.
+
+    ``status`` is ``"finished"``; ``"stopped"`` (a stop between two chunks: a checkpoint is saved in
+    or beside ``out``, :func:`resume_folder` finishes it); ``"stopped-at-end"`` (a stop that came while
+    the results were written: they are complete); or ``"cleared"`` (a resume found a finished run
+    that had been stopped while it cleared its checkpoint, and cleared it: ``done`` and ``cycles``
+    are 0 and there are no ``metrics``).
+    """
+
+    status: Status
+    out: Path
+    done: int = 0  # cycles run, of ``cycles``
+    cycles: int = 0
+    metrics: dict[str, Any] | None = field(default=None, repr=False)  # metrics.json, once it is written
+
+
+class StopFlag(Protocol):
+    """What asks a run to stop: entered (``with``) around the cycles and the writing of the results, and
+    asked after each chunk. :class:`wisardq.cli.stopping.StopRequests` is one (SIGINT, SIGTERM)."""
+
+    def __enter__(self) -> object: ...
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> object: ...
+
+    @property
+    def requested(self) -> bool: ...
+
+
+class NeverStop:
+    """A :class:`StopFlag` that never asks: the run goes to its end."""
+
+    requested = False
+
+    def __enter__(self) -> NeverStop:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        return None
+
+
+def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging: Path | None = None) -> None:
+    """knowledge.json, metrics.json and the four figures of a streamed session, each written atomically.
+
+    The knowledge goes first: it is small and it is what a run exists for, so a disk that fills up
+    part of the way keeps it (:func:`room_ran_out`).
+    """
+    world, run = session.world, session.robot_runs[0]
+    robot, agent, tally = run.robot, run.agent, run.tally
+    assert tally is not None  # a streamed session
+    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}))
+    atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
+    label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
+    x = metrics.curve_points(m["cycles"])
+    aw = agent.states
+    no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
+    pngs: list[tuple[str, Callable[[Path], None]]] = [  # FIGURES
+        ("trace.png", lambda p: figures.trace(p, world, tally.path, no_hits, robot.radius_m, f"Traced path: {label}",
+                                              hit_at=tally.hit_points, n_hits=int(tally.hits[0]))),
+        ("states.png", lambda p: figures.curves(p, [("states", m["states_curve"])], "states",
+                                              f"States vs run cycles: {label}", x)),
+        ("hits.png", lambda p: figures.curves(p, [("hits", m["hits_curve"])], "cumulative hits",
+                                            f"Hits vs run cycles: {label}", x)),
+        ("patterns.png", lambda p: figures.patterns(p, [aw.mental_image(s) for s in range(aw.n_classes)],
+                                                  f"The {aw.n_classes} states the robot invented ({label})")),
+    ]  # fmt: skip
+    for name, draw in pngs:
+        with atomic.atomic_output(folder / name, staging) as tmp:
+            draw(tmp)
+
+
+def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
+    """metrics.json with the run's settings after its preset."""
+    out: dict[str, Any] = {}
+    for k, v in m.items():
+        out[k] = v
+        if k == "preset":
+            out["settings"] = dict(setting)
+    return out
+
+
+def given_settings(request: RunRequest) -> S.Setting:
+    """The run's ``settings`` and ``reward`` as one setting (ValueError naming a wrong key or value)."""
+    return S.parse_assignments(S.with_reward(list(request.settings), request.reward), request.robot)
+
+
+def preset_name(request: RunRequest) -> str:
+    """The preset the run names, or its robot's paper preset."""
+    return str(request.preset or DEFAULT_PRESET[request.robot])
+
+
+def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:
+    """(preset recorded, settings recorded, agent config or None from knowledge, robot parameters) of a run.
+
+    Raises UsageError (or KnowledgeError) naming the key and what was expected, before any work.
+    """
+    try:
+        given = given_settings(request)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    name, robot, source = preset_name(request), request.robot, request.knowledge
+    if PRESETS[name].robot != robot:
+        raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {robot!r}")
+    if source is None:
+        problem = S.check_setting(robot, name, world, given)
+        if problem is not None:
+            raise UsageError(f"--set {S.describe(given)}: refused: {problem}")
+        return name, given, S.agent_config(PRESETS[name], given), S.robot_params(given)
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot)
+    try:
+        learned = S.check_mapping(raw, robot)
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: settings: {e}") from None
+    if request.preset and file_preset and request.preset != file_preset:
+        raise UsageError(
+            f"--preset {request.preset} contradicts {source}, which was learned with preset {file_preset!r}: "
+            "a run from a knowledge file keeps its agent (leave --preset out)"
+        )
+    for key, value in S.split(given)[0].items():
+        have = S.current(agent.config, key)
+        if have != value:
+            raise UsageError(
+                f"--set {S.describe({key: value})} contradicts {source}, which holds "
+                f"{S.describe({key: have})}: a run from a knowledge file keeps the agent's configuration; "
+                "only robot.* keys can change"
+            )
+    setting = {**learned, **given}
+    label = file_preset or name
+    base = label if label in PRESETS and PRESETS[label].robot == robot else name
+    problem = S.check_setting(robot, base, world, S.split(setting)[1])
+    if problem is not None:
+        raise UsageError(f"--set {S.describe(setting)}: refused: {problem}")
+    return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
+
+
+def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
+    """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
+
+    Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
+    that do not parse (resolve_settings reports them), starts nothing.
+    """
+    if request.knowledge is not None:
+        return compile_ahead.LearnAhead()
+    try:
+        config = S.agent_config(PRESETS[preset_name(request)], given_settings(request))
+    except (ValueError, KeyError):
+        return compile_ahead.LearnAhead()
+    return compile_ahead.start_for(config)
+
+
+def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResult:
+    """Run ``request`` into its run folder and say how it ended; what ``wisardq run`` does.
+
+    From Python::
+
+        from wisardq.output.single_run import RunRequest, run_to_folder
+
+        result = run_to_folder(RunRequest(world="env1", cycles=3000, seed=4, settings=("qlearning.epsilon=0",),
+                                          out="runs/greedy", checkpoint_every=1000))
+        print(result.status, result.metrics["hits"])  # finished, and metrics.json as a dict
+
+    Bad input raises :class:`~wisardq.errors.UsageError` (or ``KnowledgeError``, ``WorldError``)
+    before any work; a full disk raises :class:`~wisardq.errors.DiskError` naming what was kept.
+    ``stop`` (e.g. :class:`wisardq.cli.stopping.StopRequests`) may end the run early, with a
+    checkpoint: status ``"stopped"``.
+    """
+    ahead = compile_ahead_for(request)
+    world_name = request.world or DEFAULT_WORLD[request.robot]
+    world = resolve_world(world_name)
+    cycles = request.cycles or DEFAULT_CYCLES[request.robot]
+    out = Path(request.out) if request.out else default_run_folder(world.name, request.robot, request.seed)
+    check_target(out, request.overwrite)  # fail before the work, not after
+    resolved = resolve_settings(request, world)
+    with held(out, request.overwrite):  # one writer per folder, from here to the final rename
+        return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop())
+
+
+def start(request: RunRequest, world_name: str, world: World, cycles: int, out: Path, ahead: compile_ahead.LearnAhead,
+          resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]], stop: StopFlag) -> RunResult:
+    """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
+    label, setting, config, robot_params = resolved
+    session = Session.start(world, request.robot, cycles, [request.seed], preset_name=request.preset,
+                            knowledge_in=[request.knowledge], config=config, robot_params=robot_params,
+                            streamed=True)  # fmt: skip
+    ahead.finish(session.world.index, session.arrays)
+    session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
+    source = None if request.knowledge is None else str(request.knowledge)
+    saved = RunArgs(world=world_name, robot=request.robot, preset=request.preset, cycles=cycles, seed=request.seed,
+                    knowledge=source, checkpoint_every=request.checkpoint_every, settings=setting,
+                    trace=bool(request.trace))  # fmt: skip
+    if request.trace:
+        trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles)
+    figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
+    place = Place.fresh(out, request.overwrite)
+
+    def first_checkpoint_then_drive() -> RunResult:
+        if request.checkpoint_every:  # the results are written where the checkpoints are
+            place.discard_tmp()
+            place.begin_checkpoints()
+            checkpoint.save(place.work, session, saved, place.staging)  # resumable from the very first cycle
+        return advance_and_finish(session, place, saved, request.progress, stop)
+
+    return guarded(session, place, saved, first_checkpoint_then_drive)
+
+
+def guarded(session: Session, place: Place, saved: RunArgs, work: Callable[[], RunResult]) -> RunResult:
+    """``work()``, with a disk that fills up turned into :func:`room_ran_out`'s error (exit 74)."""
+    try:
+        return work()
+    except OSError as e:
+        if not is_disk_error(e):
+            raise
+        raise room_ran_out(session, place, saved, e) from None
+
+
+def advance_and_finish(session: Session, place: Place, saved: RunArgs, progress: bool, stop: StopFlag) -> RunResult:
+    """Advance to the end, checkpointing every ``checkpoint_every`` cycles if asked, then write the results.
+
+    ``stop`` is asked between two chunks: a stop saves a resumable checkpoint and returns
+    ``"stopped"``; one that comes while the results are written waits for them (``"stopped-at-end"``).
+    """
+    every = saved.checkpoint_every or 0  # 0: no checkpoints but on a stop
+    next_save = (session.done // every + 1) * every if every else None
+    writer = trace_writer(session, place, saved)
+    bar = progress_bar(progress, session.cycles)
+    bar.update(session.done)
+    start = time.perf_counter()
+    with stop:
+        while not session.finished and not stop.requested:
+            n = CHUNK if next_save is None else min(CHUNK, next_save - session.done)
+            bar.update(session.advance(n) - bar.n)
+            if next_save is not None and session.done == next_save:
+                if not session.finished:
+                    if writer is not None:
+                        writer.flush()  # trace files end where the checkpoint is
+                    checkpoint.save(place.work, session, saved, place.staging)
+                next_save += every
+        bar.close()
+        if writer is not None:
+            writer.flush()
+        if not session.finished:
+            place.begin_checkpoints()
+            if writer is not None and place.tmp is not None:  # the trace so far joins the checkpoint
+                os.replace(place.tmp / trace_stream.FOLDER, place.work / trace_stream.FOLDER)
+            place.discard_tmp()
+            checkpoint.save(place.work, session, saved, place.staging)
+            remove_owned(place.staging)
+            return RunResult("stopped", place.out, session.done, session.cycles)
+        session.sync()
+        elapsed = time.perf_counter() - start
+        run = session.robot_runs[0]
+        assert run.tally is not None  # a streamed session
+        m = with_settings(metrics.from_tally(run.tally, run.robot, run.agent, preset=run.preset, seed=run.seed,
+                                             states_before=run.states_before, world_name=saved.world,
+                                             elapsed_s=elapsed), saved.settings)  # fmt: skip
+        finish(session, place, m)
+    return RunResult("stopped-at-end" if stop.requested else "finished", place.out, session.done, session.cycles, m)
+
+
+def progress_bar(progress: bool, cycles: int) -> tqdm:
+    # disable=None: tqdm shows the bar only on a terminal, so logs and pipes stay clean
+    return tqdm(total=cycles, unit="cycle", disable=None if progress else True, file=sys.stderr, leave=False)
+
+
+def trace_writer(session: Session, place: Place, saved: RunArgs) -> TraceWriter | None:
+    """The trace's writer (``--trace``): into the temporary folder, or beside the checkpoints (resumed there)."""
+    if not saved.trace:
+        return None
+    if place.tmp is not None:
+        writer = TraceWriter(place.tmp, None)
+    else:
+        writer = TraceWriter.resume(place.work, place.staging, session.done)
+    session.on_chunk = writer.add
+    return writer
+
+
+def finish(session: Session, place: Place, m: dict[str, Any]) -> None:
+    """Write the results and put them in place; the checkpoint goes only once they are whole."""
+    if place.tmp is not None:  # no checkpoint was written: all results into the temporary folder
+        write_run_folder(place.tmp, session, m)
+        commit(place.tmp, place.out)
+        place.tmp = None
+        return
+    owned_folder(place.staging)
+    manifest.record(place.work, RESULTS, place.staging)  # listed before they are written
+    write_run_folder(place.work, session, m, place.staging)
+    remove_owned(place.staging)  # before the checkpoint goes: a run killed here is resumed, and that cleans up
+    checkpoint.clear(place.work)
+    if place.work != place.out:
+        commit(place.work, place.out)  # the old folder is replaced only now
+
+
+def room_ran_out(session: Session, place: Place, saved: RunArgs, e: OSError) -> DiskError:
+    """A disk that filled up (or a file over ``ulimit -f``, a quota, a read-only disk) mid-run or at its end.
+
+    The learned knowledge is kept where it can be: a whole ``knowledge.json`` of the results is
+    moved beside the run folder, else the knowledge is written there afresh. The temporary folders
+    go; a checkpoint stays (it is whole: each file is written atomically), and the message names
+    every place that was kept. The run folder itself is as it was before the run.
+    """
+    kept: list[str] = []
+    if place.tmp is not None:
+        e = as_written(e, place.tmp, place.out)
+    if session.done == 0:
+        kept.append("no cycle had run, so nothing was learned")
+    elif rescued := rescue_knowledge(session, place, saved):
+        kept.append(f"the learned knowledge is saved in {rescued} (go on from it with `wisardq run --knowledge "
+                    f"{rescued}`)")  # fmt: skip
+    else:
+        kept.append("the learned knowledge could not be written anywhere")
+    if place.tmp is not None:
+        remove_owned(place.tmp)
+        place.tmp = None
+    remove_owned(place.staging)
+    if checkpoint.exists(place.work):
+        kept.append(f"the last checkpoint is kept in {place.work} (free some space, then `wisardq run --resume "
+                    f"{place.out}`)")  # fmt: skip
+    elif place.work == place.out:  # no checkpoint got written: what this run began in the folder goes
+        remove_old(place.out)
+        if not place.created:
+            place.out.mkdir(exist_ok=True)  # the empty folder the user had made stays
+    return DiskError(f"{describe(e)}; {'; '.join(kept)}; nothing else was changed")
+
+
+def rescue_knowledge(session: Session, place: Place, saved: RunArgs) -> Path | None:
+    """Put the run's knowledge in a new file beside the run folder (``OUT.knowledge.json``); None if it cannot.
+
+    A whole ``knowledge.json`` already written is moved (a hard link and an unlink: no space needed,
+    and an existing file of that name is never replaced); otherwise the knowledge is saved afresh.
+    """
+    written = next((f / KNOWLEDGE for f in (place.tmp, place.work) if f is not None and (f / KNOWLEDGE).is_file()),
+                   None)  # fmt: skip
+    for k in range(1, 100):
+        target = place.out.with_name(f"{place.out.name}.knowledge{'' if k == 1 else f'-{k}'}.json")
+        if os.path.lexists(target):
+            continue
+        try:
+            if written is not None:
+                os.link(written, target)
+                if written.parent != place.out:  # a copy in the run folder itself stays for --resume
+                    written.unlink()
+            else:
+                session.sync()
+                knowledge.save(target, session.agents[0], preset=session.robot_runs[0].preset,
+                               settings=saved.settings)  # fmt: skip
+            return target
+        except FileExistsError:
+            continue
+        except OSError:
+            if written is not None:
+                written = None  # could not be linked (another file system?): try to write it afresh
+                continue
+            return None
+    return None
+
+
+def resume_folder(out: str | Path, *, progress: bool = False, stop: StopFlag | None = None) -> RunResult:
+    """Continue the run stopped after a checkpoint in ``out``; it finishes exactly as if never interrupted.
+
+    From Python: ``resume_folder("runs/greedy")`` (what ``wisardq run --resume runs/greedy`` does).
+    """
+    out = Path(out)
+    target_lock.refuse_link(out, f"--resume {out}")
+    if not out.absolute().parent.is_dir():
+        raise UsageError(f"--resume {out}: no such run folder")
+    with target_lock.exclusive(out):
+        return resume_held(out, progress, stop or NeverStop())
+
+
+def resume_held(out: Path, progress: bool, stop: StopFlag) -> RunResult:
+    replacing = replacing_folder(out)
+    if checkpoint.exists(replacing) and not checkpoint.exists(out):
+        work = replacing  # a run that replaces out (--overwrite): out is still the old, complete folder
+    else:
+        if not out.is_dir():
+            raise UsageError(f"--resume {out}: no such run folder")
+        if not checkpoint.exists(out):
+            if (out / "metrics.json").exists():
+                raise UsageError(f"--resume {out}: the run is already finished")
+            raise UsageError(f"--resume {out}: no checkpoint there (start runs with --checkpoint-every N)")
+        work = out
+    if checkpoint.cleared_in_part(work) and (work / "metrics.json").exists():
+        return finish_clearing(out, work)
+    session, saved = checkpoint.load(work)
+    clean_stale(out)  # e.g. the staging folder of the killed run
+    place = Place(out, work, None)
+    place.begin_checkpoints()
+    return guarded(session, place, saved, lambda: advance_and_finish(session, place, saved, progress, stop))
+
+
+def finish_clearing(out: Path, work: Path) -> RunResult:
+    """Complete a run killed while it cleared its checkpoint: its results were whole before that began."""
+    clean_stale(out)
+    checkpoint.clear(work)
+    if work != out:
+        commit(work, out)
+    return RunResult("cleared", out)
