@@ -1,0 +1,18 @@
+"""The session's single-robot Trace and the rollout's BatchTrace name the same records (rollout.RECORDS), in
+the same order, with the same types and fill values; only the batch axis differs."""
+
+import dataclasses
+
+from wisardq.loop.rollout import RECORDS, BatchTrace
+from wisardq.loop.session import Trace
+
+
+def test_trace_and_batch_trace_hold_the_records_in_their_order():
+    names = list(RECORDS)
+    assert [f.name for f in dataclasses.fields(Trace)] == names
+    assert [f.name for f in dataclasses.fields(BatchTrace)] == names
+    one, batch = Trace.empty(4), BatchTrace.empty(2, 4)
+    for name, record in RECORDS.items():
+        a, b = getattr(one, name), getattr(batch, name)
+        assert a.dtype == b.dtype == record.dtype and a.shape == b.shape[1:], name
+        assert (a == record.fill).all() and (b == record.fill).all(), name
