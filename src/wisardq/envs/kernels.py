@@ -6,8 +6,8 @@ the reward of Table 2 / Table 5 with the last-spin rule, then the sensor kernel 
 Table 4 encoder. The single environment and the vector environment call
 the same :func:`step_one`, so a vector of N equals N single environments bit for bit (tested).
 
-``row`` is a :data:`~wisardq.loop.rollout.ROBOT_ROW` record (``rows`` an array of one); its body and encoder fields are read
-here (the learner fields are unused).
+``row`` is a :data:`~wisardq.loop.rollout.ROBOT_ROW` record (``rows`` an array of one); its body and
+encoder fields are read here (the learner fields are unused).
 """
 
 from __future__ import annotations

@@ -20,8 +20,10 @@ kernels will use checked against the knowledge the checkpoint carries, before an
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import zipfile
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -32,7 +34,7 @@ from wisardq import knowledge
 from wisardq.config.settings import check_mapping, robot_params
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, safe_read
-from wisardq.loop.session import MAX_CYCLES, Session, resolve_world
+from wisardq.loop.session import MAX_CYCLES, RobotRun, Session, resolve_world
 from wisardq.loop.tally import MAX_HIT_POINTS, RunTally
 from wisardq.sim.robot import SimRobot
 
@@ -41,32 +43,54 @@ FORMAT = "wisardq-checkpoint"
 VERSION = 2  # 1 held the whole per-cycle trace; 2 holds the run's tally
 
 
-def save(folder: Path, session: Session, args: dict[str, Any], staging: Path | None = None) -> None:
+@dataclass(frozen=True)
+class RunArgs:
+    """The arguments of a ``wisardq run`` that its checkpoints keep: what ``--resume`` runs again.
+
+    ``checkpoint.json`` holds them as its ``args``, in this order (validated by ``_Args`` when read).
+    """
+
+    world: str  # the world's name or YAML path, as given
+    robot: str
+    preset: str | None  # as given (None: the robot's paper preset)
+    cycles: int
+    seed: int
+    knowledge: str | None  # the knowledge file the run started from
+    checkpoint_every: int | None  # None: a checkpoint is saved on a stop only
+    settings: dict[str, Any] = field(default_factory=dict)  # --set and --reward, and a knowledge file's own
+    trace: bool = False  # --trace: the per-cycle trace streams into trace/ (wisardq.output.trace_stream)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def save(folder: Path, session: Session, args: RunArgs, staging: Path | None = None) -> None:
     """Write a checkpoint of a single-robot session (its compiled state is synced first).
 
     ``staging`` is where temporary files are written (same filesystem, outside ``folder``).
     """
-    if len(session.agents) != 1 or len(session.tallies) != 1:
+    run = session.robot_runs[0] if len(session.robot_runs) == 1 else None
+    if run is None or run.tally is None:
         raise ValueError("checkpoints hold single-robot sessions that keep a tally")
     session.sync()
     done = session.done
     tally_name = f"tally-{done}.npz"
     manifest.record(folder, [tally_name, CHECKPOINT], staging)  # before the files: a kill between leaves them listed
     with atomic.atomic_output(folder / tally_name, staging) as tmp, open(tmp, "wb") as f:
-        arrays: dict[str, Any] = session.tallies[0].arrays()
+        arrays: dict[str, Any] = run.tally.arrays()
         np.savez(f, **arrays)
-    robot, agent = session.robots[0], session.agents[0]
+    robot, agent = run.robot, run.agent
     doc = {
         "format": FORMAT,
         "version": VERSION,
-        "args": args,
+        "args": args.to_dict(),
         "done": done,
         "cycles": session.cycles,
         "tally": tally_name,
         "pose": list(robot.pose),
         "state": agent.state,
-        "states_before": session.states_before[0],
-        "preset": session.presets[0],
+        "states_before": run.states_before,
+        "preset": run.preset,
         "knowledge": knowledge.to_dict(agent),
         **({"intrinsic": agent.intrinsic.to_dict()} if agent.intrinsic is not None else {}),
     }
@@ -203,7 +227,7 @@ def _document(folder: Path) -> tuple[Path, _Checkpoint]:
     return path, doc
 
 
-def load(folder: Path) -> tuple[Session, dict[str, Any]]:
+def load(folder: Path) -> tuple[Session, RunArgs]:
     """Rebuild the session saved in ``folder``; returns it with the run's arguments.
 
     Everything is validated before any compiled code sees it: the schema, then every index the
@@ -245,9 +269,9 @@ def load(folder: Path) -> tuple[Session, dict[str, Any]]:
         except ValueError as e:
             raise UsageError(str(e)) from None
     agent.state = doc.state
-    session = Session(world, [robot], [agent], [doc.preset], [doc.args.seed], [doc.states_before], [], doc.cycles,
-                      doc.done, [tally])  # fmt: skip
-    return session, doc.args.model_dump()
+    session = Session(world, [RobotRun(robot, agent, doc.preset, doc.args.seed, doc.states_before, tally=tally)],
+                      doc.cycles, doc.done)  # fmt: skip
+    return session, RunArgs(**doc.args.model_dump())
 
 
 def clear(folder: Path) -> None:
