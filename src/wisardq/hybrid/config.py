@@ -11,11 +11,11 @@ from typing import Any
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
+from wisardq.rl.schedule import SCHEDULES, _schedule
 from wisardq.wnn.autowisard import SCORES
 from wisardq.wnn.leader import DEFAULT_RADIUS
 from wisardq.wnn.state_makers import STATE_MAKERS, StateMakerOptions
 
-SCHEDULES = ("constant", "linear", "exponential")
 
 @dataclass(frozen=True)
 class HybridConfig:
@@ -125,17 +125,6 @@ class HybridConfig:
         if self.reward == "table":
             del d["reward"], d["intrinsic"]
         return d
-
-
-def _schedule(kind: str, start: float, end: float, episode: int, span: int) -> float:
-    if kind == "constant":
-        return start
-    f = min(1.0, episode / span)
-    if kind == "linear":
-        return start + f * (end - start)
-    if start <= 0 or end <= 0:
-        return start + f * (end - start)
-    return float(start * (end / start) ** f)
 
 
 # Tuned defaults per environment id (docs/gym.md has the measured figures and the reasons).

@@ -22,6 +22,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numba import njit
 
+from wisardq.rl.schedule import epsilon_at
 from wisardq.rl.terminal import terminal_update
 from wisardq.rng import SplitMix64, check_seed, derive_seed, next_below, next_float
 from wisardq.robot import ACTIONS
@@ -36,16 +37,6 @@ def greedy(table: np.ndarray, s: int) -> int:
         if table[s, a] > table[s, best]:
             best = a
     return best
-
-
-@njit(cache=True, inline="always")
-def epsilon_at(epsilon: float, epsilon_end: float, epsilon_cycles: int, steps: int) -> float:
-    """The exploration rate of action number ``steps`` (0-based) of the learner's life."""
-    if epsilon_cycles <= 0:
-        return epsilon
-    if steps >= epsilon_cycles:
-        return epsilon_end
-    return epsilon_end + (epsilon - epsilon_end) * (1.0 - steps / epsilon_cycles)
 
 
 @njit(cache=True, inline="always")
