@@ -11,7 +11,7 @@ from typing import Any
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
-from wisardq.rl.schedule import SCHEDULES, _schedule
+from wisardq.rl.schedule import SCHEDULES, over_episodes
 from wisardq.wnn.autowisard import SCORES
 from wisardq.wnn.leader import DEFAULT_RADIUS
 from wisardq.wnn.state_makers import STATE_MAKERS, StateMakerOptions
@@ -111,13 +111,13 @@ class HybridConfig:
         return LearnerOptions(lambda_=self.lambda_, planning_steps=self.planning_steps)
 
     def epsilon(self, episode: int) -> float:
-        return _schedule(self.schedule, self.epsilon_start, self.epsilon_end, episode, self.decay_episodes)
+        return over_episodes(self.schedule, self.epsilon_start, self.epsilon_end, episode, self.decay_episodes)
 
     def alpha_at(self, episode: int) -> float:
         if self.alpha_end is None:
             return self.alpha
         kind = self.schedule if self.schedule != "constant" else "linear"
-        return _schedule(kind, self.alpha, self.alpha_end, episode, self.decay_episodes)
+        return over_episodes(kind, self.alpha, self.alpha_end, episode, self.decay_episodes)
 
     def to_dict(self) -> dict[str, Any]:
         """The fields; ``reward`` and ``intrinsic`` only in intrinsic mode (table runs print what they did before)."""

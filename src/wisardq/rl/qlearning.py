@@ -12,7 +12,7 @@ Epsilon is the paper's constant (Tables 3 and 6) unless ``epsilon_end`` is set: 
 linearly from ``epsilon`` to ``epsilon_end`` over the learner's first ``epsilon_cycles`` actions and
 stays at ``epsilon_end`` (the schedule of Mnih et al. 2015, "Human-level control through deep
 reinforcement learning"), computed as ``end + (start - end) * (1 - steps / cycles)``: three IEEE
-operations, so every implementation draws against the same value.
+operations, so every implementation draws against the same value (:func:`~wisardq.rl.schedule.epsilon_at`).
 """
 
 from __future__ import annotations
