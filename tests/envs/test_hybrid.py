@@ -1,6 +1,9 @@
 """AutoWiSARDQAgent on any Discrete-action Gymnasium env: encoders from the space, learning, determinism."""
 
+import dataclasses
 import json
+import re
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -9,8 +12,12 @@ from gymnasium import spaces
 
 from wisardq.cli import main
 from wisardq.cli.commands.gym import episodes_needed
+from wisardq.config.presets import EV3_INTRINSIC, PRESETS
 from wisardq.encoding import ThermometerEncoder
+from wisardq.errors import UsageError
 from wisardq.hybrid import (
+    DEFAULT_CONFIG,
+    GYM_PRESETS,
     AutoWiSARDQAgent,
     BoxEncoder,
     DiscreteEncoder,
@@ -19,6 +26,7 @@ from wisardq.hybrid import (
     config_for,
     make_encoder,
 )
+from wisardq.rl.intrinsic import IntrinsicConfig
 from wisardq.rl.qlearning import QConfig, QLearner
 
 
@@ -66,6 +74,56 @@ def test_schedules():
     assert HybridConfig().epsilon(123) == 0.1  # Table 3's constant epsilon
     with pytest.raises(ValueError, match="schedule"):
         HybridConfig(schedule="cosine")
+
+
+@pytest.mark.parametrize(("fields", "message"), [
+    ({"schedule": "cosine"}, "schedule must be one of constant, linear, exponential, got 'cosine'"),
+    ({"reward": "loud"}, "reward must be one of table, intrinsic, got 'loud'"),
+    ({"state_maker": 3}, "state_maker must be one of autowisard, cluswisard, kmeans, leader, exact, got 3"),
+    ({"learner": "nope"}, "learner must be one of q, sarsa, expected-sarsa, q-lambda, dyna-q, got 'nope'"),
+    ({"score": "loud"}, "score must be one of fired, relative, got 'loud'"),
+    ({"alpha": 1.5}, "alpha must be in [0, 1], got 1.5"),
+    ({"gamma": float("nan")}, "gamma must be in [0, 1], got nan"),
+    ({"epsilon_start": "0.1"}, "epsilon_start must be in [0, 1], got '0.1'"),
+    ({"epsilon_end": -0.1}, "epsilon_end must be in [0, 1], got -0.1"),
+    ({"alpha_end": 2.0}, "alpha_end must be in [0, 1], got 2.0"),
+    ({"decay_episodes": 0}, "decay_episodes must be an integer >= 1, got 0"),
+    ({"episodes": 2.5}, "episodes must be an integer >= 1, got 2.5"),
+    ({"intrinsic": {"bogus": 1}}, "intrinsic.bogus: unknown; expected block, cell_m, decay, novelty, place, slots"),
+    ({"intrinsic": {"block": -1}}, "intrinsic.block must be a number in [0, 1e6], got -1"),
+    ({"intrinsic": 3}, "intrinsic must be an IntrinsicConfig or a dict of its fields, got 3"),
+    ({"radius": -1}, "radius must be a whole number of bits >= 0, got -1"),
+    ({"lambda_": 2}, "lambda_ must be a number in [0, 1], got 2"),
+    ({"planning_steps": -3}, "planning_steps must be an integer in [0, 1000], got -3"),
+    ({"alpha": 2.0, "episodes": 0}, "alpha must be in [0, 1], got 2.0; episodes must be an integer >= 1, got 0"),
+])  # fmt: skip
+def test_config_refusals_name_the_field_and_what_it_takes(fields, message):
+    with pytest.raises(UsageError) as refused:
+        HybridConfig(**fields)
+    assert str(refused.value) == message
+    assert isinstance(refused.value, ValueError)  # as before the rules were pydantic's
+    with pytest.raises(UsageError, match=re.escape(message)):
+        replace(DEFAULT_CONFIG, **fields)  # replace checks too
+
+
+def test_config_keeps_its_values_and_is_a_frozen_dataclass():
+    cfg = HybridConfig(alpha=1, epsilon_start=1, resolution=(0, 3), intrinsic={"block": 3})
+    assert cfg.alpha == 1 and type(cfg.alpha) is int  # as given: --set alpha=1 prints 1
+    assert cfg.intrinsic == IntrinsicConfig(block=3) and cfg.to_dict()["resolution"] == (0, 3)
+    assert HybridConfig(notes="a") == HybridConfig(notes="b") and hash(HybridConfig(notes="a")) == hash(HybridConfig())
+    assert replace(cfg, alpha=0.5) != cfg
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        cfg.alpha = 0.2  # type: ignore[misc]
+    assert HybridConfig(**{**config_for("CartPole-v1").to_dict()}) == config_for("CartPole-v1")
+
+
+def test_the_presets_are_defined_once_and_read_only():
+    assert list(GYM_PRESETS) == ["FrozenLake-v1", "CartPole-v1", "wisardq/SonarRobot-v0", "wisardq/EV3Robot-v0"]
+    with pytest.raises(TypeError):
+        GYM_PRESETS["Taxi-v3"] = DEFAULT_CONFIG  # type: ignore[index]
+    assert GYM_PRESETS["wisardq/SonarRobot-v0"] == replace(DEFAULT_CONFIG, intrinsic=PRESETS["nav"].intrinsic)
+    assert GYM_PRESETS["wisardq/EV3Robot-v0"] == replace(DEFAULT_CONFIG, intrinsic=EV3_INTRINSIC)
+    assert config_for("Taxi-v3") is DEFAULT_CONFIG and config_for("CartPole-v1") is GYM_PRESETS["CartPole-v1"]
 
 
 def test_frozenlake_slippery_is_learned():

@@ -1,14 +1,25 @@
 """The hybrid agent's configuration (:class:`HybridConfig`): encoder, state maker, learner, the
 schedules of exploration and learning rate over training episodes, and :data:`GYM_PRESETS`, the tuned
 defaults per environment id (measured in docs/gym.md).
+
+What a field accepts is declared once, in the pydantic model :class:`_Rules` (a range, a list of
+names); :class:`HybridConfig` is checked against it when it is made (also by ``dataclasses.replace``)
+and keeps its values as they were given. A refused value raises :class:`~wisardq.errors.UsageError`
+(a ``ValueError``) naming each field and what it takes.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields, replace
-from typing import Any
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Annotated, Any, Literal, TypeAlias
+
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, ValidationError
 
 from wisardq.config.presets import EV3_INTRINSIC, PRESETS
+from wisardq.errors import UsageError
+from wisardq.files.yaml_schema import shown
 from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
 from wisardq.rl.schedule import SCHEDULES, over_episodes
@@ -32,7 +43,7 @@ class HybridConfig:
     :param alpha, gamma: Q-learning rate and discount (Table 3: 0.1, 0.9); ``alpha_end`` < alpha decays it.
     :param epsilon_start, epsilon_end, decay_episodes, schedule: exploration schedule over training
         episodes: ``constant`` (epsilon_start throughout), ``linear`` or ``exponential`` from start to
-        end over ``decay_episodes`` (Table 3's 0.1 is ``constant`` 0.1).
+        end over ``decay_episodes`` (Table 3's 0.1 is ``constant`` 0.1; :func:`~wisardq.rl.schedule.over_episodes`).
     :param episodes: default training episodes for ``wisardq gym``.
     :param eval_episodes: default greedy evaluation episodes for ``wisardq gym``.
     :param target: the evaluation figure that counts as solved (mean return; FrozenLake: success rate).
@@ -75,34 +86,7 @@ class HybridConfig:
     notes: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        if self.reward not in REWARD_MODES:
-            raise ValueError(f"reward must be one of {', '.join(REWARD_MODES)}, got {self.reward!r}")
-        if isinstance(self.intrinsic, dict):  # from JSON: --set intrinsic={...}, a saved to_dict()
-            names = {f.name for f in fields(IntrinsicConfig)}
-            unknown = sorted(set(self.intrinsic) - names)
-            if unknown:
-                raise ValueError(f"intrinsic.{', '.join(unknown)}: unknown; expected {', '.join(sorted(names))}")
-            object.__setattr__(self, "intrinsic", IntrinsicConfig(**self.intrinsic))
-        if not isinstance(self.intrinsic, IntrinsicConfig):
-            raise ValueError(f"intrinsic must be an IntrinsicConfig or a dict of its fields, got {self.intrinsic!r}")
-        if not isinstance(self.state_maker, str) or self.state_maker not in STATE_MAKERS:
-            raise ValueError(f"state_maker must be one of {', '.join(STATE_MAKERS)}, got {self.state_maker!r}")
-        if not isinstance(self.learner, str) or self.learner not in LEARNERS:
-            raise ValueError(f"learner must be one of {', '.join(LEARNERS)}, got {self.learner!r}")
-        self.state_options()  # radius: ValueError naming it
-        self.learner_options()  # lambda_, planning_steps: ValueError naming them
-        if self.score not in SCORES:
-            raise ValueError(f"score must be one of {', '.join(SCORES)}, got {self.score!r}")
-        if self.schedule not in SCHEDULES:
-            raise ValueError(f"schedule must be one of {', '.join(SCHEDULES)}, got {self.schedule!r}")
-        for name in ("epsilon_start", "epsilon_end", "alpha", "gamma"):
-            v = getattr(self, name)
-            if not 0.0 <= v <= 1.0:
-                raise ValueError(f"{name} must be in [0, 1], got {v}")
-        if self.alpha_end is not None and not 0.0 <= self.alpha_end <= 1.0:
-            raise ValueError(f"alpha_end must be in [0, 1], got {self.alpha_end}")
-        if self.decay_episodes < 1 or self.episodes < 1:
-            raise ValueError("decay_episodes and episodes must be >= 1")
+        object.__setattr__(self, "intrinsic", _checked(self))  # a dict of weights becomes an IntrinsicConfig
 
     def state_options(self) -> StateMakerOptions:
         return StateMakerOptions(radius=self.radius)
@@ -127,8 +111,102 @@ class HybridConfig:
         return d
 
 
-# Tuned defaults per environment id (docs/gym.md has the measured figures and the reasons).
-GYM_PRESETS: dict[str, HybridConfig] = {
+# -- what each field accepts -------------------------------------------------------------------------
+
+
+def _intrinsic(v: Any) -> IntrinsicConfig:
+    """The weights as an :class:`IntrinsicConfig`: one, or a dict of its fields (from JSON: ``--set
+    intrinsic={...}``, a saved ``to_dict()``), which then checks its own values."""
+    if isinstance(v, dict):
+        names = {f.name for f in fields(IntrinsicConfig)}
+        unknown = sorted(set(v) - names)
+        if unknown:
+            raise ValueError(f"intrinsic.{', '.join(unknown)}: unknown; expected {', '.join(sorted(names))}")
+        return IntrinsicConfig(**v)
+    if not isinstance(v, IntrinsicConfig):
+        raise ValueError(f"intrinsic must be an IntrinsicConfig or a dict of its fields, got {v!r}")
+    return v
+
+
+_CHOICES = {"reward": REWARD_MODES, "state_maker": STATE_MAKERS, "learner": LEARNERS, "score": SCORES,
+            "schedule": SCHEDULES}  # fmt: skip
+_Rate = Annotated[float, Field(ge=0.0, le=1.0)]
+_Count = Annotated[int, Field(ge=1)]
+if TYPE_CHECKING:  # mypy sees strings; pydantic, the names each field takes
+    _Reward: TypeAlias = str
+    _StateMaker: TypeAlias = str
+    _Learner: TypeAlias = str
+    _Score: TypeAlias = str
+    _Schedule: TypeAlias = str
+else:
+    _Reward, _StateMaker, _Learner, _Score, _Schedule = (Literal[names] for names in _CHOICES.values())
+
+
+class _Rules(BaseModel):
+    """The fields of :class:`HybridConfig` that it checks, and what each takes (strict: a number is not a
+    bool or a string, a count not a float). The others are checked by what they configure (the encoder,
+    AutoWiSARD); ``radius``, ``lambda_`` and ``planning_steps`` by their options' own classes."""
+
+    model_config = ConfigDict(strict=True, extra="ignore", frozen=True, from_attributes=True)
+
+    reward: _Reward
+    intrinsic: Annotated[IntrinsicConfig, PlainValidator(_intrinsic)]
+    state_maker: _StateMaker
+    learner: _Learner
+    score: _Score
+    schedule: _Schedule
+    epsilon_start: _Rate
+    epsilon_end: _Rate
+    alpha: _Rate
+    gamma: _Rate
+    alpha_end: _Rate | None
+    decay_episodes: _Count
+    episodes: _Count
+
+
+_EXPECTED = {  # what each field takes, in the words of a refusal
+    **{name: f"one of {', '.join(choices)}" for name, choices in _CHOICES.items()},
+    **dict.fromkeys(("epsilon_start", "epsilon_end", "alpha", "gamma", "alpha_end"), "in [0, 1]"),
+    **dict.fromkeys(("decay_episodes", "episodes"), "an integer >= 1"),
+}
+
+
+def _problem(err: Any) -> str:
+    """One refusal of :class:`_Rules`, worded ``FIELD must be WHAT, got VALUE`` (or as the check raised it)."""
+    name = str(err["loc"][0])
+    if err["type"] == "value_error":  # _intrinsic's or IntrinsicConfig's own message, which names the key
+        return str(err["ctx"]["error"])
+    return f"{name} must be {_EXPECTED[name]}, got {shown(err['input'])}"
+
+
+def _checked(cfg: HybridConfig) -> IntrinsicConfig:
+    """Check ``cfg`` against :class:`_Rules` and its options; its weights as an :class:`IntrinsicConfig`.
+
+    :raises UsageError: every refused field, one after the other (``; ``), each named with what it takes.
+    """
+    problems: list[str] = []
+    intrinsic = cfg.intrinsic
+    try:
+        intrinsic = _Rules.model_validate(cfg).intrinsic
+    except ValidationError as exc:
+        problems += [_problem(err) for err in exc.errors()]
+    for options in (cfg.state_options, cfg.learner_options):
+        try:
+            options()  # radius; lambda_, planning_steps: a ValueError naming them
+        except ValueError as e:
+            problems.append(str(e))
+    if problems:
+        raise UsageError("; ".join(problems))
+    return intrinsic
+
+
+# -- the tuned defaults ------------------------------------------------------------------------------
+
+DEFAULT_CONFIG = HybridConfig(
+    alpha=0.1, gamma=0.99, epsilon_start=1.0, epsilon_end=0.05, decay_episodes=500, schedule="linear"
+)
+# Tuned defaults per environment id (docs/gym.md has the measured figures and the reasons), read-only.
+GYM_PRESETS: Mapping[str, HybridConfig] = MappingProxyType({
     # 16 one-hot cells: any two differ in 2 of 16 bits, so a window W_min = 0.9 N gives every cell its
     # own class (AutoWiSARD reduces to a table here), as does a leader radius of 1 bit; gamma near 1
     # because the only reward is the goal.
@@ -145,16 +223,13 @@ GYM_PRESETS: dict[str, HybridConfig] = {
         decay_episodes=300, schedule="exponential", episodes=500, target=195.0,
         notes="pole angle 6 x angular velocity 3",
     ),
-}
-DEFAULT_CONFIG = HybridConfig(
-    alpha=0.1, gamma=0.99, epsilon_start=1.0, epsilon_end=0.05, decay_episodes=500, schedule="linear"
-)
-# The robot environments: the generic defaults, with the body's intrinsic weights (those of the robot
-# agent's presets: nav for the sonar robot, nav-ev3 / paper-ev3 for the EV3; docs/rewards.md).
-GYM_PRESETS["wisardq/SonarRobot-v0"] = replace(DEFAULT_CONFIG, intrinsic=PRESETS["nav"].intrinsic)
-GYM_PRESETS["wisardq/EV3Robot-v0"] = replace(DEFAULT_CONFIG, intrinsic=EV3_INTRINSIC)
+    # The robot environments: the generic defaults, with the body's intrinsic weights (those of the robot
+    # agent's presets: nav for the sonar robot, nav-ev3 / paper-ev3 for the EV3; docs/rewards.md).
+    "wisardq/SonarRobot-v0": replace(DEFAULT_CONFIG, intrinsic=PRESETS["nav"].intrinsic),
+    "wisardq/EV3Robot-v0": replace(DEFAULT_CONFIG, intrinsic=EV3_INTRINSIC),
+})  # fmt: skip
 
 
 def config_for(env_id: str) -> HybridConfig:
-    """The preset for ``env_id`` (matched without the namespace/version too), else the generic default."""
+    """The preset for ``env_id`` (the exact id, namespace and version included), else the generic default."""
     return GYM_PRESETS.get(env_id, DEFAULT_CONFIG)
