@@ -72,13 +72,14 @@ def test_a_step_is_rewarded_by_the_body_hit_costs_block():
         seen.append((0.0, bool(out[4]["hit"])))
         return out
 
-    update = agent.update
+    feedback = agent.feedback
 
-    def record(s, a, r, s_next, terminal, alpha=None):
-        seen[-1] = (r, seen[-1][1])
-        update(s, a, r, s_next, terminal, alpha)
+    def record(*args, **kwargs):
+        out = feedback(*args, **kwargs)
+        seen[-1] = (out[0], seen[-1][1])  # the reward the agent learned from
+        return out
 
-    env.step, agent.update = spy, record  # type: ignore[method-assign]
+    env.step, agent.feedback = spy, record  # type: ignore[method-assign]
     agent.train(env, 2, seed=2)
     w = PRESETS["nav"].intrinsic
     rewards = np.array([r for r, _ in seen])

@@ -126,6 +126,32 @@ def test_the_presets_are_defined_once_and_read_only():
     assert config_for("Taxi-v3") is DEFAULT_CONFIG and config_for("CartPole-v1") is GYM_PRESETS["CartPole-v1"]
 
 
+def test_the_agent_loop_is_start_act_feedback_as_the_robot_agents():
+    cfg = HybridConfig(**{**config_for("FrozenLake-v1").to_dict(), "decay_episodes": 20})
+    env = gym.make("FrozenLake-v1", is_slippery=False)
+    trained = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=4)
+    result = trained.train(env, 30, seed=4)
+    by_hand = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=4)
+    with pytest.raises(RuntimeError, match=r"call start\(\)"):
+        by_hand.act()
+    env = gym.make("FrozenLake-v1", is_slippery=False)
+    returns = []
+    for ep in range(30):
+        by_hand.set_rates(cfg.epsilon(ep), cfg.alpha_at(ep))
+        obs, _ = env.reset(seed=4 if ep == 0 else None)
+        s, event = by_hand.start(obs)
+        assert s == by_hand.state and isinstance(event, str)
+        total, done = 0.0, False
+        while not done:
+            a = by_hand.act()
+            obs, r, terminated, truncated, _ = env.step(a)
+            learned, s, _ = by_hand.feedback(a, obs, float(r), bool(terminated))
+            assert learned == r and s == by_hand.state  # table mode: the environment's reward
+            total, done = total + float(r), bool(terminated or truncated)
+        returns.append(total)
+    assert returns == result.returns and np.array_equal(by_hand.q.q_values(), trained.q.q_values())
+
+
 def test_frozenlake_slippery_is_learned():
     # docs/gym.md promises a greedy success rate >= 0.70 (the optimum of slippery 4x4 is ~0.74). The
     # full budget is 10,000 episodes; 4,000 with the anneal over 3,000 already reach it (0.743 for

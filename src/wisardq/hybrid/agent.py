@@ -7,6 +7,11 @@ of :data:`~wisardq.wnn.state_makers.STATE_MAKERS` with any of :data:`~wisardq.rl
 made by the same factories as the robot's agent; the default pairing is the paper's. Encoders:
 :mod:`wisardq.hybrid.encoders`; configuration and the tuned presets: :mod:`wisardq.hybrid.config`.
 
+The loop has the robot agent's three calls (:class:`~wisardq.agent.SelfLearningAgent`):
+``start(obs)`` learns an episode's first observation, ``act()`` chooses in the current state,
+``feedback(action, obs, reward, terminated, ...)`` learns the step's new observation and updates the
+learner; :meth:`AutoWiSARDQAgent.train` runs them over whole episodes.
+
 Episodic environments differ from the robot's continuing task in one rule: a *terminated* step's
 target is its reward alone (no bootstrap, the learner's ``update_terminal``); a truncated one
 bootstraps as usual. Every reset starts a new episode for the learner (``end_episode``: SARSA's
@@ -132,6 +137,7 @@ class AutoWiSARDQAgent:
         # reward="intrinsic": the reward's weights and what it remembers (odometry, place counts)
         self.intrinsic_weights = cfg.intrinsic.as_array()
         self.intrinsic = IntrinsicState.fresh(cfg.intrinsic.slots) if cfg.reward == "intrinsic" else None
+        self.state = -1  # the state of the last observation learned (-1: none yet); act() acts in it
 
     def set_rates(self, epsilon: float | None = None, alpha: float | None = None) -> None:
         """The episode's exploration rate and learning rate, read by every learner from its configuration."""
@@ -141,12 +147,51 @@ class AutoWiSARDQAgent:
         if (e, a) != (c.epsilon, c.alpha):
             self.q.config = replace(c, epsilon=e, alpha=a)
 
-    # -- one step at a time ------------------------------------------------------------------
-    def observe(self, obs: Any) -> int:
-        """Learn the observation's pattern; its state."""
-        s, _ = self.state_maker.learn(self.encoder(obs))
+    # -- one step at a time: start, act, feedback (as SelfLearningAgent's loop) ------------------
+    def start(self, obs: Any) -> tuple[int, str]:
+        """A new episode from its first observation: :meth:`begin_episode`, then the observation's pattern
+        is learned. (state, event), the state being the one the loop can then :meth:`act` in."""
+        self.begin_episode()
+        return self._learn(obs)
+
+    def act(self, epsilon: float | None = None) -> int:
+        """The learner's epsilon-greedy action in the current state, 0-based (``epsilon``: set the rate first)."""
+        if self.state < 0:
+            raise RuntimeError("call start() with the episode's first observation before act()")
+        self.set_rates(epsilon=epsilon)
+        return self.q.act(self.state)
+
+    def feedback(
+        self, action: int, next_obs: Any, reward: float, terminated: bool, info: dict[str, Any] | None = None,
+        before: Any = None, alpha: float | None = None,
+    ) -> tuple[float, int, str]:  # fmt: skip
+        """Learn the step's new observation and update the learner: (the reward learned from, next state, event).
+
+        ``action`` is :meth:`act`'s; ``reward`` the environment's. With ``reward="intrinsic"`` the agent
+        learns from the robot's reward instead, computed from the step's ``info`` (``hit``, ``pose``) and
+        ``before``, the pose before the step. A terminated step's target is the reward alone
+        (``update_terminal``). ``alpha``: set the learning rate first.
+        """
+        s = self.state
+        s_next, event = self._learn(next_obs)
+        r = float(reward)
+        if self.intrinsic is not None:
+            step_info = info if info is not None else {}
+            self._need_body(step_info, "step")
+            r = self.intrinsic_step(action + self.action_start, step_info, before)
+        self.set_rates(alpha=alpha)
+        if terminated:
+            self.q.update_terminal(s, action, r)
+        else:
+            self.q.update(s, action, r, s_next)
+        return r, s_next, event
+
+    def _learn(self, obs: Any) -> tuple[int, str]:
+        """Learn the observation's pattern; it becomes the current state."""
+        s, event = self.state_maker.learn(self.encoder(obs))
         self.q.ensure_state(s)
-        return s
+        self.state = s
+        return s, event
 
     def state_of(self, obs: Any) -> int:
         """The state of an observation without learning (the nearest class)."""
@@ -165,7 +210,8 @@ class AutoWiSARDQAgent:
         return best_possible_score(self.state_maker, self.encoder.bits)
 
     def intrinsic_step(self, action: int, info: dict[str, Any], before: Any) -> float:
-        """The robot agent's intrinsic reward for a step (``action`` as the env has it), after :meth:`observe`."""
+        """The robot agent's intrinsic reward for a step (``action`` as the env has it), after the step's
+        observation is learned (:meth:`feedback` calls it)."""
         i = self.intrinsic
         if i is None:
             raise RuntimeError("intrinsic_step needs reward='intrinsic'")
@@ -180,22 +226,9 @@ class AutoWiSARDQAgent:
             raise ValueError(f"reward='intrinsic' needs the body signals in the environment's info: {where} has "
                              f"no key {' and '.join(repr(k) for k in missing)}")  # fmt: skip
 
-    def act(self, s: int, epsilon: float | None = None) -> int:
-        """The learner's epsilon-greedy action (``epsilon``: set the rate first)."""
-        self.set_rates(epsilon=epsilon)
-        return self.q.act(s)
-
     def greedy(self, s: int) -> int:
         # the table directly: an untrained agent (no state yet) is evaluated from row 0
         return int(Q.greedy(self.q.table, s))
-
-    def update(self, s: int, a: int, r: float, s_next: int, terminal: bool, alpha: float | None = None) -> None:
-        """One step's update; a terminated step's target is r alone (``update_terminal``)."""
-        self.set_rates(alpha=alpha)
-        if terminal:
-            self.q.update_terminal(s, a, float(r))
-        else:
-            self.q.update(s, a, float(r), s_next)
 
     # -- whole episodes ------------------------------------------------------------------------
     def train(
@@ -211,23 +244,17 @@ class AutoWiSARDQAgent:
             self.set_rates(self.config.epsilon(ep), self.config.alpha_at(ep))
             obs, info = env.reset(seed=env_seed if ep == 0 else None)
             self._need_body(info, "reset")  # before anything is learned
-            self.begin_episode()
-            s = self.observe(obs)
+            self.start(obs)
             total, own, hits, steps, done = 0.0, 0.0, 0, 0, False
             while not done:
-                a = self.act(s)
+                a = self.act()
                 before = info.get("pose")
                 obs, r, terminated, truncated, info = env.step(a + self.action_start)
-                s2 = self.observe(obs)
+                learned, _, _ = self.feedback(a, obs, float(r), bool(terminated), info, before)
                 hits += bool(info.get("hit", False))
                 if self.intrinsic is not None:
-                    self._need_body(info, "step")
-                    r_in = self.intrinsic_step(a + self.action_start, info, before)
-                    self.update(s, a, r_in, s2, bool(terminated))
-                    own += r_in
-                else:
-                    self.update(s, a, float(r), s2, bool(terminated))
-                s, total, steps = s2, total + float(r), steps + 1
+                    own += learned
+                total, steps = total + float(r), steps + 1
                 done = bool(terminated or truncated)
             out.returns.append(total)
             out.lengths.append(steps)
