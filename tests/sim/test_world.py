@@ -330,3 +330,24 @@ def test_coverage_cells_exclude_solids_and_cover_the_world() -> None:
     assert cells.sum() == np.sum(
         [[world.is_free((i + 0.5) * 0.25, (j + 0.5) * 0.25, 0.1) for i in range(16)] for j in range(12)]
     )
+
+
+def test_a_world_from_its_bytes_is_the_world_load_world_gives(tmp_path):
+    from wisardq.sim.world import WORLDS_DIR, read_world_bytes, world_from_bytes
+
+    path = WORLDS_DIR / "env1.yaml"
+    a, b = load_world("env1"), world_from_bytes(read_world_bytes(path), path)
+    assert (a.name, a.size, a.start, a.source) == (b.name, b.size, b.start, b.source)
+    for name in ("segments", "circles", "solid_xy", "solid_start"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    # the same refusals, worded the same
+    for text in (b"size: [6.0, 4.0\n", b"name: \xff\n", b"size: [6.0, 4.0]\nsize: [1.0, 1.0]\n", b"size: [-1, 4]\n"):
+        p = tmp_path / "bad.yaml"
+        p.write_bytes(text)
+        with pytest.raises(WorldError) as loaded:
+            load_world(p)
+        with pytest.raises(WorldError) as built:
+            world_from_bytes(read_world_bytes(p), p)
+        assert str(built.value) == str(loaded.value)
+    with pytest.raises(WorldError, match="no such world file"):
+        read_world_bytes(tmp_path / "missing.yaml")

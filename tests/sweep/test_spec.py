@@ -156,3 +156,26 @@ def test_the_example_specs_of_docs_sweeps_md_load(name):
     runs = spec.runs()
     assert len(runs) == {"bench-env1-1000": 1000, "study-window-env1": 4860, "study-window-ev3": 4860}[name]
     assert len(spec.seeds) == 20 and len({r.run_id for r in runs}) == len(runs)
+
+
+def test_each_world_file_is_read_once_and_its_bytes_digested(write_spec, tmp_path, monkeypatch):
+    import hashlib
+
+    from wisardq.files import safe_read
+    from wisardq.sim.world import WORLDS_DIR
+
+    (tmp_path / "room.yaml").write_text("name: room\nsize: [2.0, 2.0]\nstart: [1.0, 1.0, 0.0]\n")
+    reads: list[str] = []
+    read_bytes = safe_read.read_bytes
+
+    def counted(path, **kw):
+        reads.append(Path(path).name)
+        return read_bytes(path, **kw)
+
+    monkeypatch.setattr(safe_read, "read_bytes", counted)
+    spec = load_spec(write_spec({**BASE, "worlds": ["env1", "room.yaml"]}))
+    assert sorted(reads) == ["env1.yaml", "room.yaml", "spec.yaml"]
+    digest = {name: hashlib.sha256(file.read_bytes()).hexdigest()[:16]
+              for name, file in (("env1", WORLDS_DIR / "env1.yaml"), ("room", tmp_path / "room.yaml"))}  # fmt: skip
+    assert spec.world_digests == {name: f"{name}:{d}" for name, d in digest.items()}
+    assert list(spec.worlds) == ["env1", "room"] and spec.worlds["room"].size == (2.0, 2.0)

@@ -113,7 +113,11 @@ def read_bytes(path: str | Path, *, limit: int, kind: str) -> bytes:
 
 def read_text(path: str | Path, *, limit: int, kind: str) -> str:
     """:func:`read_bytes`, decoded as UTF-8 (a leading byte-order mark is dropped)."""
-    raw = read_bytes(path, limit=limit, kind=kind)
+    return decode_text(read_bytes(path, limit=limit, kind=kind), path, kind=kind)
+
+
+def decode_text(raw: bytes, path: str | Path, *, kind: str) -> str:
+    """The bytes of the ``kind`` file ``path``, already read, as UTF-8 text (a leading byte-order mark is dropped)."""
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:

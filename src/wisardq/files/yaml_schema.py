@@ -98,15 +98,37 @@ def node_lines(node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int], proble
 def read_document(
     path: Path, *, limit: int, kind: str, error: ErrorFactory
 ) -> tuple[Any, dict[KeyPath, int], Problems]:
-    """Read and parse a YAML file within the limits of issue 15.
+    """Read and parse a YAML file within the limits of issue 15: :func:`read_file`, then :func:`parse_document`.
 
     :returns: the parsed data, key path -> line, and a :class:`Problems` holding any duplicate keys.
     :raises: ``error(...)`` for a refused file (special file, too large) or text that is not YAML.
     """
+    return parse_document(read_file(path, limit=limit, kind=kind, error=error), path, kind=kind, error=error)
+
+
+def read_file(path: Path, *, limit: int, kind: str, error: ErrorFactory) -> bytes:
+    """The bytes of a YAML file, read once within the limits of issue 15 (FIFOs, devices and folders
+    refused by type, the size checked while reading: :mod:`wisardq.files.safe_read`).
+
+    :raises: ``error(...)`` for a refused file.
+    """
+    try:
+        return safe_read.read_bytes(path, limit=limit, kind=kind)
+    except safe_read.FileRefused as exc:
+        raise error(str(exc), str(path), []) from None
+
+
+def parse_document(
+    raw: bytes, path: Path, *, kind: str, error: ErrorFactory
+) -> tuple[Any, dict[KeyPath, int], Problems]:
+    """Parse the bytes of the YAML file ``path`` (already read, e.g. by :func:`read_file`).
+
+    :returns: the parsed data, key path -> line, and a :class:`Problems` holding any duplicate keys.
+    :raises: ``error(...)`` for text that is not UTF-8 or not YAML, or a hostile document.
+    """
     source = str(path)
     try:
-        # FIFOs, devices and folders refused by type; size checked while reading (wisardq.files.safe_read)
-        text = safe_read.read_text(path, limit=limit, kind=kind)
+        text = safe_read.decode_text(raw, path, kind=kind)
         node, data = safe_yaml.load(text, source)  # no aliases, bounded depth and node count
     except safe_read.FileRefused as exc:
         raise error(str(exc), source, []) from None

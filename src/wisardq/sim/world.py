@@ -40,7 +40,7 @@ from pydantic import Field, Strict, ValidationError
 
 from wisardq.errors import WorldError
 from wisardq.files import safe_read
-from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document
+from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, parse_document, read_file
 from wisardq.rng import SplitMix64
 from wisardq.sim import free_space
 from wisardq.sim.geometry import disc_collides, normalize_deg, point_in_polygons
@@ -428,7 +428,24 @@ def load_world(name_or_path: str | Path, *, radius_m: float = START_CHECK_RADIUS
                 f"unknown world {text_name!r}: not a built-in world ({names}) and no such file",
                 source=text_name,
             )
-    data, lines, problems = read_document(path, limit=safe_read.MAX_WORLD_BYTES, kind="world", error=_world_error)
+    return world_from_bytes(read_world_bytes(path), path, radius_m=radius_m)
+
+
+def read_world_bytes(path: Path) -> bytes:
+    """The bytes of the world file ``path``, read once within the limits of issue 15 (what
+    :func:`world_from_bytes` builds from; a sweep spec digests the same bytes).
+
+    :raises WorldError: a refused file (missing, special, too large), named as :func:`load_world` names it.
+    """
+    return read_file(path, limit=safe_read.MAX_WORLD_BYTES, kind="world", error=_world_error)
+
+
+def world_from_bytes(raw: bytes, path: Path, *, radius_m: float = START_CHECK_RADIUS_M) -> World:
+    """The world in ``raw``, the bytes of the YAML file ``path`` (read by :func:`read_world_bytes`).
+
+    :raises WorldError: not UTF-8, bad YAML, or any invalid key or geometry, as :func:`load_world` reports them.
+    """
+    data, lines, problems = parse_document(raw, path, kind="world", error=_world_error)
     problems.raise_if_any()  # duplicate keys
     source = str(path)
     return world_from_dict(data, source=source, default_name=path.stem, radius_m=radius_m, lines=lines, path=path)

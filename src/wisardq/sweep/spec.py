@@ -67,7 +67,7 @@ from wisardq.errors import SpecError
 from wisardq.files import safe_read
 from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
 from wisardq.loop.session import DEFAULT_CYCLES, MAX_CYCLES
-from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, load_world
+from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, read_world_bytes, world_from_bytes
 
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
 MAX_RUNS = 10_000_000
@@ -437,111 +437,22 @@ def _world_file(entry: str, base: Path) -> Path | None:
 
 
 def load_spec(path: str | Path) -> Spec:
-    """Read and check a sweep spec; raises :class:`SpecError` naming the file, line and key of each problem."""
+    """Read and check a sweep spec; raises :class:`SpecError` naming the file, line and key of each problem.
+
+    The steps, each adding the problems it finds, in this order: the document's shape
+    (:func:`_document`, which raises at once), the robot, preset and cycles (:func:`_header`), the
+    worlds (:func:`_worlds`), the seeds, the fixed values (:func:`_fixed`), the swept ones
+    (:func:`_combos`); then, if all of that holds, each setting (:func:`_checked_settings`).
+    """
     p = Path(path)
-    data, _, r = read_document(p, limit=safe_read.MAX_SPEC_BYTES, kind="sweep spec", error=_spec_error)
-    doc = _structure(r, data)  # keys and their types (pydantic), with duplicate keys found while reading
-    r.raise_if_any()
-    assert doc is not None
-
-    robot = doc.robot
-    if robot not in ROBOTS:
-        r.add(("robot",), f"expected one of {', '.join(ROBOTS)}, got {shown(robot)}")
-    preset = doc.preset if doc.preset is not None else DEFAULT_PRESET.get(robot, "paper-sim")
-    if preset not in PRESETS:
-        r.add(("preset",), f"unknown preset {shown(preset)}; expected one of {', '.join(PRESETS)}")
-    elif robot in ROBOTS and PRESETS[preset].robot != robot:
-        r.add(("preset",), f"preset {preset!r} is for robot {PRESETS[preset].robot!r}, not {robot!r}")
-    cycles = doc.cycles if doc.cycles is not None else DEFAULT_CYCLES.get(robot, 500)
-    if not 1 <= cycles <= MAX_CYCLES:
-        r.add(("cycles",), f"expected {_EXPECTED['cycles']}, got {cycles!r}")
-
-    worlds: dict[str, World] = {}
-    digests: dict[str, str] = {}
-    for i, entry in enumerate(doc.worlds):
-        wpath: KeyPath = ("worlds", i)
-        file = _world_file(entry, p.parent)
-        if file is None:
-            r.add(
-                wpath, f"unknown world {entry!r}: not a built-in world ({', '.join(builtin_worlds())}) and no such file"
-            )
-            continue
-        try:
-            w = load_world(file)
-            raw = safe_read.read_bytes(file, limit=safe_read.MAX_WORLD_BYTES, kind="world")
-        except (WorldError, safe_read.FileRefused) as e:
-            r.add(wpath, str(e))
-            continue
-        if w.name in worlds:
-            r.add(wpath, f"two worlds named {w.name!r}")
-            continue
-        worlds[w.name] = w
-        digests[w.name] = w.name + ":" + hashlib.sha256(raw).hexdigest()[:16]
-
+    doc, r = _document(p)
+    robot, preset, cycles = _header(r, doc)
+    worlds, digests = _worlds(r, doc.worlds, p.parent)
     seeds = _seeds(r, doc.seeds)
-
-    fixed: Setting = {}
-    for name, v in (doc.fixed or {}).items():
-        prm = _param(r, ("fixed", str(name)), name, robot)
-        if prm is not None:
-            try:
-                fixed[prm.name] = _coerce(prm, v)
-            except ValueError as e:
-                r.add(("fixed", prm.name), str(e))
-
-    swept: list[str] = []
-    combos: list[Setting] = []
-    if doc.grid is not None:
-        axes: list[tuple[str, list[Any]]] = []
-        for name, raw in doc.grid.items():
-            gpath: KeyPath = ("grid", str(name))
-            prm = _param(r, gpath, name, robot)
-            if prm is None:
-                continue
-            if prm.name in fixed:
-                r.add(gpath, "is also in fixed")
-                continue
-            axes.append((prm.name, _values(r, gpath, prm, raw)))
-        swept = [n for n, _ in axes]
-        total = math.prod(len(v) for _, v in axes)
-        if total > MAX_SETTINGS:
-            r.add(("grid",), f"{total} settings is over the limit of {MAX_SETTINGS}")
-        elif total * max(len(seeds), 1) * max(len(worlds), 1) > MAX_RUNS:
-            r.add(("grid",), f"{total} settings x {len(seeds)} seeds x {len(worlds)} worlds is over {MAX_RUNS} runs")
-        elif all(v for _, v in axes):
-            combos = [dict(zip(swept, vals, strict=True)) for vals in itertools.product(*(v for _, v in axes))]
-    elif doc.random is not None:
-        combos, swept = _random(r, doc.random, robot, fixed)
-    else:
-        combos = [{}]
-    invalid = doc.invalid
+    fixed = _fixed(r, doc.fixed or {}, robot)
+    combos, swept = _combos(r, doc, robot, fixed, len(seeds), len(worlds))
     r.raise_if_any()
-
-    settings: list[Setting] = []
-    skipped: list[tuple[Setting, str]] = []
-    any_world = next(iter(worlds.values()))
-    checked: dict[str, str | None] = {}
-    for c in combos:
-        s = {**fixed, **c}
-        key = _canonical(s)
-        if key not in checked:
-            checked[key] = check_setting(robot, preset, any_world, s)
-        problem = checked[key]
-        if problem is None:
-            settings.append(s)
-        elif invalid == "skip":
-            skipped.append((s, problem))
-        else:
-            where = "fixed" if not c else ("grid" if doc.grid is not None else "random")
-            vals = ", ".join(f"{k}={v!r}" for k, v in s.items())
-            r.add((where,), f"the setting {vals} is refused: {problem} (pass invalid: skip to drop such settings)")
-            break
-    if not settings and not r:
-        r.add((), f"every setting is refused ({len(skipped)} skipped), nothing to run")
-    r.raise_if_any()
-    if doc.random is not None:  # distinct samples only: a repeated setting would be a repeated run
-        unique = {_canonical(s): s for s in settings}
-        settings = list(unique.values())
+    settings, skipped = _checked_settings(r, doc, robot, preset, next(iter(worlds.values())), fixed, combos)
     return Spec(
         path=p,
         robot=robot,
@@ -555,6 +466,142 @@ def load_spec(path: str | Path) -> Spec:
         settings=settings,
         skipped=skipped,
     )
+
+
+def _document(p: Path) -> tuple[_Document, Problems]:
+    """The spec file read and checked against :class:`_Document` (keys and their types, duplicate keys
+    found while reading), and the :class:`Problems` the later steps add to; raises if it does not fit."""
+    data, _, r = read_document(p, limit=safe_read.MAX_SPEC_BYTES, kind="sweep spec", error=_spec_error)
+    doc = _structure(r, data)
+    r.raise_if_any()
+    assert doc is not None
+    return doc, r
+
+
+def _header(r: Problems, doc: _Document) -> tuple[str, str, int]:
+    """The robot, the preset (the robot's default if none is named) and the cycles (the robot's default)."""
+    robot = doc.robot
+    if robot not in ROBOTS:
+        r.add(("robot",), f"expected one of {', '.join(ROBOTS)}, got {shown(robot)}")
+    preset = doc.preset if doc.preset is not None else DEFAULT_PRESET.get(robot, "paper-sim")
+    if preset not in PRESETS:
+        r.add(("preset",), f"unknown preset {shown(preset)}; expected one of {', '.join(PRESETS)}")
+    elif robot in ROBOTS and PRESETS[preset].robot != robot:
+        r.add(("preset",), f"preset {preset!r} is for robot {PRESETS[preset].robot!r}, not {robot!r}")
+    cycles = doc.cycles if doc.cycles is not None else DEFAULT_CYCLES.get(robot, 500)
+    if not 1 <= cycles <= MAX_CYCLES:
+        r.add(("cycles",), f"expected {_EXPECTED['cycles']}, got {cycles!r}")
+    return robot, preset, cycles
+
+
+def _worlds(r: Problems, entries: list[str], base: Path) -> tuple[dict[str, World], dict[str, str]]:
+    """The worlds by name, in spec order, and each one's digest (``name:`` + sha256 of its file, for the
+    run ids). Each file is read once: the world is built from the bytes that are digested."""
+    worlds: dict[str, World] = {}
+    digests: dict[str, str] = {}
+    for i, entry in enumerate(entries):
+        wpath: KeyPath = ("worlds", i)
+        file = _world_file(entry, base)
+        if file is None:
+            r.add(
+                wpath, f"unknown world {entry!r}: not a built-in world ({', '.join(builtin_worlds())}) and no such file"
+            )
+            continue
+        try:
+            raw = read_world_bytes(file)
+            w = world_from_bytes(raw, file)
+        except (WorldError, safe_read.FileRefused) as e:
+            r.add(wpath, str(e))
+            continue
+        if w.name in worlds:
+            r.add(wpath, f"two worlds named {w.name!r}")
+            continue
+        worlds[w.name] = w
+        digests[w.name] = w.name + ":" + hashlib.sha256(raw).hexdigest()[:16]
+    return worlds, digests
+
+
+def _fixed(r: Problems, raw: _Mapping, robot: str) -> Setting:
+    """The ``fixed`` values, each looked up in the parameter table and turned into its type."""
+    fixed: Setting = {}
+    for name, v in raw.items():
+        prm = _param(r, ("fixed", str(name)), name, robot)
+        if prm is not None:
+            try:
+                fixed[prm.name] = _coerce(prm, v)
+            except ValueError as e:
+                r.add(("fixed", prm.name), str(e))
+    return fixed
+
+
+def _combos(
+    r: Problems, doc: _Document, robot: str, fixed: Setting, n_seeds: int, n_worlds: int
+) -> tuple[list[Setting], list[str]]:
+    """The swept values of each setting (:func:`_grid` or :func:`_random`; one empty setting when
+    nothing is swept) and the names of the swept parameters, in spec order."""
+    if doc.grid is not None:
+        return _grid(r, doc.grid, robot, fixed, n_seeds, n_worlds)
+    if doc.random is not None:
+        return _random(r, doc.random, robot, fixed)
+    return [{}], []
+
+
+def _grid(
+    r: Problems, grid: _Mapping, robot: str, fixed: Setting, n_seeds: int, n_worlds: int
+) -> tuple[list[Setting], list[str]]:
+    """The cartesian product of the grid's values, within :data:`MAX_SETTINGS` settings and
+    :data:`MAX_RUNS` runs (x ``n_seeds`` x ``n_worlds``); none if a parameter or the size has a problem."""
+    axes: list[tuple[str, list[Any]]] = []
+    for name, raw in grid.items():
+        gpath: KeyPath = ("grid", str(name))
+        prm = _param(r, gpath, name, robot)
+        if prm is None:
+            continue
+        if prm.name in fixed:
+            r.add(gpath, "is also in fixed")
+            continue
+        axes.append((prm.name, _values(r, gpath, prm, raw)))
+    swept = [n for n, _ in axes]
+    total = math.prod(len(v) for _, v in axes)
+    if total > MAX_SETTINGS:
+        r.add(("grid",), f"{total} settings is over the limit of {MAX_SETTINGS}")
+    elif total * max(n_seeds, 1) * max(n_worlds, 1) > MAX_RUNS:
+        r.add(("grid",), f"{total} settings x {n_seeds} seeds x {n_worlds} worlds is over {MAX_RUNS} runs")
+    elif all(v for _, v in axes):
+        return [dict(zip(swept, vals, strict=True)) for vals in itertools.product(*(v for _, v in axes))], swept
+    return [], swept
+
+
+def _checked_settings(
+    r: Problems, doc: _Document, robot: str, preset: str, world: World, fixed: Setting, combos: list[Setting]
+) -> tuple[list[Setting], list[tuple[Setting, str]]]:
+    """Each setting (the fixed values and one combination of swept ones) checked by building its agent
+    and robot in ``world``: kept, dropped with ``invalid: skip``, or else the first refused one is an
+    error. Raises if nothing is left; random samples are made distinct (a repeat would be a repeated run)."""
+    settings: list[Setting] = []
+    skipped: list[tuple[Setting, str]] = []
+    checked: dict[str, str | None] = {}
+    for c in combos:
+        s = {**fixed, **c}
+        key = _canonical(s)
+        if key not in checked:
+            checked[key] = check_setting(robot, preset, world, s)
+        problem = checked[key]
+        if problem is None:
+            settings.append(s)
+        elif doc.invalid == "skip":
+            skipped.append((s, problem))
+        else:
+            where = "fixed" if not c else ("grid" if doc.grid is not None else "random")
+            vals = ", ".join(f"{k}={v!r}" for k, v in s.items())
+            r.add((where,), f"the setting {vals} is refused: {problem} (pass invalid: skip to drop such settings)")
+            break
+    if not settings and not r:
+        r.add((), f"every setting is refused ({len(skipped)} skipped), nothing to run")
+    r.raise_if_any()
+    if doc.random is not None:
+        settings = list({_canonical(s): s for s in settings}.values())
+    return settings, skipped
 
 
 def _random(r: Problems, raw: _Random, robot: str, fixed: Setting) -> tuple[list[Setting], list[str]]:
