@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from process_state import wait_until_it_catches
 from wisardq.cli import main
 from wisardq.files.manifest import NAME as MANIFEST
 from wisardq.loop.session import Session
@@ -147,10 +148,7 @@ def test_sigterm_to_the_real_program_saves_a_resumable_checkpoint(tmp_path, refe
     cmd = [sys.executable, "-m", "wisardq", "run", "--cycles", "3000000", "--seed", "3", "--out", str(out), "--quiet"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "SDL_VIDEODRIVER": "dummy"})  # fmt: skip
-    deadline = time.monotonic() + 120
-    while not list(tmp_path.glob(".run.*.tmp")) and p.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.01)  # the temporary folder exists: the run is about to start
-    time.sleep(1.0)
+    wait_until_it_catches(p, signal.SIGTERM)  # the run is under way: its stop logic answers the signal
     p.send_signal(signal.SIGTERM)
     _, err = p.communicate(timeout=120)
     assert p.returncode == 143, err
@@ -202,11 +200,10 @@ def test_a_run_of_10_to_the_12_cycles_is_a_clear_refusal_or_runs_in_bounded_memo
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "wisardq", "run", "--cycles", str(10**12), "--out", str(out), "--quiet"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        _, err = p.communicate(timeout=10)
-    except subprocess.TimeoutExpired:  # it runs: stop it as a user would
+    wait_until_it_catches(p, signal.SIGTERM)  # exits at once with a refusal, or runs (its stop logic installed)
+    if p.poll() is None:  # it runs: stop it as a user would
         p.send_signal(signal.SIGTERM)
-        _, err = p.communicate(timeout=60)
+    _, err = p.communicate(timeout=120)
     assert "Traceback" not in err and "MemoryError" not in err, err
     if p.returncode == 2:
         assert "--cycles" in err and "at most" in err

@@ -35,6 +35,7 @@ from wisardq.encoding import (
 from wisardq.rl import qlearning as Q
 from wisardq.rl.intrinsic import IntrinsicState, intrinsic_reward, odometry_step
 from wisardq.rl.rewards import next_last_spin, reward
+from wisardq.rl.schedule import epsilon_at
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT
 from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS
 from wisardq.sim.grid import GridIndex
@@ -316,7 +317,7 @@ def _reward_for(tag, r, intrinsic, action, hit, row, score, max_score):
 @njit(cache=True, inline="always")
 def choose_action(table: np.ndarray, s: int, row: Any, q_rng: np.ndarray) -> int:
     """QLearner.act: epsilon-greedy at the schedule's epsilon for this action, then the clock ticks."""
-    eps = Q.epsilon_at(row.epsilon, row.epsilon_end, row.epsilon_cycles, row.steps)
+    eps = epsilon_at(row.epsilon, row.epsilon_end, row.epsilon_cycles, row.steps)
     a = Q.act(table, s, eps, q_rng)
     row.steps += 1
     return a
