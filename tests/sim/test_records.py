@@ -10,7 +10,7 @@ from wisardq.loop.session import Trace
 def test_trace_and_batch_trace_hold_the_records_in_their_order():
     names = list(RECORDS)
     assert [f.name for f in dataclasses.fields(Trace)] == names
-    assert [f.name for f in dataclasses.fields(BatchTrace)] == names
+    assert list(BatchTrace._fields) == names  # a named tuple: the kernels take it as it is
     one, batch = Trace.empty(4), BatchTrace.empty(2, 4)
     for name, record in RECORDS.items():
         a, b = getattr(one, name), getattr(batch, name)

@@ -10,7 +10,7 @@ import pytest
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import preset
-from wisardq.loop.rollout import AgentArrays, run_batch
+from wisardq.loop.rollout import RECORDS, AgentArrays, run_batch
 from wisardq.loop.session import make_robot, resolve_world, simulate, simulate_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.rl.learners import LEARNERS
@@ -42,8 +42,8 @@ def test_stepwise_path_equals_the_fused_rollout(base, maker, reward):
     fused = run_batch(world.index, arrays, 700)
     arrays.unstack([fused_agent], [fused_robot])
     step = run_stepwise([step_agent], [step_robot], 700)
-    for field in dataclasses.fields(fused):
-        assert np.array_equal(getattr(fused, field.name), getattr(step, field.name)), field.name
+    for name in RECORDS:
+        assert np.array_equal(getattr(fused, name), getattr(step, name)), name
     assert knowledge.to_dict(fused_agent) == knowledge.to_dict(step_agent)
 
 
