@@ -1,4 +1,4 @@
-"""Worlds: the YAML format of DESIGN §5, validated with errors that name file, key and line.
+"""Worlds: the YAML format of docs/worlds.md (DESIGN §5), validated with errors that name file, key and line.
 
 ::
 
