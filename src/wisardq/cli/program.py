@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from typing import TextIO
 
 from wisardq import __version__
+from wisardq.cli.plain_help import plain_text
 
 # Subcommands in the order ``wisardq --help`` lists them, with their one-line help. Only the module of
 # the command being run is imported, so ``wisardq run`` does not pay for Gymnasium, Ray or torch.
@@ -43,6 +44,9 @@ def echo(*values: object, file: TextIO | None = None, flush: bool = False) -> No
 
 
 class _Parser(argparse.ArgumentParser):
+    def format_help(self) -> str:
+        return plain_text(super().format_help())
+
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
         echo(f"{self.prog}: error: {message}", file=sys.stderr)
