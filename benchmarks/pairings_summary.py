@@ -45,30 +45,23 @@ COMMAND = "python benchmarks/pairings_summary.py --into README.md docs/pairings.
 
 @dataclass(frozen=True)
 class Task:
-    """A robot task: one sweep table and the ``wisardq run`` command that shows a pairing on it."""
+    """A robot task: one sweep spec (src/wisardq/sweep/examples/) and the table it wrote (docs/pairings/)."""
 
     name: str
-    table: str  # file name in docs/pairings/
-    run: str  # wisardq run ... without the pairing
+    table: str  # file name in docs/pairings/; the spec has the same stem
+
+    @property
+    def sweep(self) -> str:
+        """The command that measured every pairing on every seed of this task (docs/pairings.md)."""
+        stem = Path(self.table).stem
+        return f"wisardq sweep src/wisardq/sweep/examples/{stem}.yaml --out docs/pairings/{self.table}"
 
 
 TASKS = (
-    Task(
-        "nav (sonar13; env1, env2, 2 generated worlds; 3,000 cycles)",
-        "pairings-nav.csv",
-        "wisardq run --preset nav --cycles 3000",
-    ),
-    Task(
-        "nav, at most 64 states (env1, env2; 3,000 cycles)",
-        "pairings-nav-cap64.csv",
-        "wisardq run --preset nav --cycles 3000 --set autowisard.max_classes=64",
-    ),
-    Task("paper-sim (env1; 2,000 cycles)", "pairings-paper-sim.csv", "wisardq run --preset paper-sim --cycles 2000"),
-    Task(
-        "nav-ev3 (ev3-arena, env1; 3,000 cycles)",
-        "pairings-nav-ev3.csv",
-        "wisardq run --robot ev3 --preset nav-ev3 --cycles 3000",
-    ),
+    Task("nav (sonar13; env1, env2, 2 generated worlds; 3,000 cycles)", "pairings-nav.csv"),
+    Task("nav, at most 64 states (env1, env2; 3,000 cycles)", "pairings-nav-cap64.csv"),
+    Task("paper-sim (env1; 2,000 cycles)", "pairings-paper-sim.csv"),
+    Task("nav-ev3 (ev3-arena, env1; 3,000 cycles)", "pairings-nav-ev3.csv"),
 )
 FIGURES = ("hit_rate", "forward_share", "coverage", "states", "model_bytes")
 
@@ -267,12 +260,13 @@ def gym_tables() -> list[str]:
 
 
 def readme() -> list[str]:
-    """README's short form: the best pairing per task and the command that shows it."""
-    lines = ["| task | best pairing (docs/pairings.md) | the command that shows it |", "|---|---|---|"]
+    """README's short form: the best pairing per task and the command that measured it, on all its seeds
+    (one seed of a single ``wisardq run`` can disagree a lot with the mean over 20)."""
+    lines = ["| task | best pairing (docs/pairings.md) | measured by (every pairing, every seed) |", "|---|---|---|"]
     for task, (sm, lr), f, _ in robot_rows():
         lines.append(
             f"| {task.name} | {sm} + {lr}: {_pct(f['hit_rate'])} hits, {_pct(f['forward_share'])} forward "
-            f"| `{task.run} --set state_maker={sm} --set learner={lr}` |"
+            f"| `{task.sweep}` |"
         )
     for env, figs in load_gym().items():
         sm, lr = best_gym(figs)
