@@ -39,7 +39,7 @@ from wisardq.files.strict import StrictReader
 from wisardq.rl.intrinsic import IntrinsicConfig
 from wisardq.rl.learners import LEARNERS, LearnerOptions
 from wisardq.rl.qlearning import QConfig
-from wisardq.rl.rewards import NO_SPIN, RewardTable
+from wisardq.rl.rewards import NO_SPIN, REWARD_KEYS, RewardTable
 from wisardq.rng import state_from_hex, state_to_hex
 from wisardq.robot import ACTIONS
 from wisardq.wnn.autowisard import SCORES, AutoWiSARD, AutoWiSARDConfig
@@ -315,9 +315,8 @@ def _pairing(ck: _Checker, top: dict[str, Any]) -> tuple[str, StateMakerOptions,
 
 
 def _reward_table(ck: _Checker, raw: object) -> RewardTable:
-    rw = ck.obj(raw, "qlearning.rewards", {"hit", "forward", "spin_same", "spin_opposite"})
-    keys = ("hit", "forward", "spin_same", "spin_opposite")
-    return RewardTable(*(ck.num(rw[k], f"qlearning.rewards.{k}", -MAX_REWARD, MAX_REWARD) for k in keys))
+    rw = ck.obj(raw, "qlearning.rewards", set(REWARD_KEYS))
+    return RewardTable(*(ck.num(rw[k], f"qlearning.rewards.{k}", -MAX_REWARD, MAX_REWARD) for k in REWARD_KEYS))
 
 
 def _reward_mode(ck: _Checker, top: dict[str, Any]) -> tuple[str, IntrinsicConfig]:

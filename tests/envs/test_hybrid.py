@@ -215,6 +215,9 @@ def test_gym_command_passes_the_score_to_autowisard(capsys):
     ["gym", "CartPole-v1", "--set", "schedule=cosine"], ["gym", "CartPole-v1", "--set", "resolution=8"],
     ["gym", "CartPole-v1", "--env-arg", "wind=1", "--episodes", "1"], ["gym", "CartPole-v1", "--set", "gamma"],
     ["gym", "CartPole-v1", "--set", "score=loudest"],
+    ["gym", "FrozenLake-v1", "--env-arg", 'map_name="9x9"', "--episodes", "1"],
+    ["gym", "wisardq/SonarRobot-v0", "--env-arg", 'rewards={"hit": -5}', "--episodes", "1"],
+    ["gym", "wisardq/SonarRobot-v0", "--env-arg", 'preset="nav-ev3"', "--episodes", "1"],
 ])  # fmt: skip
 def test_gym_command_bad_input_exits_2(argv, capsys):
     assert main(argv) == 2

@@ -8,6 +8,7 @@ The class docstrings are the specification. Both environments run the simulator 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from wisardq.config.presets import SONAR_THRESHOLD_M
+from wisardq.config.presets import SONAR_THRESHOLD_M, preset, preset_body
 from wisardq.encoding import EV3_OBSTACLE_CM, PATTERN_BITS
 from wisardq.loop.rollout import body_row, robot_rows
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
@@ -52,14 +53,26 @@ def body_params(
     radius_m: float | None,
     max_range_m: float | None,
     touch_reach_m: float | None,
+    beam_deg: float | None = None,
 ) -> dict[str, Any]:
-    """The SimRobot keyword arguments of an environment's body options (None: the default)."""
+    """The SimRobot keyword arguments of an environment's body options (None: the default, or the preset's)."""
     params: dict[str, Any] = {"step_m": step_m, "spin_deg": spin_deg, "radius_m": radius_m, "max_range_m": max_range_m}
     if kind == "ev3":
         params["touch_reach_m"] = touch_reach_m
     elif touch_reach_m is not None:
         raise ValueError("touch_reach_m is an EV3 option")
+    if beam_deg is not None:
+        params["beam_deg"] = beam_deg
     return params
+
+
+def preset_task(kind: str, name: str) -> tuple[dict[str, Any], RewardTable, float]:
+    """The body keywords, reward table and encoder threshold that preset ``name`` gives ``wisardq run``'s
+    robot, so that ``gymnasium.make(..., preset="nav")`` steps as ``wisardq run --preset nav`` does (issue 27)."""
+    cfg = preset(name)  # ValueError naming the presets for an unknown name
+    if cfg.robot != kind:
+        raise ValueError(f"preset {name!r} is for the {cfg.robot} robot, not {kind}")
+    return preset_body(name), cfg.rewards, float(cfg.encoder.threshold)
 
 
 class RobotConfig:
@@ -74,13 +87,22 @@ class RobotConfig:
         world: World | str | Path,
         observation: str,
         threshold: float | None,
-        rewards: RewardTable | None,
+        rewards: RewardTable | Mapping[str, float] | None,
         random_start: bool,
         robot_params: dict[str, Any],
+        preset_name: str | None = None,
     ) -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}")
+        if rewards is not None and not isinstance(rewards, RewardTable):
+            rewards = RewardTable.from_mapping(rewards)
+        if preset_name is not None:  # the preset's body, rewards and threshold; explicit arguments win
+            body, preset_rewards, preset_threshold = preset_task(kind, preset_name)
+            robot_params = {**body, **{k: v for k, v in robot_params.items() if v is not None}}
+            rewards = rewards if rewards is not None else preset_rewards
+            threshold = threshold if threshold is not None else preset_threshold
         self.kind = kind
+        self.preset = preset_name
         self.world = world if isinstance(world, World) else load_world(world)
         # SimRobot validates the body (finite, step < diameter) and gives the defaults of sim.params.
         self.robot = SimRobot(self.world, kind, **robot_params)
@@ -136,21 +158,23 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         *,
         observation: str = "ranges",
         threshold: float | None = None,
-        rewards: RewardTable | None = None,
+        rewards: RewardTable | Mapping[str, float] | None = None,
         random_start: bool = False,
         render_mode: str | None = None,
+        preset: str | None = None,
         step_m: float | None = None,
         spin_deg: float | None = None,
         radius_m: float | None = None,
         max_range_m: float | None = None,
         touch_reach_m: float | None = None,
+        beam_deg: float | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m)
+        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m, beam_deg)
         self.cfg = RobotConfig(
             self.KIND, world if world is not None else self.DEFAULT_WORLD, observation, threshold, rewards,
-            random_start, params,
+            random_start, params, preset,
         )  # fmt: skip
         self.world = self.cfg.world
         self.render_mode = render_mode
@@ -241,7 +265,8 @@ class SonarRobotEnv(_RobotEnv):
     """The paper's simulated robot (§IV, Figure 8): a round robot with 13 sonars in a 2-D world.
 
     **Actions** ``Discrete(3)``: 0 forward (``step_m``, default 5 cm), 1 spin left, 2 spin right
-    (``spin_deg``, default 15°). A forward move that would overlap an obstacle is undone: a *hit*.
+    (``spin_deg``, default 30°, :data:`wisardq.sim.params.SONAR13_SPIN_DEG`). A forward move that would
+    overlap an obstacle is undone: a *hit*.
 
     **Observation** (``observation=``):
 
@@ -253,6 +278,10 @@ class SonarRobotEnv(_RobotEnv):
     **Reward** Table 2 (``rewards=``, default :data:`wisardq.rl.rewards.TABLE2_SIM`): forward and hit
     -0.7, forward 1, spin in the same direction as the last spin -0.1 (the first spin of an episode
     counts as "same"), spin in the opposite direction -0.3.
+
+    **Presets** ``preset="nav"`` (or ``"paper-sim"``) gives the body, rewards and threshold
+    ``wisardq run --preset NAME`` gives its robot (nav: 15° sonar beams, its reward table), so the
+    environment steps as that run does, cycle for cycle. Explicit arguments win over the preset's.
 
     **Episodes** A continuing task: ``terminated`` is always False; the registered id truncates after
     ``max_episode_steps`` = 500 cycles, the paper's run length (§IV-B).
@@ -272,10 +301,13 @@ class SonarRobotEnv(_RobotEnv):
     :param world: built-in world name or YAML path (default ``"env1"``), or a :class:`World`.
     :param observation: ``"ranges"`` or ``"bits"``.
     :param threshold: Table 1 distance threshold t in metres (default 0.08, docs/calibration.md).
-    :param rewards: a :class:`~wisardq.rl.rewards.RewardTable` (default Table 2).
+    :param rewards: a :class:`~wisardq.rl.rewards.RewardTable` or a mapping with its four keys
+        (``hit``, ``forward``, ``spin_same``, ``spin_opposite``; default Table 2).
     :param random_start: draw the start pose even when the world has one.
     :param render_mode: None, ``"human"`` or ``"rgb_array"``.
+    :param preset: a sonar13 preset of :data:`wisardq.config.presets.PRESETS` whose task to take.
     :param step_m, spin_deg, radius_m, max_range_m: the body, defaults in :mod:`wisardq.sim.params`.
+    :param beam_deg: each sonar's beam width in degrees (default 0: the paper's exact rays; nav: 15).
     """
 
     KIND = "sonar13"
@@ -308,9 +340,10 @@ class EV3RobotEnv(_RobotEnv):
     :param world: built-in world name or YAML path (default ``"ev3-arena"``), or a :class:`World`.
     :param observation: ``"ranges"`` or ``"bits"``.
     :param threshold: Table 4 obstacle distance in cm (default 30, §V).
-    :param rewards: a :class:`~wisardq.rl.rewards.RewardTable` (default Table 5).
+    :param rewards: a :class:`~wisardq.rl.rewards.RewardTable` or a mapping with its four keys (default Table 5).
     :param random_start: draw the start pose even when the world has one.
     :param render_mode: None, ``"human"`` or ``"rgb_array"``.
+    :param preset: an ev3 preset (``"paper-ev3"``, ``"nav-ev3"``) whose rewards and threshold to take.
     :param step_m, spin_deg, radius_m, max_range_m, touch_reach_m: the body (:mod:`wisardq.sim.params`).
     """
 

@@ -8,6 +8,7 @@ after a truncation resets that robot (its action is ignored, reward 0).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -38,23 +39,25 @@ class _RobotVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         max_episode_steps: int | None = None,
         observation: str = "ranges",
         threshold: float | None = None,
-        rewards: RewardTable | None = None,
+        rewards: RewardTable | Mapping[str, float] | None = None,
         random_start: bool = False,
         render_mode: str | None = None,
+        preset: str | None = None,
         step_m: float | None = None,
         spin_deg: float | None = None,
         radius_m: float | None = None,
         max_range_m: float | None = None,
         touch_reach_m: float | None = None,
+        beam_deg: float | None = None,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"the vector environment renders only 'rgb_array', got {render_mode!r}")
-        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m)
+        params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m, beam_deg)
         self.cfg = RobotConfig(
             self.KIND, world if world is not None else self.DEFAULT_WORLD, observation, threshold, rewards,
-            random_start, params,
+            random_start, params, preset,
         )  # fmt: skip
         self.world = self.cfg.world
         self.num_envs = num_envs

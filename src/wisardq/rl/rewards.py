@@ -12,6 +12,8 @@ free forward move rewarded most, as §V describes (docs/rewards.md).
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +46,26 @@ class RewardTable:
             "spin_same": self.spin_same,
             "spin_opposite": self.spin_opposite,
         }
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, object]) -> RewardTable:
+        """The table of a plain mapping with exactly the four keys of :meth:`to_dict`, each a finite number
+        (what a user passes as ``gymnasium.make(..., rewards={...})``)."""
+        if not isinstance(values, Mapping):
+            raise ValueError(f"rewards must be a RewardTable or a mapping of {', '.join(REWARD_KEYS)}, got {values!r}")
+        missing, unknown = set(REWARD_KEYS) - set(values), set(values) - set(REWARD_KEYS)
+        if missing or unknown:
+            raise ValueError(f"rewards needs exactly the keys {', '.join(REWARD_KEYS)}"
+                             + (f"; missing {', '.join(sorted(missing))}" if missing else "")
+                             + (f"; unknown {', '.join(sorted(map(str, unknown)))}" if unknown else ""))  # fmt: skip
+        for key in REWARD_KEYS:
+            v = values[key]
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ValueError(f"rewards.{key} must be a finite number, got {v!r}")
+        return cls(*(float(values[k]) for k in REWARD_KEYS))  # type: ignore[arg-type]
+
+
+REWARD_KEYS = ("hit", "forward", "spin_same", "spin_opposite")  # RewardTable's fields, in its order
 
 
 # Table 2: "Move forward and hit obstacle -0.7; ... did not hit 1; spin same -0.1; spin opposite -0.3".

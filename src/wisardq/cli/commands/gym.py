@@ -127,8 +127,9 @@ def _make(env_id: str, env_args: dict[str, Any]) -> Any:
         return gym.make(env_id, **env_args)
     except gym.error.Error as e:
         raise UsageError(f"environment {env_id!r}: {e}") from None
-    except TypeError as e:
-        raise UsageError(f"environment {env_id!r}: bad --env-arg: {e}") from None
+    except (TypeError, ValueError, KeyError) as e:  # an unknown keyword, or a value the env refuses
+        detail = f"no such value {e.args[0]!r}" if isinstance(e, KeyError) else str(e)  # a KeyError says only the key
+        raise UsageError(f"environment {env_id!r}: bad --env-arg: {detail}") from None
 
 
 def episodes_needed(returns: list[float], target: float | None, window: int = CURVE_WINDOW) -> int | None:
