@@ -5,7 +5,14 @@
 - :mod:`~wisardq.hybrid.agent`: ``AutoWiSARDQAgent``, which trains and evaluates on an environment.
 """
 
-from wisardq.hybrid.agent import AutoWiSARDQAgent, EvalResult, TrainResult, missing_body_signals, pose_change
+from wisardq.hybrid.agent import (
+    AutoWiSARDQAgent,
+    EvalResult,
+    StepsResult,
+    TrainResult,
+    missing_body_signals,
+    pose_change,
+)
 from wisardq.hybrid.config import DEFAULT_CONFIG, GYM_PRESETS, SCHEDULES, HybridConfig, config_for
 from wisardq.hybrid.encoders import BoxEncoder, ConcatEncoder, DiscreteEncoder, MultiBinaryEncoder, make_encoder
 
@@ -20,6 +27,7 @@ __all__ = [
     "EvalResult",
     "HybridConfig",
     "MultiBinaryEncoder",
+    "StepsResult",
     "TrainResult",
     "config_for",
     "make_encoder",

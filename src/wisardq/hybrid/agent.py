@@ -103,6 +103,30 @@ class EvalResult:
         return float(np.mean(np.asarray(self.returns) > 0))
 
 
+@dataclass
+class StepsResult:
+    """One continuing run of :meth:`AutoWiSARDQAgent.train_steps`: what happened at each step."""
+
+    actions: np.ndarray  # the action of each step, 0-based (0 is forward on the robot environments)
+    rewards: np.ndarray  # the environment's own, in either reward mode
+    hits: np.ndarray | None  # per step, where the env's info has "hit"; None elsewhere
+    resets: int  # episodes the environment ended (terminated or truncated) and the run reset and went on
+    states: int
+    wall_s: float
+
+    def window(self, which: slice) -> dict[str, float | int | None]:
+        """Hits, hit rate and forward share over the steps ``which`` (e.g. the first or last 2,000), as
+        ``wisardq run`` reports them; the environment's reward there. Hits and the forward share only
+        where the environment is a robot's (its info has "hit"; action 0 is forward)."""
+        acts = self.actions[which]
+        n = int(acts.size)
+        robot = self.hits is not None and n > 0
+        hits = int(self.hits[which].sum()) if robot and self.hits is not None else None
+        return {"steps": n, "reward": float(self.rewards[which].sum()), "hits": hits,
+                "hit_rate": hits / n if hits is not None else None,
+                "forward_share": float(np.mean(acts == FORWARD)) if robot else None}  # fmt: skip
+
+
 class AutoWiSARDQAgent:
     """AutoWiSARD states + tabular Q-learning (or the configured pairing) for a Discrete action space.
 
@@ -267,6 +291,37 @@ class AutoWiSARDQAgent:
                 on_episode(ep, total)
         out.wall_s = time.perf_counter() - start
         return out
+
+    def train_steps(
+        self, env: Any, steps: int, *, decay_steps: int | None = None, seed: int | None = None
+    ) -> StepsResult:
+        """Learn in one continuing episode of ``steps`` steps, as the robot's task is (it has no end; §IV):
+        epsilon and alpha follow the config's schedule per *step* over the first ``decay_steps`` (default
+        all of them) instead of per episode. Make ``env`` with ``max_episode_steps=steps`` so that no time
+        limit cuts the run short; should the environment end an episode anyway, the run resets it and goes on."""
+        span = steps if decay_steps is None else decay_steps
+        cfg = replace(self.config, decay_episodes=max(1, span))  # the same schedules, counted in steps
+        actions, rewards = np.zeros(steps, dtype=np.int64), np.zeros(steps, dtype=np.float64)
+        hits: np.ndarray | None = None
+        resets, start = 0, time.perf_counter()
+        obs, info = env.reset(seed=self.seed if seed is None else seed)
+        self._need_body(info, "reset")
+        self.start(obs)
+        for t in range(steps):
+            self.set_rates(cfg.epsilon(t), cfg.alpha_at(t))
+            a = self.act()
+            before = info.get("pose")
+            obs, r, terminated, truncated, info = env.step(a + self.action_start)
+            self.feedback(a, obs, float(r), bool(terminated), info, before)
+            actions[t], rewards[t] = a, float(r)
+            if "hit" in info:
+                hits = np.zeros(steps, dtype=np.bool_) if hits is None else hits
+                hits[t] = bool(info["hit"])
+            if (terminated or truncated) and t + 1 < steps:
+                resets += 1
+                obs, info = env.reset()
+                self.start(obs)
+        return StepsResult(actions, rewards, hits, resets, self.n_states, time.perf_counter() - start)
 
     def evaluate(self, env: Any, episodes: int = 100, *, seed: int | None = None) -> EvalResult:
         """Greedy episodes without learning."""

@@ -24,7 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import fields, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -45,6 +45,13 @@ def add_parser(sub: Any) -> None:
         "env_id", metavar="ENV_ID", help="a Gymnasium id, e.g. FrozenLake-v1, CartPole-v1, wisardq/SonarRobot-v0"
     )
     p.add_argument("--episodes", type=positive_int, help="training episodes (default: the preset's)")
+    p.add_argument("--steps", type=positive_int, metavar="N",
+                   help="learn in one continuing episode of N steps instead of episodes (a task with no end, as "
+                   "the robot's): epsilon anneals per step; reports the first and last --window steps")  # fmt: skip
+    p.add_argument("--decay-steps", type=positive_int, metavar="D",
+                   help="with --steps: anneal epsilon (and alpha) over the first D steps (default: all N)")
+    p.add_argument("--window", type=positive_int, default=2000, metavar="W",
+                   help="with --steps: the first and last W steps reported, as wisardq run's (default 2000)")
     p.add_argument("--eval-episodes", type=positive_int, help="greedy evaluation episodes (default: the preset's)")
     p.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
     p.add_argument("--seeds", type=positive_int, default=1, help="how many seeds from --seed on (default 1)")
@@ -157,16 +164,54 @@ def check_body_signals(env_id: str, env: Any, cfg: Any, seed_value: int) -> None
         )
 
 
-def train_and_evaluate(env_id: str, cfg: Any, seed_value: int, episodes: int, eval_episodes: int,
-                       env_args: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
+@dataclass(frozen=True)
+class Continuing:
+    """``--steps``: one continuing episode of ``steps`` steps, epsilon annealed over ``decay_steps``."""
+
+    steps: int
+    decay_steps: int | None
+    window: int
+
+
+def _agent(env_id: str, env: Any, cfg: Any, seed_value: int) -> Any:
     from wisardq.hybrid import AutoWiSARDQAgent
 
-    env = _make(env_id, env_args)
     check_body_signals(env_id, env, cfg, seed_value)
     try:
-        agent = AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=seed_value)
+        return AutoWiSARDQAgent(env.observation_space, env.action_space, cfg, seed=seed_value)
     except ValueError as e:
         raise UsageError(f"{env_id}: {e}") from None
+
+
+def train_continuing(env_id: str, cfg: Any, seed_value: int, run: Continuing, eval_episodes: int,
+                     env_args: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
+    """``--steps``: learn in one episode of ``run.steps`` steps (no time limit cuts it), then evaluate greedily."""
+    env = _make(env_id, {**env_args, "max_episode_steps": run.steps})
+    agent = _agent(env_id, env, cfg, seed_value)
+    tr = agent.train_steps(env, run.steps, decay_steps=run.decay_steps, seed=seed_value)
+    ev = agent.evaluate(_make(env_id, env_args), eval_episodes, seed=seed_value)
+    w = min(run.window, run.steps)
+    return {
+        "seed": seed_value,
+        "train_steps": run.steps,
+        "decay_steps": run.decay_steps or run.steps,
+        "train_wall_s": tr.wall_s,
+        "resets": tr.resets,
+        "first": tr.window(slice(0, w)),
+        "last": tr.window(slice(run.steps - w, run.steps)),
+        "eval_episodes": eval_episodes,
+        "eval_mean_return": ev.mean_return,
+        "eval_std_return": float(np.std(ev.returns)),
+        **({"eval_hit_rate": ev.hit_rate} if ev.hits else {}),
+        "states": agent.n_states,
+        "model_bytes": agent.memory_bytes(),
+    }
+
+
+def train_and_evaluate(env_id: str, cfg: Any, seed_value: int, episodes: int, eval_episodes: int,
+                       env_args: dict[str, Any]) -> dict[str, Any]:  # fmt: skip
+    env = _make(env_id, env_args)
+    agent = _agent(env_id, env, cfg, seed_value)
     tr = agent.train(env, episodes, seed=seed_value)
     ev = agent.evaluate(_make(env_id, env_args), eval_episodes, seed=seed_value)
     success = env_id.startswith("FrozenLake")
@@ -205,6 +250,13 @@ def run(args: argparse.Namespace) -> int:
     episodes = args.episodes or cfg.episodes
     eval_episodes = args.eval_episodes or cfg.eval_episodes
     check_body_signals(args.env_id, _make(args.env_id, env_args), cfg, args.seed)
+    if args.steps is None and args.decay_steps is not None:
+        raise UsageError("--decay-steps anneals over the steps of --steps; give --steps N too")
+    if args.steps is not None:
+        if args.episodes is not None:
+            raise UsageError("--steps N learns in one continuing episode; it does not take --episodes")
+        continuing = Continuing(args.steps, args.decay_steps, args.window)
+        return _run_continuing(args, cfg, env_args, continuing, eval_episodes)
     results = []
     for k in range(args.seeds):
         s = args.seed + k
@@ -245,6 +297,38 @@ def run(args: argparse.Namespace) -> int:
         echo(f"solved ({figure} >= {cfg.target}): {summary['seeds_solved']} of {len(results)} seeds")
     if args.plot:
         echo(f"learning curves: {args.plot}")
+    return 0
+
+
+def _run_continuing(args: argparse.Namespace, cfg: Any, env_args: dict[str, Any], run_: Continuing,
+                    eval_episodes: int) -> int:  # fmt: skip
+    if args.plot:
+        raise UsageError("--plot draws per-episode training returns; --steps has one episode (use --json)")
+    results = []
+    for k in range(args.seeds):
+        s = args.seed + k
+        if not args.json:
+            echo(f"seed {s}: training {run_.steps} steps in one episode ...", file=sys.stderr, flush=True)
+        results.append(train_continuing(args.env_id, cfg, s, run_, eval_episodes, env_args))
+    if args.json:
+        echo(json.dumps({"env_id": args.env_id, "reward": cfg.reward, "config": cfg.to_dict(), "env_args": env_args,
+                         "steps": run_.steps, "window": run_.window, "seeds": results}, indent=1))  # fmt: skip
+        return 0
+    w = min(run_.window, run_.steps)
+    echo(f"{args.env_id}, {cfg.state_maker} + {cfg.learner}: {run_.steps} steps in one episode, epsilon "
+         f"{cfg.epsilon_start:g} -> {cfg.epsilon_end:g} over {run_.decay_steps or run_.steps} steps ({cfg.schedule})")
+    robot = results[0]["first"]["hits"] is not None  # hits and forward moves: the robot environments
+    echo(f"first, last: the first and last {w} steps" + ("; hits per step, forward share" if robot else
+                                                          "; the environment's reward summed over them"))  # fmt: skip
+    cols = ("first hits", "first fwd", "last hits", "last fwd") if robot else ("first reward", "last reward")
+    echo(f"{'seed':>6} {'states':>6} {'train s':>8} {'resets':>6} " + " ".join(f"{c:>12}" for c in cols)
+         + f" {'eval mean':>10}")  # fmt: skip
+    for r in results:
+        first, last = r["first"], r["last"]
+        values = ([f"{first['hit_rate']:.2%}", f"{first['forward_share']:.1%}", f"{last['hit_rate']:.2%}",
+                   f"{last['forward_share']:.1%}"] if robot else [f"{first['reward']:.1f}", f"{last['reward']:.1f}"])
+        echo(f"{r['seed']:>6} {r['states']:>6} {r['train_wall_s']:>8.1f} {r['resets']:>6} "
+             + " ".join(f"{v:>12}" for v in values) + f" {r['eval_mean_return']:>10.3f}")  # fmt: skip
     return 0
 
 
