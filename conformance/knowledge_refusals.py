@@ -9,8 +9,9 @@ is read - wisardq.files.safe_read - so they are not cases here.) Every reader (w
 brick/lejos) must refuse every case with exit code 2 and a message that names ``key``.
 
 ``accepted`` holds the other side of each bound: the valid file with one value exactly at it, which
-every reader must load (and wisardq and the ev3dev controller write back byte for byte). Written by
-generate.py.
+every reader must load (and wisardq and the ev3dev controller write back byte for byte), and the
+valid file with the settings keys that have no section (``reward``, ``state_maker``, ``learner``).
+Written by generate.py.
 """
 
 from __future__ import annotations
@@ -214,6 +215,10 @@ ACCEPTED: list[tuple[str, str, Callable[[Doc], None]]] = [
      "(the five classes there are)", both(put("autowisard.cap_events", MAX_COUNT),
                                           put("autowisard.config.max_classes", 5),
                                           put("qlearning.config.max_states", 5))),
+    # the settings keys without a section, as `wisardq run --reward table --set state_maker=autowisard
+    # --set learner=q` writes them: the paper's pairing spelled out, which every reader runs
+    ("settings-keys-without-a-section", '"settings": {"learner": "q", "reward": "table", "state_maker": '
+     '"autowisard"}', put("settings", {"learner": "q", "reward": "table", "state_maker": "autowisard"})),
 ]
 # fmt: on
 

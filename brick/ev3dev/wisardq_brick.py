@@ -856,6 +856,8 @@ def _json_shown(v):
 # brick does not use them; it checks their types and writes them back, so they survive the trip.
 ORIGIN_KEYS = ("preset", "settings")
 MAX_SETTINGS = 1000
+# settings keys without a section (wisardq run --reward, --set state_maker=..., --set learner=...)
+SETTINGS_TOP_LEVEL = ("reward", "state_maker", "learner")
 
 
 def _check_origin(ck, top):
@@ -873,7 +875,7 @@ def _check_origin(ck, top):
             raise ck.fail("settings", "at most %d keys" % MAX_SETTINGS, "%d keys" % len(raw))
         for k, v in raw.items():
             section, dot, field = k.partition(".")
-            if not (dot and section and field):
+            if not (dot and section and field) and k not in SETTINGS_TOP_LEVEL:
                 raise ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k)
             ok = v is None or isinstance(v, (bool, str)) or (isinstance(v, (int, float)) and _finite(v))
             if not ok:

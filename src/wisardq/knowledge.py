@@ -13,7 +13,8 @@ Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
     intrinsic   (with reward) the intrinsic reward's weights {block, place, cell_m, novelty, decay, slots}
     rng         {autowisard: "0x<16 hex>", qlearning: "0x<16 hex>"}
     preset      (optional) name of the preset the agent was first configured from, e.g. "paper-sim"
-    settings    (optional) the ``SECTION.FIELD: value`` changes to that preset (``--set``), {} for none
+    settings    (optional) the ``SECTION.FIELD: value`` changes to that preset (``--set``), {} for none;
+                ``reward``, ``state_maker`` and ``learner`` are keys without a section
 
 Readable with nothing but a JSON parser (Python 3.5's ``json``, a few lines of Java). Loading
 validates every field and raises :class:`KnowledgeError` naming the file, the key and what was
@@ -23,9 +24,12 @@ leaves a half-written file and a good file is never replaced by a bad one.
 
 from __future__ import annotations
 
+import functools
+import importlib.util
 import json
 import math
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -63,6 +67,9 @@ ORIGIN_KEYS = frozenset({"preset", "settings"})  # optional: what the agent was 
 # optional: beyond the paper's pairing (absent for it, so the brick controllers read the file)
 PAIRING_KEYS = frozenset({"reward", "intrinsic", "state_maker", "state_options", "learner", "learner_options",
                           "states"})  # fmt: skip
+# settings keys without a section: AgentConfig's own fields (wisardq.config.settings.TOP_LEVEL), which
+# ``wisardq run --set state_maker=...``, ``--set learner=...`` and ``--reward`` record as they are given
+SETTINGS_TOP_LEVEL = ("reward", "state_maker", "learner")
 
 
 # -- writing ------------------------------------------------------------------------------------
@@ -341,7 +348,8 @@ MAX_SETTINGS = 1000
 def origin(data: dict[str, Any], source: str = "<knowledge>") -> tuple[str | None, dict[str, Any]]:
     """(preset, settings) the knowledge was learned with: (None, {}) for files that do not record them.
 
-    ``settings`` maps ``SECTION.FIELD`` keys to null, true/false, finite numbers or strings; whether
+    ``settings`` maps ``SECTION.FIELD`` keys, or the keys without a section (:data:`SETTINGS_TOP_LEVEL`:
+    ``reward``, ``state_maker``, ``learner``), to null, true/false, finite numbers or strings; whether
     a key exists and fits its value is :mod:`wisardq.config.settings`' to say (``wisardq run`` checks it).
     """
     ck = _Checker(source)
@@ -357,7 +365,7 @@ def origin(data: dict[str, Any], source: str = "<knowledge>") -> tuple[str | Non
         raise ck.fail("settings", f"at most {MAX_SETTINGS} keys", f"{len(raw)} keys")
     for k, v in raw.items():
         section, dot, field = k.partition(".")
-        if not (dot and section and field):
+        if not (dot and section and field) and k not in SETTINGS_TOP_LEVEL:
             raise ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k)
         ok = v is None or isinstance(v, bool | str) or (isinstance(v, int | float) and math.isfinite(v))
         if not ok:
@@ -442,6 +450,36 @@ def load_with_origin(
     if robot is not None and agent.config.robot != robot:
         raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got {agent.config.robot!r}")
     return (agent, *origin(data, str(path)))
+
+
+def brick_refusal(path: str | Path) -> str | None:
+    """What the brick controllers say of the knowledge file at ``path``: None if they run it, else their refusal.
+
+    It is the ev3dev controller's own loader (``wisardq/bricks/wisardq_brick.py``, the file
+    ``wisardq export`` copies to the brick), run here on the file; the leJOS controller refuses the
+    same files (conformance/README.md §9 and §11). A pairing beyond the paper's is refused naming its
+    key, e.g. ``k.json: reward: "intrinsic" is not run on this brick (it runs the reward table of
+    Tables 2 and 5; learn it with wisardq run --reward table)``.
+    """
+    brick = _brick_controller()
+    try:
+        brick.load(str(path), robot="ev3")
+    except brick.KnowledgeError as e:
+        return str(e)
+    return None
+
+
+@functools.cache
+def _brick_controller() -> ModuleType:
+    """The ev3dev controller module, loaded from its file as the brick runs it (it is not a package)."""
+    from importlib import resources
+
+    with resources.as_file(resources.files("wisardq").joinpath("bricks/wisardq_brick.py")) as file:
+        spec = importlib.util.spec_from_file_location("wisardq_brick", file)
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return module
 
 
 def check_room_to_run(agent: SelfLearningAgent, cycles: int, source: str = "the agent") -> None:

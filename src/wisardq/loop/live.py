@@ -6,10 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq.loop.session import DEFAULT_CYCLES, make_agent, make_robot
+from wisardq.loop.session import DEFAULT_CYCLES, begin_run, load_learned, make_agent, make_robot
 from wisardq.robot import ACTIONS
 from wisardq.sim.render import Frame
 from wisardq.sim.world import World
+from wisardq.wnn.autowisard import AutoWiSARD
 
 TRAIL = 2_000  # poses kept for the drawn trail
 
@@ -28,10 +29,16 @@ class LiveRun:
         cycles: int | None = None,
     ) -> None:
         self.world = world
-        self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in)
-        self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
+        if knowledge_in is None:
+            self.agent, self.preset = make_agent(robot_kind, preset_name, seed, None)
+            self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
+        else:  # the body the knowledge was learned with, as wisardq run --knowledge gives it
+            make_agent(robot_kind, preset_name, seed, None)  # the same refusals of a wrong --preset
+            learned = load_learned(knowledge_in, robot_kind, preset_name)
+            self.agent, self.preset = learned.agent, learned.preset
+            self.robot = make_robot(world, robot_kind, seed, learned.robot_params)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
-        self.agent.state = -1
+        begin_run(self.agent)  # e.g. a SARSA agent from a knowledge file drops the action it had chosen
         self.bits = self.agent.encode(self.robot.sense())
         self.agent.start(self.bits)
         self.done = 0
@@ -58,11 +65,19 @@ class LiveRun:
         return self.frame()
 
     def autowisard_line(self) -> str:
+        if not isinstance(self.agent.states, AutoWiSARD):  # another state maker: its score in matched bits
+            return self.maker_line()
         aw = self.agent.autowisard
         c = aw.config
         score = "-" if aw.last_score < 0 else f"{aw.last_score}/{c.rams}"
         return (f"score {score} (window {c.w_min_count}/{c.w_max_count}) {self.last_event}, "
                 f"class holds {aw.class_count(self.agent.state)}")  # fmt: skip
+
+    def maker_line(self) -> str:
+        """How a state maker other than AutoWiSARD answered the last reading: bits matched, what it did, its count."""
+        m = self.agent.states
+        score = "-" if m.last_score < 0 else f"{m.last_score}/{self.agent.max_score} bits"
+        return f"score {score} {self.last_event}, state holds {m.class_count(self.agent.state)}"
 
     def frame(self) -> Frame:
         s = self.agent.state
@@ -74,8 +89,9 @@ class LiveRun:
             "Q": "  ".join(f"{name} {v:+.2f}" for name, v in zip(ACTIONS, q, strict=True)),
             "hits": str(self.hits),
             # How AutoWiSARD answered the last reading (issue 13): the winning score against the window,
-            # what it did, and how many patterns the state's class holds.
-            "AutoWiSARD": self.autowisard_line(),
+            # what it did, and how many patterns the state's class holds (another state maker: under its name).
+            ("AutoWiSARD" if isinstance(self.agent.states, AutoWiSARD) else self.agent.config.state_maker):
+                self.autowisard_line(),
         }
         return Frame(
             pose=self.robot.pose,

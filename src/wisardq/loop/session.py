@@ -16,8 +16,9 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.config.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
-from wisardq.errors import UsageError
+from wisardq.config import settings as S
+from wisardq.config.presets import DEFAULT_PRESET, PRESETS, AgentConfig, preset, preset_body
+from wisardq.errors import KnowledgeError, UsageError
 from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
@@ -117,6 +118,42 @@ def make_agent(
     if knowledge_in is not None:
         return knowledge.load(knowledge_in, robot=robot_kind), name
     return SelfLearningAgent(cfg.with_seed(seed)), name
+
+
+@dataclass(frozen=True)
+class Learned:
+    """A knowledge file's agent with what it was learned with: its preset, its settings and the body they give."""
+
+    agent: SelfLearningAgent
+    preset: str  # the preset the file records (else the fallback's, else the robot's paper preset)
+    settings: S.Setting  # the file's settings, checked against the settings table
+    robot_params: dict[str, Any]  # SimRobot keywords: the preset's body (nav's beams) with the robot.* settings
+
+
+def load_learned(source: str | Path, robot_kind: str | None = None, fallback_preset: str | None = None) -> Learned:
+    """Load a knowledge file (for ``robot_kind``, else for its own robot) with its preset and settings.
+
+    The body is the one ``wisardq run --knowledge`` gives the robot: the recorded preset's (or
+    ``fallback_preset``'s for a file that records none), with the file's ``robot.*`` settings on top.
+    Raises KnowledgeError naming the file and the key.
+    """
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot_kind)
+    robot_kind = agent.config.robot
+    try:
+        setting = S.check_mapping(raw, robot_kind)
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: settings: {e}") from None
+    label = file_preset or fallback_preset or DEFAULT_PRESET[robot_kind]
+    base = label if label in PRESETS and PRESETS[label].robot == robot_kind else DEFAULT_PRESET[robot_kind]
+    return Learned(agent, label, setting, S.robot_params(setting, base))
+
+
+def begin_run(agent: SelfLearningAgent) -> None:
+    """Make a (loaded) agent ready for a new run, in a new place: what every run does before its first reading."""
+    agent.state = -1  # a new run starts from a new reading, whatever was learned before
+    agent.q.end_episode()  # (a next action SARSA or Q(lambda) chose at the old reading is dropped)
+    if agent.intrinsic is not None:
+        agent.intrinsic.reset()  # and from a new odometry frame: no place is familiar yet
 
 
 def simulate(
@@ -225,10 +262,7 @@ class Session:
         robots = [make_robot(world, robot_kind, s, robot_params, n) for s, (_, n) in zip(seeds, made, strict=True)]
         before = [a.n_states for a in agents]
         for a in agents:
-            a.state = -1  # a new run starts from a new reading, whatever was learned before
-            a.q.end_episode()  # (a next action SARSA or Q(lambda) chose at the old reading is dropped)
-            if a.intrinsic is not None:
-                a.intrinsic.reset()  # and from a new odometry frame: no place is familiar yet
+            begin_run(a)
         runs = [
             RobotRun(r, a, n, s, b, None if streamed else Trace.empty(cycles),
                      RunTally.for_run(cycles, world, r.radius_m, a.max_score) if streamed else None)

@@ -5,6 +5,10 @@ Writes the brick controller and a knowledge file into DIR: the knowledge given w
 preset and ``--seed``. ev3dev gets ``wisardq_brick.py`` (Python 3.5); leJOS gets the jar built by
 Maven from ``brick/lejos``. DIR also gets ``README.txt`` with the commands to copy and run. What the
 brick learns comes back as a knowledge file that ``wisardq run --knowledge`` loads.
+
+The bricks run the paper's pairing (AutoWiSARD, Q-learning, the reward table): a knowledge file of
+another pairing (``--set state_maker=...``, ``--set learner=...``, ``--reward intrinsic``) or of
+ClusWiSARD's relative score is refused, exit 2, with the brick's own message, before anything is written.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ from wisardq.agent import SelfLearningAgent
 from wisardq.cli import echo
 from wisardq.cli.argtypes import seed
 from wisardq.config.presets import preset
-from wisardq.errors import UsageError
+from wisardq.errors import KnowledgeError, UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import cannot_write
 
@@ -111,6 +115,9 @@ def export(args: argparse.Namespace, out: Path, names: list[str]) -> int:
     manifest.check_claim(out, names, overwrite=args.overwrite, what=str(out))
     if args.knowledge:  # the file's preset and settings travel with it to the brick
         agent, origin_preset, origin_settings = knowledge.load_with_origin(args.knowledge, robot="ev3")
+        refusal = knowledge.brick_refusal(args.knowledge)  # e.g. a pairing beyond the paper's: the brick's words
+        if refusal is not None:
+            raise KnowledgeError(f"--brick {args.brick}: {refusal}")
     else:
         agent = SelfLearningAgent(preset("paper-ev3").with_seed(args.seed))
         origin_preset, origin_settings = "paper-ev3", {}

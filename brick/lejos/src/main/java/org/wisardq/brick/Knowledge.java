@@ -36,7 +36,8 @@ import java.util.TreeSet;
  *             (optional, both or neither: the epsilon schedule; steps, its clock, exactly with it)
  * rng         {autowisard: "0x..", qlearning: "0x.."}
  * preset      (optional) the preset the agent was learned with, e.g. "paper-ev3"
- * settings    (optional) {"SECTION.FIELD": value}: the changes to that preset (wisardq run --set)
+ * settings    (optional) {"SECTION.FIELD": value}: the changes to that preset (wisardq run --set);
+ *             reward, state_maker and learner are keys without a section
  * </pre>
  *
  * The controller does not use preset and settings; it checks their types, keeps them with the
@@ -639,6 +640,8 @@ public final class Knowledge {
     /** Optional top-level keys: what the agent was learned with (wisardq's preset and --set settings). */
     static final String[] ORIGIN_KEYS = {"preset", "settings"};
     static final int MAX_SETTINGS = 1000;
+    /** Settings keys without a section (wisardq run --reward, --set state_maker=..., --set learner=...). */
+    static final List<String> SETTINGS_TOP_LEVEL = Arrays.asList("reward", "state_maker", "learner");
 
     @SuppressWarnings("unchecked")
     private static Map<String, Object> origin(Checker ck, Map<String, Object> top) throws KnowledgeException {
@@ -662,7 +665,7 @@ public final class Knowledge {
             for (Map.Entry<String, Object> e : m.entrySet()) {
                 String k = e.getKey();
                 int dot = k.indexOf('.');
-                if (dot <= 0 || dot == k.length() - 1) {
+                if ((dot <= 0 || dot == k.length() - 1) && !SETTINGS_TOP_LEVEL.contains(k)) {
                     throw ck.fail("settings", "SECTION.FIELD keys such as qlearning.alpha", k);
                 }
                 Object v = e.getValue();
