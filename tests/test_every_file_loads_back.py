@@ -1,6 +1,6 @@
 """Every knowledge file ``wisardq run`` writes loads back (issue 26): for every state maker x learner x
-reward x robot, the file of a run is the agent the run held, ``knowledge.load``, ``run --knowledge``
-and ``view --knowledge`` take it, a run from it continues exactly as the agent would have in memory
+reward x robot, the file of a run is the agent the run held, ``knowledge.load``, ``run --knowledge``,
+``view --knowledge`` and ``eval --knowledge`` take it, a run from it continues exactly as the agent would have in memory
 (and learns), and ``export`` ships it to a brick or refuses it with the brick's own message."""
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from wisardq import knowledge
 from wisardq.cli.program import main
 from wisardq.config import settings as S
 from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS
+from wisardq.loop.evaluate import evaluate
 from wisardq.loop.live import LiveRun
 from wisardq.loop.session import DEFAULT_WORLD, begin_run, make_robot, resolve_world, simulate
 from wisardq.output.single_run import RunRequest, run_to_folder
@@ -63,6 +64,11 @@ def test_every_file_wisardq_run_writes_loads_back_and_continues(maker, learner, 
     while live.step() is not None:
         pass
     assert live.done == 5
+
+    # eval --knowledge runs it greedily, learning frozen
+    ev = evaluate(path, cycles=40, random_starts=1, seed=1)
+    assert (ev.robot, ev.pairing, ev.reward, ev.states) == (robot, f"{maker} + {learner}", reward, agent.n_states)
+    assert ev.total_cycles == 80 and 0 <= ev.unseen_share <= 1 and ev.hit_rate + ev.forward_share <= 1
 
     # export ships the paper's pairing to a brick, and refuses every other file with the brick's own words
     capsys.readouterr()

@@ -23,6 +23,7 @@ from wisardq import __version__
 COMMANDS = {
     "run": "run the self-learning robot in a world and write its figures (the main job)",
     "view": "live pygame window of a learning run",
+    "eval": "run learned knowledge greedily with learning frozen and report how it does",
     "reproduce": "run every paper experiment over many seeds and write REPORT.md",
     "worlds": "list the built-in worlds (or describe world files)",
     "bench": "benchmark the simulator, the learners and the peers; print a table",

@@ -209,10 +209,12 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
     for key, value in S.split(given)[0].items():
         have = S.current(agent.config, key)
         if have != value:
+            greedy = (f"; to run its policy greedily with learning frozen: wisardq eval --knowledge {source}"
+                      if key.startswith("qlearning.epsilon") else "")  # fmt: skip
             raise UsageError(
                 f"--set {S.describe({key: value})} contradicts {source}, which holds "
                 f"{S.describe({key: have})}: a run from a knowledge file keeps the agent's configuration; "
-                "only robot.* keys can change"
+                f"only robot.* keys can change{greedy}"
             )
     setting = {**learned, **given}
     label = file_preset or name

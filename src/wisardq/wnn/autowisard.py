@@ -211,6 +211,25 @@ class AutoWiSARD:
         x = as_bits(bits, self.config.input_bits)
         return int(K.classify(self.rams, self.meta, self.mapping, self._relative, x, self._addr, self._scratch))
 
+    def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]:
+        """(:meth:`classify`'s class, whether :meth:`learn` would create a class for the pattern), read only.
+
+        ``True`` means the pattern is new to every class by the Figure 6 rule (at the class cap: the
+        rule would create one, a cap event); (-1, True) before any class exists.
+
+        >>> aw = AutoWiSARD(30, 3, seed=7)
+        >>> aw.recall([1, 0] * 15)
+        (-1, True)
+        >>> _ = aw.learn([1, 0] * 15)
+        >>> aw.recall([1, 0] * 15), aw.recall([0, 1] * 15)
+        ((0, False), (0, True))
+        """
+        x = as_bits(bits, self.config.input_bits)
+        c = self.config
+        s, unseen = K.recall(self.rams, self.counts, self.meta, self.mapping, c.w_min_count, c.w_max_count,
+                             c.theta_value, self._relative, x, self._addr, self._scratch)  # fmt: skip
+        return int(s), bool(unseen)
+
     def classify_many(self, patterns: np.ndarray) -> np.ndarray:
         x = as_bit_matrix(patterns, self.config.input_bits)
         out = np.empty(x.shape[0], dtype=np.int64)

@@ -438,6 +438,36 @@ def classify(
 
 
 @njit(cache=True)
+def recall(
+    rams: np.ndarray,
+    counts: np.ndarray,
+    meta: np.ndarray,
+    mapping: np.ndarray,
+    w_min: int,
+    w_max: int,
+    theta: float,
+    relative: bool,
+    bits: np.ndarray,
+    addr: np.ndarray,
+    scratch: np.ndarray,
+) -> tuple[int, bool]:
+    """(the best class, would :func:`learn` create a class for the pattern?), without learning (read only).
+
+    The decision of :func:`learn_tagged` without its writes: r_best >= W_max is known; else
+    r_best <= W_min, or below the learning control's need, creates (at the cap: would have). With no
+    class at all the answer is (-1, True).
+    """
+    addresses(mapping, bits, addr)
+    k = meta[META_CLASSES]
+    if k == 0:
+        return -1, True
+    b, r = best_class(rams, k, addr, scratch, relative)
+    if r >= w_max:
+        return b, False
+    return b, r <= w_min or r < needed_response(w_min, addr.shape[0], counts[b], theta)
+
+
+@njit(cache=True)
 def learn_many(
     rams: np.ndarray,
     counts: np.ndarray,

@@ -167,6 +167,14 @@ class ExactStates(StateMakerBase):
         x = as_bits(bits, self.config.input_bits)
         return int(exact_classify(self.patterns, self.slots, self.meta, x))
 
+    def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]:
+        """(:meth:`classify`'s state, is the pattern one never seen?), read only; (-1, True) before any state."""
+        x = as_bits(bits, self.config.input_bits)
+        s = int(exact_classify(self.patterns, self.slots, self.meta, x))
+        if s < 0:
+            return -1, True
+        return s, not np.array_equal(self.patterns[s], x)
+
     def mental_image(self, state: int) -> np.ndarray:
         """The state's pattern, as floats in {0, 1} (what the Figure 9 style plots draw)."""
         self._check_state(state)

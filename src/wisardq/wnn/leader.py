@@ -119,6 +119,17 @@ class LeaderClusterer(StateMakerBase):
         """The nearest leader, read only (-1 before any leader)."""
         return int(leader_classify(self.leaders, self.meta, as_bits(bits, self.config.input_bits)))
 
+    def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]:
+        """(the nearest leader, would :meth:`learn` found a new one: farther than the radius?), read only.
+
+        (-1, True) before any leader; at the cap, True means a pattern that would found one.
+        """
+        x = as_bits(bits, self.config.input_bits)
+        s = int(leader_classify(self.leaders, self.meta, x))
+        if s < 0:
+            return -1, True
+        return s, int(np.count_nonzero(self.leaders[s] != x)) > self.config.radius
+
     def mental_image(self, state: int) -> np.ndarray:
         """The leader itself, as floats in {0, 1} (what the Figure 9 style plots draw)."""
         self._check_state(state)

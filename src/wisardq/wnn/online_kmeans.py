@@ -149,6 +149,18 @@ class OnlineKMeans(StateMakerBase):
         """The nearest centre, read only (-1 before any centre)."""
         return int(kmeans_classify(self.sums, self.counts, self.meta, as_bits(bits, self.config.input_bits)))
 
+    def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]:
+        """(the nearest centre, would :meth:`learn`'s creation rule fire: is the pattern off every centre?), read only.
+
+        The rule of :func:`kmeans_learn`: a pattern at squared distance > 0 from its nearest centre
+        founds one (at the cap: a cap event). (-1, True) before any centre.
+        """
+        x = as_bits(bits, self.config.input_bits)
+        s = int(kmeans_classify(self.sums, self.counts, self.meta, x))
+        if s < 0:
+            return -1, True
+        return s, bool(np.any(x != self.sums[s] / self.counts[s]))  # the kernel's coordinates, compared
+
     def centres(self) -> np.ndarray:
         """The centres sums / counts, shape (n_classes, L), float64."""
         k = self.n_classes

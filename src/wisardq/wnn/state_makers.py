@@ -2,7 +2,9 @@
 
 A state maker turns each 30-bit pattern into a state number for the learner, with AutoWiSARD's
 interface: ``learn(bits) -> (state, event)`` (event one of EVENT_NAMES), ``classify(bits)``
-(read only, -1 before any state), ``n_classes``, ``last_score``, ``cap_events``,
+(read only, -1 before any state), ``recall(bits) -> (state, unseen)`` (read only: classify's state
+and whether learn would have made a new state for the pattern, its own creation rule, at the cap
+too; ``wisardq eval``), ``n_classes``, ``last_score``, ``cap_events``,
 ``memory_bytes()`` and ``config.max_classes`` (states are 0 .. max_classes - 1, numbered in
 creation order). The names:
 
@@ -49,6 +51,7 @@ class StateMaker(Protocol):
     def cap_events(self) -> int: ...
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]: ...
     def classify(self, bits: np.ndarray | list[int]) -> int: ...
+    def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]: ...
     def memory_bytes(self) -> int: ...
 
 

@@ -1,0 +1,68 @@
+"""``wisardq eval --knowledge K``: judge what a robot learned - its policy run greedily, learning frozen.
+
+The robot of the knowledge file (its preset's body and robot.* settings) starts from the world's
+start pose and from --random-starts free poses drawn with --seed, and runs --cycles cycles from
+each, always taking the greedy action (epsilon 0). Nothing is learned: no state is created or
+trained, no Q-value changes, and the knowledge file is not written. A reading the state maker
+would have made a new state for is counted as unseen; the robot then acts on the state it
+matches best (forward when the knowledge holds no state at all).
+
+Prints the hit rate, the forward share, the coverage (the mean share of the world's free 0.25 m
+cells each start visited) and the unseen share; --json prints them with every start's own
+(wisardq.loop.evaluate, docs/eval.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from wisardq.cli import echo
+from wisardq.cli.argtypes import int_in, positive_int, seed
+from wisardq.loop.evaluate import DEFAULT_RANDOM_STARTS, MAX_STARTS, Evaluation, evaluate
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("eval", help="run learned knowledge greedily with learning frozen and report how it does",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("--knowledge", metavar="FILE", required=True, help="the knowledge file to judge (wisardq run's)")
+    p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
+    p.add_argument("--cycles", type=positive_int, help="cycles from each start (default 500 for sonar13, 250 for ev3)")
+    p.add_argument(
+        "--random-starts",
+        type=int_in(0, MAX_STARTS, "a number of starts"),
+        default=DEFAULT_RANDOM_STARTS,
+        metavar="M",
+        help=f"random free start poses besides the world's start (default {DEFAULT_RANDOM_STARTS})",
+    )
+    p.add_argument("--seed", type=seed, default=0, help="seed of the random start poses (default 0)")
+    p.add_argument("--json", action="store_true", help="print the evaluation as JSON")
+    p.set_defaults(func=run)
+
+
+def summary(ev: Evaluation) -> str:
+    first = ev.starts[0].kind == "world"
+    random = len(ev.starts) - first
+    where = " and ".join((["its start"] if first else []) + ([f"{random} random free poses"] if random else []))
+    rows = [
+        ("knowledge", ev.knowledge),
+        ("robot / preset", f"{ev.robot} / {ev.preset}"),
+        ("pairing / reward", f"{ev.pairing} / {ev.reward}"),
+        ("states", str(ev.states)),
+        ("world, starts", f"{ev.world}: {where}, {ev.cycles:,} cycles each (seed {ev.seed})"),
+        ("policy", "greedy (epsilon 0), learning frozen"),
+        ("hits (rate)", f"{ev.hits:,} ({ev.hit_rate:.1%})"),
+        ("forward moves (share)", f"{ev.forward_moves:,} ({ev.forward_share:.1%})"),
+        ("coverage", f"{ev.coverage:.1%} of free cells (mean per start)"),
+        ("unseen readings", f"{ev.unseen:,} ({ev.unseen_share:.1%}), acted on the best-matching state"),
+    ]
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+
+
+def run(args: argparse.Namespace) -> int:
+    ev = evaluate(args.knowledge, world=args.world, cycles=args.cycles, random_starts=args.random_starts,
+                  seed=args.seed)  # fmt: skip
+    echo(json.dumps(ev.to_dict(), indent=1) if args.json else summary(ev))
+    return 0

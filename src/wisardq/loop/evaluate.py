@@ -1,0 +1,257 @@
+"""What a robot learned, judged: its knowledge run greedily with learning frozen (``wisardq eval``).
+
+From Python (after ``wisardq run --preset nav --cycles 5000 --out runs/nav5000``)::
+
+    from wisardq.loop.evaluate import evaluate
+
+    ev = evaluate("runs/nav5000/knowledge.json", cycles=500, random_starts=10, seed=0)
+    print(ev.hit_rate, ev.forward_share, ev.coverage, ev.unseen_share)
+    ev.to_dict()  # what ``wisardq eval --json`` prints
+
+The robot starts from the world's start pose (when the world has one) and from ``random_starts``
+free poses drawn with the seed (:func:`start_poses`), and runs ``cycles`` cycles from each. A
+cycle is: sense, encode, ask the state maker which state the pattern is (``recall``, read only),
+take the learner's greedy action for it (epsilon 0; ties go to the lowest action, forward), move.
+
+**Frozen.** Nothing is learned: no state is created or trained, no Q-value is updated, no
+generator draws and the epsilon clock does not move; the knowledge file is read, never written.
+A reading for which the state maker would have created a new state (its own rule:
+AutoWiSARD's window and learning control, the leader's radius, a k-means pattern off every centre,
+an exact pattern never seen; at the class cap too) is counted as **unseen**, and the robot acts on
+the state it matches best: AutoWiSARD's best class, the nearest leader or centre, the nearest
+stored pattern. With no state at all (knowledge that learned nothing) it moves forward, the action
+of a fresh state's all-zero Q-row.
+
+**Measures** (over every start together):
+
+* ``hit_rate``: blocked forward moves per cycle, as in metrics.json;
+* ``forward_share``: forward moves that were not hits, per cycle;
+* ``coverage``: the mean over the starts of the share of the world's free 0.25 m cells (those a
+  robot disc fits in, metrics.json's ``coverage``) whose area the robot's centre entered, its start
+  included;
+* ``unseen_share``: unseen readings per cycle (one reading is acted on each cycle);
+* ``cycles``: cycles per start; ``starts`` the starts, ``total_cycles`` their product.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wisardq.agent import SelfLearningAgent
+from wisardq.errors import UsageError
+from wisardq.loop.session import (
+    DEFAULT_CYCLES,
+    DEFAULT_WORLD,
+    MAX_CYCLES,
+    Learned,
+    load_learned,
+    make_robot,
+    resolve_world,
+)
+from wisardq.loop.tally import COVERAGE_CELL_M
+from wisardq.rng import SplitMix64, check_seed, derive_seed
+from wisardq.robot import FORWARD
+from wisardq.sim.robot import SimRobot
+from wisardq.sim.world import World, coverage_cells, free_pose
+
+EVAL_STREAM = 5  # sub-stream of the seed for the random start poses (wisardq.rng.derive_seed)
+DEFAULT_RANDOM_STARTS = 10
+MAX_STARTS = 100_000
+
+
+@dataclass(frozen=True)
+class StartResult:
+    """One start: where it began and what the frozen policy did from there."""
+
+    pose: tuple[float, float, float]  # x, y, heading_deg
+    kind: str  # "world" (the world's start pose) or "random"
+    hits: int
+    forward_moves: int
+    unseen: int
+    coverage: float
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The frozen policy's record over every start (module docstring: the measures)."""
+
+    knowledge: str
+    world: str
+    robot: str
+    preset: str
+    pairing: str  # "state maker + learner", e.g. "autowisard + q"
+    reward: str  # "table" or "intrinsic"
+    states: int  # states the knowledge holds
+    seed: int
+    cycles: int  # per start
+    starts: list[StartResult] = field(default_factory=list)
+
+    @property
+    def total_cycles(self) -> int:
+        return self.cycles * len(self.starts)
+
+    @property
+    def hits(self) -> int:
+        return sum(s.hits for s in self.starts)
+
+    @property
+    def forward_moves(self) -> int:
+        return sum(s.forward_moves for s in self.starts)
+
+    @property
+    def unseen(self) -> int:
+        return sum(s.unseen for s in self.starts)
+
+    @property
+    def hit_rate(self) -> float:
+        return self.hits / self.total_cycles
+
+    @property
+    def forward_share(self) -> float:
+        return self.forward_moves / self.total_cycles
+
+    @property
+    def unseen_share(self) -> float:
+        return self.unseen / self.total_cycles
+
+    @property
+    def coverage(self) -> float:
+        return float(np.mean([s.coverage for s in self.starts]))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The evaluation as JSON-ready values: the measures first, then what ran, then each start."""
+        return {
+            "hit_rate": self.hit_rate,
+            "forward_share": self.forward_share,
+            "coverage": self.coverage,
+            "unseen_share": self.unseen_share,
+            "cycles": self.cycles,
+            "starts": len(self.starts),
+            "total_cycles": self.total_cycles,
+            "hits": self.hits,
+            "forward_moves": self.forward_moves,
+            "unseen": self.unseen,
+            "knowledge": self.knowledge,
+            "world": self.world,
+            "robot": self.robot,
+            "preset": self.preset,
+            "pairing": self.pairing,
+            "reward": self.reward,
+            "states": self.states,
+            "seed": self.seed,
+            "policy": "greedy (epsilon 0), learning frozen",
+            "per_start": [{**asdict(s), "pose": list(s.pose)} for s in self.starts],
+        }
+
+
+Pose = tuple[float, float, float]
+
+
+def start_poses(world: World, radius_m: float, random_starts: int, seed: int) -> list[tuple[Pose, str]]:
+    """The world's start pose (when it has one), then ``random_starts`` free poses drawn from the seed's
+    stream :data:`EVAL_STREAM` (:func:`~wisardq.sim.world.free_pose`): (pose, "world" | "random") each."""
+    out: list[tuple[Pose, str]] = []
+    if world.start is not None:
+        out.append((world.start, "world"))
+    rng = SplitMix64(derive_seed(seed, EVAL_STREAM))
+    out.extend((free_pose(world, radius_m, rng), "random") for _ in range(random_starts))
+    return out
+
+
+def run_frozen(agent: SelfLearningAgent, robot: SimRobot, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
+    """``cycles`` frozen greedy cycles from the robot's pose: (hits, forward moves, unseen readings, coverage).
+
+    Only read-only calls reach the agent (``encode``, the state maker's ``recall``, the learner's
+    ``greedy``): nothing it holds changes.
+    """
+    maker, q = agent.states, agent.q
+    ny, nx = free.shape
+    visited = np.zeros_like(free)
+    hits = forward = unseen = 0
+
+    def visit() -> None:
+        x, y, _ = robot.pose
+        visited[min(max(int(y // COVERAGE_CELL_M), 0), ny - 1), min(max(int(x // COVERAGE_CELL_M), 0), nx - 1)] = True
+
+    visit()
+    for _ in range(cycles):
+        state, new = maker.recall(agent.encode(robot.sense()))
+        unseen += new
+        action = FORWARD if state < 0 else q.greedy(state)
+        outcome = robot.act(action)
+        hits += outcome.hit
+        forward += action == FORWARD and not outcome.hit
+        visit()
+    n_free = int(free.sum())
+    coverage = float((visited & free).sum() / n_free) if n_free else 0.0
+    return hits, forward, unseen, coverage
+
+
+def evaluate(
+    knowledge: str | Path,
+    *,
+    world: str | None = None,
+    cycles: int | None = None,
+    random_starts: int = DEFAULT_RANDOM_STARTS,
+    seed: int = 0,
+) -> Evaluation:
+    """Run the knowledge's policy greedily, learning frozen, from each start (module docstring).
+
+    ``world`` is a built-in world's name or a YAML path (default: the robot's paper world, env1 or
+    ev3-arena); ``cycles`` per start (default 500 for sonar13, 250 for ev3); the robot and its body
+    are the knowledge's (its preset's body with its ``robot.*`` settings, as ``wisardq run
+    --knowledge`` gives them). Bad input raises UsageError (or KnowledgeError, WorldError) naming it.
+    """
+    return evaluate_learned(load_learned(knowledge), str(knowledge), world=world, cycles=cycles,
+                            random_starts=random_starts, seed=seed)  # fmt: skip
+
+
+def evaluate_learned(
+    learned: Learned,
+    source: str,
+    *,
+    world: str | None = None,
+    cycles: int | None = None,
+    random_starts: int = DEFAULT_RANDOM_STARTS,
+    seed: int = 0,
+) -> Evaluation:
+    """:func:`evaluate` of a loaded knowledge file (:func:`~wisardq.loop.session.load_learned`; its agent is
+    left exactly as it was), ``source`` naming it in the result."""
+    if not _whole(random_starts, 0, MAX_STARTS):
+        raise UsageError(f"--random-starts: expected an integer in [0, {MAX_STARTS}], got {random_starts!r}")
+    if cycles is not None and not _whole(cycles, 1, MAX_CYCLES):
+        raise UsageError(f"--cycles: expected an integer in [1, {MAX_CYCLES:.0e}], got {cycles!r}")
+    try:
+        check_seed(seed)
+    except ValueError as e:
+        raise UsageError(f"--seed: {e}") from None
+    agent, kind = learned.agent, learned.agent.config.robot
+    world_name = world or DEFAULT_WORLD[kind]
+    w = resolve_world(world_name)
+    n = cycles or DEFAULT_CYCLES[kind]
+    robot = make_robot(w, kind, seed, learned.robot_params)
+    poses = start_poses(w, robot.radius_m, random_starts, seed)
+    if not poses:
+        raise UsageError(f"world {world_name} has no start pose: give --random-starts M (at least 1) to start from "
+                         "random free poses")  # fmt: skip
+    free = coverage_cells(w, COVERAGE_CELL_M, radius=robot.radius_m)
+    starts = []
+    for pose, where in poses:
+        try:
+            robot.reset(pose)
+        except ValueError as e:  # the world's start does not fit this body
+            raise UsageError(f"{world_name}: {e}") from None
+        begun = robot.pose
+        hits, forward, unseen, cov = run_frozen(agent, robot, n, free)
+        starts.append(StartResult(begun, where, hits, forward, unseen, cov))
+    cfg = agent.config
+    return Evaluation(source, world_name, kind, learned.preset, cfg.pairing, cfg.reward, agent.n_states,
+                      seed, n, starts)  # fmt: skip
+
+
+def _whole(v: object, lo: int, hi: int) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi
