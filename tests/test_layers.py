@@ -15,7 +15,7 @@ SRC = Path(wisardq.__file__).resolve().parent
 LAYERS = {
     "wisardq.errors": 0, "wisardq.rng": 0, "wisardq.files": 0,
     "wisardq.wnn": 1, "wisardq.rl": 1, "wisardq.encoding": 1, "wisardq.robot": 1,
-    "wisardq.config.presets": 2, "wisardq.agent": 2,
+    "wisardq.config.presets": 2, "wisardq.config.ignored": 2, "wisardq.agent": 2,
     "wisardq.sim": 3, "wisardq.knowledge": 3, "wisardq.bridge": 3, "wisardq.config.settings": 3,
     "wisardq.loop": 4,
     "wisardq.output": 5, "wisardq.envs": 5, "wisardq.hybrid": 5,

@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from wisardq.config.ignored import ignored_reason
 from wisardq.config.presets import PRESETS, ROBOTS, AgentConfig, preset_body
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.rl.learners import LEARNERS
@@ -52,8 +53,8 @@ class Param:
     def shape(self) -> bool:
         """True when the value changes array shapes or the compiled loop (runs of different values cannot
         share a batch)."""
-        return self.name in ("autowisard.tuple_size", "autowisard.max_classes", "reward", "intrinsic.slots",
-                             "state_maker", "learner")
+        return self.name in ("autowisard.tuple_size", "autowisard.max_classes", "qlearning.max_states", "reward",
+                             "intrinsic.slots", "state_maker", "learner")
 
 
 PARAMS: dict[str, Param] = {
@@ -71,6 +72,7 @@ PARAMS: dict[str, Param] = {
         Param("qlearning.epsilon", float),
         Param("qlearning.epsilon_end", float, nullable=True),
         Param("qlearning.epsilon_cycles", int),
+        Param("qlearning.max_states", int),  # the same cap, from the Q table's side: max_classes follows it
         Param("encoder.threshold", float),
         Param("rewards.hit", float),
         Param("rewards.forward", float),
@@ -244,9 +246,13 @@ def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
     for section in AGENT_SECTIONS:
         if section in by_section:
             parts[section] = dataclasses.replace(getattr(base, section), **by_section[section])
-    if "max_classes" in by_section.get("autowisard", {}):  # one Q row per state: the Q table follows the cap
-        q = parts.get("qlearning", base.qlearning)
-        parts["qlearning"] = dataclasses.replace(q, max_states=by_section["autowisard"]["max_classes"])
+    # one Q row per state: whichever side of the cap is given, the other follows (both given: AgentConfig checks)
+    aw_cap = by_section.get("autowisard", {}).get("max_classes")
+    q_cap = by_section.get("qlearning", {}).get("max_states")
+    if aw_cap is not None and q_cap is None:
+        parts["qlearning"] = dataclasses.replace(parts.get("qlearning", base.qlearning), max_states=aw_cap)
+    if q_cap is not None and aw_cap is None:
+        parts["autowisard"] = dataclasses.replace(parts.get("autowisard", base.autowisard), max_classes=q_cap)
     return dataclasses.replace(base, **parts) if parts else base
 
 
@@ -258,13 +264,19 @@ def robot_params(setting: Setting, preset: str | None = None) -> dict[str, Any]:
 
 
 def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
-    """None if the agent and robot accept the setting, else what they said."""
+    """None if the agent and robot accept the setting, else what they said; a key the resulting agent never
+    reads (:func:`~wisardq.config.ignored.ignored_reason`, e.g. intrinsic.block under the reward table) is
+    refused too."""
     try:
         cfg = agent_config(PRESETS[preset], setting)
         cfg.with_seed(0)
         SimRobot(world, robot, seed=0, **robot_params(setting, preset))
     except (ValueError, TypeError) as e:
         return str(e)
+    for name in setting:
+        reason = ignored_reason(name, cfg)
+        if reason is not None:
+            return reason
     return None
 
 
