@@ -67,7 +67,7 @@ def test_a_world_named_to_escape_stays_under_runs(tmp_path, monkeypatch, capsys)
     work.mkdir(parents=True)
     monkeypatch.chdir(work)
     assert main(["run", "--world", str(tmp_path / "w.yaml"), "--cycles", "50", "--quiet"]) == 0
-    assert sorted(p.name for p in (work / "runs").iterdir()) == ["escaped-sonar13-seed0"]
+    assert sorted(p.name for p in (work / "runs").iterdir()) == ["escaped-sonar13-paper-sim-seed0"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "w.yaml"]  # nothing written above
     assert safe_part("../..") == "world" and safe_part(".hidden/x") == "hidden-x"
 

@@ -51,9 +51,15 @@ def safe_part(name: str) -> str:
     return part[:100]
 
 
-def default_run_folder(world_name: str, robot: str, seed: int) -> Path:
-    """``runs/WORLD-ROBOT-seedS`` from sanitised parts; a world named ``../../x`` stays under runs/."""
-    out = RUNS / f"{safe_part(world_name)}-{safe_part(robot)}-seed{seed}"
+def default_run_folder(world_name: str, robot: str, seed: int, preset: str, reward: str = "table",
+                       pairing: tuple[str, str] = ("autowisard", "q")) -> Path:
+    """``runs/WORLD-ROBOT-PRESET[-REWARD][-MAKER+LEARNER]-seedS`` from sanitised parts: the reward and the
+    pairing only when they are not the paper's (the table; AutoWiSARD + Q-learning), so that two runs
+    of the README that differ in what ran do not meet in one folder. A world named ``../../x`` stays
+    under runs/."""
+    parts = [world_name, robot, preset, *([reward] if reward != "table" else [])]
+    parts += ["+".join(pairing)] if pairing != ("autowisard", "q") else []
+    out = RUNS / f"{'-'.join(safe_part(p) for p in parts)}-seed{seed}"
     if out.resolve().parent != RUNS.resolve():  # cannot happen with safe parts; checked, not assumed
         raise UsageError(f"run folder {out}: not directly under {RUNS}/")
     return out

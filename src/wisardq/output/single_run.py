@@ -73,7 +73,7 @@ class RunRequest:
     settings: tuple[str, ...] = ()  # "KEY=VALUE" items, as --set (the keys of a sweep spec, docs/sweeps.md)
     reward: str | None = None  # "table" or "intrinsic", as --reward (the same as the setting reward=MODE)
     knowledge: str | Path | None = None  # start from this knowledge file
-    out: str | Path | None = None  # the run folder (None: runs/WORLD-ROBOT-seedS)
+    out: str | Path | None = None  # the run folder (None: runs/WORLD-ROBOT-PRESET[-REWARD][-PAIRING]-seedS)
     overwrite: bool = False  # replace an existing run folder, once the new one is complete
     checkpoint_every: int | None = None  # save a checkpoint every N cycles into the run folder
     trace: bool = False  # also write the per-cycle trace into OUT/trace/, streamed in chunks
@@ -225,6 +225,17 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
     return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
+def run_folder_for(request: RunRequest, world: World, resolved: tuple[str, S.Setting, AgentConfig | None, Any]) -> Path:
+    """The default run folder: it names the world, the robot, the preset and (when not the paper's) the reward
+    and the pairing. A run from knowledge names those it was learned with: the file's preset and settings."""
+    label, setting, config, _ = resolved
+    if config is None:  # from a knowledge file: its agent is its preset with its recorded settings
+        base = label if label in PRESETS and PRESETS[label].robot == request.robot else DEFAULT_PRESET[request.robot]
+        config = S.agent_config(PRESETS[base], S.split(setting)[0])
+    return default_run_folder(world.name, request.robot, request.seed, label, config.reward,
+                              (config.state_maker, config.learner))  # fmt: skip
+
+
 def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
     """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
 
@@ -260,9 +271,9 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResul
     world_name = request.world or DEFAULT_WORLD[request.robot]
     world = resolve_world(world_name)
     cycles = request.cycles or DEFAULT_CYCLES[request.robot]
-    out = Path(request.out) if request.out else default_run_folder(world.name, request.robot, request.seed)
-    check_target(out, request.overwrite)  # fail before the work, not after
     resolved = resolve_settings(request, world)
+    out = Path(request.out) if request.out else run_folder_for(request, world, resolved)
+    check_target(out, request.overwrite)  # fail before the work, not after
     with held(out, request.overwrite):  # one writer per folder, from here to the final rename
         return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop())
 

@@ -57,7 +57,9 @@ def add_parser(sub: Any) -> None:
                    help="table: the preset's reward table (Tables 2 and 5, default); intrinsic: the robot's own "
                    "signals, no table (docs/rewards.md; the same as --set reward=intrinsic)")  # fmt: skip
     p.add_argument("--knowledge", metavar="FILE", help="start from a knowledge file learned before")
-    p.add_argument("--out", metavar="DIR", help="run folder (default runs/WORLD-ROBOT-seedS)")
+    p.add_argument("--out", metavar="DIR",
+                   help="run folder (default runs/WORLD-ROBOT-PRESET-seedS, with the reward and the pairing when "
+                   "they are not the paper's, e.g. runs/env1-sonar13-nav-intrinsic-leader+q-lambda-seed0)")  # fmt: skip
     p.add_argument("--overwrite", action="store_true",
                    help="replace an existing run folder (only once the new one is complete)")
     p.add_argument(
