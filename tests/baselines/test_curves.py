@@ -121,3 +121,14 @@ def test_bad_input_is_exit_2_and_writes_nothing(tmp_path, capsys, args, said):
 def test_blocks_cover_the_run():
     assert LC.blocks_of(10, 4) == [(1, 4), (5, 8), (9, 10)]
     assert LC.blocks_of(8, 8) == [(1, 8)]
+
+
+def test_without_out_compare_writes_under_runs_and_never_into_docs(tmp_path, monkeypatch):
+    """The default --out was the tracked docs/COMPARISON.md (issue 26, item 3): a user's run rewrote the docs."""
+    (tmp_path / "docs").mkdir()
+    monkeypatch.chdir(tmp_path)
+    assert main(["compare", "--presets", "paper-sim", "--cycles", "60", "--seeds", "1"]) == 0
+    assert sorted(p.name for p in (tmp_path / "runs" / "compare").iterdir()) == [
+        ".wisardq-manifest.json", "COMPARISON.md", "learning-curves.csv", "learning-curves.json", "learning-curves.png"]
+    assert list((tmp_path / "docs").iterdir()) == []
+    assert "## Learning curves of the presets" in (tmp_path / "runs" / "compare" / "COMPARISON.md").read_text()

@@ -2,8 +2,9 @@
 
 Every method runs on the paper's tasks (env1 and env2 with the 13-sonar robot for 500 cycles, the
 EV3 in ev3-arena for 250 cycles) for every seed, learning online from nothing; writes a Markdown
-table (mean ± std over seeds) and a plot. DQN needs the optional extra (``pip install
-'wisardq[baselines]'``) and is skipped with a note when it is missing.
+table (mean ± std over seeds) and a plot, into runs/compare/ unless --out names another file
+(the docs regenerate theirs with --out docs/COMPARISON.md). DQN needs the optional extra
+(``pip install 'wisardq[baselines]'``) and is skipped with a note when it is missing.
 
 ``--presets paper-sim,nav`` compares presets instead: learning curves (hit rate and forward share
 per block of ``--block`` cycles over ``--cycles`` cycles, mean and the middle 95 % of seeds) of the
@@ -28,15 +29,19 @@ from wisardq.errors import UsageError
 from wisardq.files import manifest
 from wisardq.rl.intrinsic import REWARD_MODES
 
+CURVE_CYCLES = 2000
+# under runs/, as every other output: the tracked docs/COMPARISON.md is written only when --out names it
+DEFAULT_OUT = Path("runs") / "compare" / "COMPARISON.md"
+
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("compare", help="compare the agent with baselines on the paper's tasks (COMPARISON.md)",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
     p.add_argument("--seeds", type=positive_int, default=10, help="seeds per method and task (default 10)")
     p.add_argument("--seed", type=seed, default=0, help="first seed (default 0)")
-    p.add_argument(
-        "--out", default="docs/COMPARISON.md", metavar="MD", help="Markdown file (default docs/COMPARISON.md)"
-    )
+    p.add_argument("--out", default=str(DEFAULT_OUT), metavar="MD",
+                   help=f"Markdown file (default {DEFAULT_OUT}; the docs regenerate theirs with --out "
+                   "docs/COMPARISON.md)")  # fmt: skip
     p.add_argument("--plot", metavar="PNG", help="plot file (default: next to --out, comparison.png)")
     p.add_argument(
         "--methods", default=None, help="comma-separated subset of: autowisard-q, tabular-q, reactive, random, dqn"
@@ -54,7 +59,6 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
-CURVE_CYCLES = 2000
 
 
 def _subset(text: str | None, allowed: tuple[str, ...], what: str) -> tuple[str, ...]:
