@@ -271,7 +271,8 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
     n_rows = (mosaic.shape[0] + 1) // (ROWS + 1)
     tile_w, tile_h = COLS * cell, ROWS * cell
     gap_x, gap_y = 14, 26
-    width = max(cols * (tile_w + gap_x) + 20, 420)
+    # wide enough for the title too, which names what ran (a run of few states is a narrow mosaic)
+    width = max(cols * (tile_w + gap_x) + 20, 420, math.ceil(font(12).getlength(title) / SUPERSAMPLE) + 40)
     canvas = Canvas(width, 50 + n_rows * (tile_h + gap_y) + 10)
     s = canvas.s
     x0 = (width - (cols * (tile_w + gap_x) - gap_x)) / 2

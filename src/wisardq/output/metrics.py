@@ -80,6 +80,8 @@ def from_tally(
         "world": world_name,
         "robot": robot.kind,
         "preset": preset,
+        "pairing": agent.config.pairing,  # what ran, named (issue 26): "autowisard + q" is the paper's
+        "reward": agent.config.reward,
         "seed": seed,
         "cycles": cycles,
         "hits": hits,

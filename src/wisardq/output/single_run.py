@@ -140,7 +140,7 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     assert tally is not None  # a streamed session
     knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}))
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
-    label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
+    label = figure_label(m)
     x = metrics.curve_points(m["cycles"])
     aw = agent.states
     no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
@@ -157,6 +157,11 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     for name, draw in pngs:
         with atomic.atomic_output(folder / name, staging) as tmp:
             draw(tmp)
+
+
+def figure_label(m: dict[str, Any]) -> str:
+    """What ran, as the run's figure titles name it: world, robot, preset, pairing, reward and seed (issue 26)."""
+    return f"{m['world']}, {m['robot']}, {m['preset']}, {m['pairing']}, {m['reward']} reward, seed {m['seed']}"
 
 
 def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:

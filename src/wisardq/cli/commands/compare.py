@@ -200,7 +200,9 @@ def run_curves(args: argparse.Namespace) -> int:
     claim_outputs(out, [plot, raw_json, raw_csv])  # before the work, not after it
     curves = LC.run_presets(names, seeds, cycles, block, worlds, setting)
     record_outputs(out, [plot, raw_json, raw_csv])
-    title = f"Learning curves: {', '.join(names)}, {len(seeds)} seeds, blocks of {block} cycles"
+    # the title names what ran: the pairing and the reward every preset runs with (--set and --reward)
+    ran = dict.fromkeys(f"{c.pairing}, {c.reward} reward" for c in (S.agent_config(PRESETS[n], setting) for n in names))
+    title = f"Learning curves: {', '.join(names)} ({'; '.join(ran)}), {len(seeds)} seeds, blocks of {block} cycles"
     with atomic.atomic_output(plot) as tmp:
         LC.plot(tmp, curves, title)
     LC.write_raw(raw_json, raw_csv, curves, command, setting)

@@ -26,7 +26,7 @@ import json
 import sys
 from dataclasses import fields, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -34,6 +34,9 @@ from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
 from wisardq.errors import UsageError
 from wisardq.rl.intrinsic import REWARD_MODES
+
+if TYPE_CHECKING:
+    from wisardq.hybrid import HybridConfig
 
 CURVE_WINDOW = 100  # training returns are averaged over this many episodes for "episodes needed"
 
@@ -221,7 +224,7 @@ def run(args: argparse.Namespace) -> int:
         "seeds": [{k: v for k, v in r.items() if k not in PER_EPISODE} for r in results],
     }
     if args.plot:
-        _plot(Path(args.plot), args.env_id, results)
+        _plot(Path(args.plot), plot_title(cfg, args.env_id), results)
     if args.json:
         echo(json.dumps(summary, indent=1))
         return 0
@@ -247,7 +250,14 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot(path: Path, env_id: str, results: list[dict[str, Any]]) -> None:
+def plot_title(cfg: HybridConfig, env_id: str) -> str:
+    """The --plot title: the pairing, the env and the reward that ran (it said "AutoWiSARD + Q-learning" always)."""
+    reward = "its own reward" if cfg.reward == "table" else "the intrinsic reward"  # table: the env's reward
+    return f"{cfg.state_maker} + {cfg.learner} on {env_id}, {reward} (training, with exploration)"
+
+
+def _plot(path: Path, what: str, results: list[dict[str, Any]]) -> None:
+    """The training curves of every seed; ``what`` names the pairing, the reward and the env (the title)."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(7, 4))
@@ -259,7 +269,7 @@ def _plot(path: Path, env_id: str, results: list[dict[str, Any]]) -> None:
         ax.plot(np.arange(w, y.size + 1), avg, label=f"seed {r['seed']}", lw=1)
     ax.set_xlabel("training episode")
     ax.set_ylabel(f"return, mean of the last {CURVE_WINDOW}")
-    ax.set_title(f"AutoWiSARD + Q-learning on {env_id} (training, with exploration)")
+    ax.set_title(what, fontsize=10)
     ax.legend(fontsize=7)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()

@@ -91,6 +91,7 @@ def sizes_line(sizes: list[int]) -> str:
 def summary(m: dict[str, Any], out: Path) -> str:
     rows = [
         ("world / robot / preset", f"{m['world']} / {m['robot']} / {m['preset']}"),
+        ("pairing / reward", f"{m['pairing']} / {m['reward']}"),
         ("cycles, seed", f"{m['cycles']}, {m['seed']}"),
         ("states (new this run)", f"{m['states']} ({m['new_states']})"),
         ("hits (rate)", f"{m['hits']} ({m['hit_rate']:.1%})"),
