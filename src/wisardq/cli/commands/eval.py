@@ -1,4 +1,4 @@
-"""``wisardq eval --knowledge K``: judge what a robot learned - its policy run greedily, learning frozen.
+"""wisardq eval --knowledge K: judge what a robot learned - its policy run greedily, learning frozen.
 
 The robot of the knowledge file (its preset's body and robot.* settings) starts from the world's
 start pose and from --random-starts free poses drawn with --seed, and runs --cycles cycles from
