@@ -39,5 +39,7 @@ def test_the_tutorial_runs_top_to_bottom_and_leaves_what_it_says(tmp_path, monke
     assert {"knowledge.json", "wisardq_brick.py"} <= set(os.listdir(runs / "brick"))
     text = _stream_text(nb)
     assert "states invented by AutoWiSARD" in text and "autowisard+q  leader+sarsa" in text
+    evaluated = [line for line in text.splitlines() if line.startswith(("rooms-7.yaml:", "rooms-8.yaml:"))]
+    assert len(evaluated) == 2 and all("unseen readings" in line for line in evaluated)
     table = [line.split() for line in text.splitlines() if line.split()[:1] in (["11"], ["12"], ["13"])]
     assert len(table) == 3 and all(len(row) == 3 and row[1].isdigit() and row[2].isdigit() for row in table)
