@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -260,12 +261,8 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError("--steps N learns in one continuing episode; it does not take --episodes")
         continuing = Continuing(args.steps, args.decay_steps, args.window)
         return _run_continuing(args, cfg, env_args, continuing, eval_episodes)
-    results = []
-    for k in range(args.seeds):
-        s = args.seed + k
-        if not args.json:
-            echo(f"seed {s}: training {episodes} episodes ...", file=sys.stderr, flush=True)
-        results.append(train_and_evaluate(args.env_id, cfg, s, episodes, eval_episodes, env_args))
+    results = _each_seed(args, f"{episodes} episodes",
+                         lambda s: train_and_evaluate(args.env_id, cfg, s, episodes, eval_episodes, env_args))
     solved = [r["solved"] for r in results if r["solved"] is not None]
     summary = {
         "env_id": args.env_id,
@@ -303,16 +300,22 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _each_seed(args: argparse.Namespace, what: str, train: Callable[[int], dict[str, Any]]) -> list[dict[str, Any]]:
+    """``train(seed)`` for each of ``--seeds`` seeds from ``--seed``, saying which (off --json) on stderr."""
+    results = []
+    for s in range(args.seed, args.seed + args.seeds):
+        if not args.json:
+            echo(f"seed {s}: training {what} ...", file=sys.stderr, flush=True)
+        results.append(train(s))
+    return results
+
+
 def _run_continuing(args: argparse.Namespace, cfg: Any, env_args: dict[str, Any], run_: Continuing,
                     eval_episodes: int) -> int:  # fmt: skip
     if args.plot:
         raise UsageError("--plot draws per-episode training returns; --steps has one episode (use --json)")
-    results = []
-    for k in range(args.seeds):
-        s = args.seed + k
-        if not args.json:
-            echo(f"seed {s}: training {run_.steps} steps in one episode ...", file=sys.stderr, flush=True)
-        results.append(train_continuing(args.env_id, cfg, s, run_, eval_episodes, env_args))
+    results = _each_seed(args, f"{run_.steps} steps in one episode",
+                         lambda s: train_continuing(args.env_id, cfg, s, run_, eval_episodes, env_args))
     if args.json:
         echo(json.dumps({"env_id": args.env_id, "reward": cfg.reward, "config": cfg.to_dict(), "env_args": env_args,
                          "steps": run_.steps, "window": run_.window, "seeds": results}, indent=1))  # fmt: skip
