@@ -3,7 +3,8 @@
 Exit codes: 0 success, 2 bad input (the message names the file, key or value and what was
 expected; no traceback), 74 a full or read-only disk (``ENOSPC``, ``EFBIG``, ``EDQUOT``, ``EROFS``:
 one line naming the path and what was kept; :mod:`wisardq.files.disk`), 130/143 stopped by
-SIGINT/SIGTERM, 1 a bug. Each subcommand lives in :mod:`wisardq.cli.commands` as a module
+SIGINT/SIGTERM, 141 a closed output pipe (``wisardq worlds generate ... | head``: quietly, as a
+program killed by SIGPIPE), 1 a bug. Each subcommand lives in :mod:`wisardq.cli.commands` as a module
 with ``add_parser(subparsers)`` and ``run(args) -> int``.
 """
 
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import gc
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import TextIO
@@ -31,7 +33,9 @@ COMMANDS = {
     "export": "write a brick controller and a knowledge file to copy to an EV3",
     "gym": "train and evaluate the AutoWiSARD + Q-learning agent on a Gymnasium env",
     "compare": "compare the agent with baselines on the paper's tasks (COMPARISON.md)",
+    "replay": "play back a run's --trace in a window, or into a GIF, MP4 or MCAP file",
 }
+EXIT_PIPE = 128 + 13  # the shell's code for a program SIGPIPE ended: its reader went away
 
 
 def echo(*values: object, file: TextIO | None = None, flush: bool = False) -> None:
@@ -68,10 +72,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     from wisardq.files.disk import describe, is_disk_error
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser(argv)
-    args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        args = build_parser(argv).parse_args(argv)
+    except BrokenPipeError:  # e.g. ``wisardq run --help | head -1``
+        return closed_pipe()
+    try:
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe is found here, not in the interpreter's shutdown
+        return code
+    except BrokenPipeError:
+        return closed_pipe()
     except WisardqError as e:  # every error wisardq reports (wisardq.errors), with its exit code
         echo(f"wisardq {args.command}: error: {e}", file=sys.stderr)
         return e.exit_code
@@ -83,6 +93,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         echo(f"wisardq {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def closed_pipe() -> int:
+    """The reader of our output went away (``| head``): stop quietly, as the Python docs advise.
+
+    Python ignores SIGPIPE, so a write to a closed pipe raises BrokenPipeError; once it is caught,
+    whatever is still buffered for stdout would raise again when the interpreter flushes it at exit.
+    So the program's stdout is pointed at ``os.devnull`` (only the process's own: a caller that
+    replaced ``sys.stdout``, such as a test, keeps it).
+    """
+    if sys.stdout is sys.__stdout__ and sys.stdout is not None:
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            os.close(devnull)
+        except (OSError, ValueError):
+            pass
+    return EXIT_PIPE
 
 
 def entry() -> int:

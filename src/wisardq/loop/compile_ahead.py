@@ -27,9 +27,17 @@ import numpy as np
 
 from wisardq.config.presets import AgentConfig
 from wisardq.encoding import PATTERN_BITS
-from wisardq.loop.rollout import AgentArrays, LearnerArrays, body_cycle, learn_state, robot_rows, sense_tag
+from wisardq.loop.rollout import (
+    AgentArrays,
+    LearnerArrays,
+    body_cycle,
+    learn_state,
+    robot_rows,
+    rollout_kernel,
+    sense_tag,
+)
 from wisardq.sim.grid import GridIndex
-from wisardq.sim.robot import FAN_CACHE_SIZE
+from wisardq.sim.robot import FAN_CACHE_SIZE, ev3_sense_kernel, move_kernel, sonar13_kernel
 from wisardq.wnn import autowisard_kernels as AW
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, effective_autowisard_config
 
@@ -63,6 +71,42 @@ def body_signature(index: GridIndex, arrays: AgentArrays) -> tuple[Any, ...]:
     args = (sense_tag(index, a.rows), index, a.poses[0], 0, 0, a.rows[0], a.rewards[0], np.empty(FAN_CACHE_SIZE),
             np.empty(13), np.empty(PATTERN_BITS, dtype=np.uint8))  # fmt: skip
     return tuple(numba.typeof(x) for x in args)
+
+
+def cached(dispatcher: Any) -> bool:
+    """Does numba's cache hold any compile of ``dispatcher`` (a ``cache=True`` kernel) from the current source?"""
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())  # empty when missing or stale
+    except Exception:  # a numba without this layout: behave as if warm
+        return True
+
+
+def cold_start(config: AgentConfig | None, robot_kind: str) -> bool:
+    """Will this run compile its kernels first (an empty or stale numba cache, or a pairing not compiled yet)?
+
+    Cheap: it reads numba's cache index of the kernels about to run - the fused rollout and its learn
+    step for this configuration (``config`` None: a knowledge file's, not known yet), else the body's
+    kernels that the step-by-step loop calls - and compiles nothing.
+    """
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return False
+    fused = config is None or (config.state_maker in AUTOWISARD_MAKERS and config.learner == "q")
+    if fused:
+        if not cached(rollout_kernel):
+            return True
+        if config is None:
+            return False
+        aw = effective_autowisard_config(config.state_maker, config.autowisard)
+        return not learn_step_cached(learn_signature(*learn_step_tags(aw.score, "partial" if aw.partial else "full",
+                                                                      aw.rams)))  # fmt: skip
+    return stepwise_cold(robot_kind)
+
+
+def stepwise_cold(robot_kind: str) -> bool:
+    """Will the step-by-step loop (``wisardq view``, the other pairings) compile the body's kernels first?"""
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return False
+    return not (cached(move_kernel) and cached(sonar13_kernel if robot_kind == "sonar13" else ev3_sense_kernel))
 
 
 def learn_step_cached(signature: tuple[Any, ...]) -> bool:

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from wisardq.loop.session import DEFAULT_CYCLES, make_agent, make_robot
-from wisardq.robot import ACTIONS
+from wisardq.robot import ACTIONS, EV3Reading, Reading
 from wisardq.sim.render import Frame
 from wisardq.sim.world import World
 
@@ -32,7 +32,8 @@ class LiveRun:
         self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
         self.agent.state = -1
-        self.bits = self.agent.encode(self.robot.sense())
+        self.reading: Reading = self.robot.sense()
+        self.bits = self.agent.encode(self.reading)
         self.agent.start(self.bits)
         self.done = 0
         self.hits = 0
@@ -40,22 +41,34 @@ class LiveRun:
         self.hit_points: list[tuple[float, float]] = []
         self.last_action: int | None = None
         self.last_event = "created"
+        self.last_hit = False
+        self.last_reward = 0.0
 
     def step(self) -> Frame | None:
         """One cycle, then the frame to draw; None once ``cycles`` cycles are done."""
         if self.done >= self.cycles:
             return None
         c = self.agent.cycle(self.robot)
-        self.bits = self.agent.encode(self.robot.sense())
+        self.reading = self.robot.sense()
+        self.bits = self.agent.encode(self.reading)
         self.done += 1
         self.last_action = c.action
         self.last_event = c.event
+        self.last_hit, self.last_reward = c.hit, c.reward
         if c.hit:
             self.hits += 1
             self.hit_points.append(self.robot.pose[:2])
         self.trail.append(self.robot.pose[:2])
         del self.trail[:-TRAIL]
         return self.frame()
+
+    @property
+    def readings(self) -> np.ndarray:
+        """The last reading's raw values: 13 ranges (m), or the ev3's [distance_cm, touch_left, touch_right]."""
+        r = self.reading
+        if isinstance(r, EV3Reading):
+            return np.array([r.distance_cm, float(r.touch_left), float(r.touch_right)])
+        return np.asarray(r.ranges, dtype=np.float64)
 
     def autowisard_line(self) -> str:
         aw = self.agent.autowisard

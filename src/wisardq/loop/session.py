@@ -46,6 +46,8 @@ class Trace:
     rewards: np.ndarray  # (C,)
     poses: np.ndarray  # (C + 1, 3) x, y, heading_deg
     scores: np.ndarray  # (C + 1,) winning AutoWiSARD score of each learn, whole RAMs (-1: no class yet)
+    # (C + 1, K) the raw sensor readings at each pose, where they were recorded (a --trace read back), else None
+    readings: np.ndarray | None = None
 
     @classmethod
     def empty(cls, cycles: int) -> Trace:

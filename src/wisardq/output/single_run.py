@@ -39,6 +39,7 @@ from wisardq.loop import compile_ahead
 from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
 from wisardq.output import checkpoint, figures, metrics, trace_stream
 from wisardq.output.checkpoint import RunArgs
+from wisardq.output.record import Recorder, RecordSpec
 from wisardq.output.runfolder import (
     Place,
     as_written,
@@ -78,6 +79,7 @@ class RunRequest:
     checkpoint_every: int | None = None  # save a checkpoint every N cycles into the run folder
     trace: bool = False  # also write the per-cycle trace into OUT/trace/, streamed in chunks
     progress: bool = False  # a progress bar on stderr while the cycles run (shown on a terminal only)
+    record: RecordSpec | None = None  # also record the run into a GIF, MP4 or MCAP file (wisardq.output.record)
 
 
 Status = Literal["finished", "stopped", "stopped-at-end", "cleared"]
@@ -99,6 +101,28 @@ class RunResult:
     done: int = 0  # cycles run, of ``cycles``
     cycles: int = 0
     metrics: dict[str, Any] | None = field(default=None, repr=False)  # metrics.json, once it is written
+    recording: Path | None = None  # the --record file, once it is written
+    frames: int = 0  # frames in it
+
+
+class ColdStart(Protocol):
+    """Told when a run is about to compile its kernels (an empty numba cache): the CLI says so and shows
+    time passing. ``begin`` is called only on a cold start, ``end`` once the first cycles have run (or
+    the run failed before); ``end`` without ``begin`` does nothing."""
+
+    def begin(self) -> None: ...
+
+    def end(self) -> None: ...
+
+
+class WarmStart:
+    """A :class:`ColdStart` that says nothing."""
+
+    def begin(self) -> None:
+        return None
+
+    def end(self) -> None:
+        return None
 
 
 class StopFlag(Protocol):
@@ -238,7 +262,7 @@ def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
     return compile_ahead.start_for(config)
 
 
-def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResult:
+def run_to_folder(request: RunRequest, stop: StopFlag | None = None, cold: ColdStart | None = None) -> RunResult:
     """Run ``request`` into its run folder and say how it ended; what ``wisardq run`` does.
 
     From Python::
@@ -252,8 +276,11 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResul
     Bad input raises :class:`~wisardq.errors.UsageError` (or ``KnowledgeError``, ``WorldError``)
     before any work; a full disk raises :class:`~wisardq.errors.DiskError` naming what was kept.
     ``stop`` (e.g. :class:`wisardq.cli.stopping.StopRequests`) may end the run early, with a
-    checkpoint: status ``"stopped"``.
+    checkpoint: status ``"stopped"``. ``cold`` is told when the run starts on an empty numba cache.
     """
+    cold = cold or WarmStart()
+    if request.record is not None:
+        request.record.check(request.overwrite)
     ahead = compile_ahead_for(request)
     world_name = request.world or DEFAULT_WORLD[request.robot]
     world = resolve_world(world_name)
@@ -261,12 +288,29 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResul
     out = Path(request.out) if request.out else default_run_folder(world.name, request.robot, request.seed)
     check_target(out, request.overwrite)  # fail before the work, not after
     resolved = resolve_settings(request, world)
-    with held(out, request.overwrite):  # one writer per folder, from here to the final rename
-        return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop())
+    if compile_ahead.cold_start(None if request.knowledge else agent_config_of(request, resolved), request.robot):
+        cold.begin()
+    try:
+        with held(out, request.overwrite):  # one writer per folder, from here to the final rename
+            return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop(), cold)
+    finally:
+        cold.end()
+
+
+def agent_config_of(request: RunRequest, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]
+                    ) -> AgentConfig | None:  # fmt: skip
+    """The agent configuration a fresh run learns with (None when it cannot be told yet)."""
+    if resolved[2] is not None:
+        return resolved[2]
+    try:
+        return S.agent_config(PRESETS[preset_name(request)], given_settings(request))
+    except (ValueError, KeyError):
+        return None
 
 
 def start(request: RunRequest, world_name: str, world: World, cycles: int, out: Path, ahead: compile_ahead.LearnAhead,
-          resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]], stop: StopFlag) -> RunResult:
+          resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]], stop: StopFlag,
+          cold: ColdStart | None = None) -> RunResult:  # fmt: skip
     """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
     label, setting, config, robot_params = resolved
     session = Session.start(world, request.robot, cycles, [request.seed], preset_name=request.preset,
@@ -279,8 +323,14 @@ def start(request: RunRequest, world_name: str, world: World, cycles: int, out: 
                     knowledge=source, checkpoint_every=request.checkpoint_every, settings=setting,
                     trace=bool(request.trace))  # fmt: skip
     if request.trace:
-        trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles)
+        trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles,
+                                trace_stream.READING_WIDTH[request.robot])
     figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
+    recorder = None
+    if request.record is not None:
+        run = session.robot_runs[0]
+        recorder = Recorder(request.record, session.world, run.robot, run.agent.config.encoder.threshold, cycles,
+                            f"{world_name}, {request.robot}, {label}, seed {request.seed}")  # fmt: skip
     place = Place.fresh(out, request.overwrite)
 
     def first_checkpoint_then_drive() -> RunResult:
@@ -288,7 +338,7 @@ def start(request: RunRequest, world_name: str, world: World, cycles: int, out: 
             place.discard_tmp()
             place.begin_checkpoints()
             checkpoint.save(place.work, session, saved, place.staging)  # resumable from the very first cycle
-        return advance_and_finish(session, place, saved, request.progress, stop)
+        return advance_and_finish(session, place, saved, request.progress, stop, cold, recorder)
 
     return guarded(session, place, saved, first_checkpoint_then_drive)
 
@@ -303,29 +353,50 @@ def guarded(session: Session, place: Place, saved: RunArgs, work: Callable[[], R
         raise room_ran_out(session, place, saved, e) from None
 
 
-def advance_and_finish(session: Session, place: Place, saved: RunArgs, progress: bool, stop: StopFlag) -> RunResult:
+def advance_and_finish(session: Session, place: Place, saved: RunArgs, progress: bool, stop: StopFlag,
+                       cold: ColdStart | None = None, recorder: Recorder | None = None) -> RunResult:  # fmt: skip
     """Advance to the end, checkpointing every ``checkpoint_every`` cycles if asked, then write the results.
 
     ``stop`` is asked between two chunks: a stop saves a resumable checkpoint and returns
     ``"stopped"``; one that comes while the results are written waits for them (``"stopped-at-end"``).
+    ``cold`` hears when the first chunk has run; ``recorder`` takes a frame where a chunk ends on one
+    (chunks are cut there) and its file is finished once the cycles are done (or stopped).
     """
+    if recorder is None:
+        return advance_recorded(session, place, saved, progress, stop, cold or WarmStart(), None)
+    with recorder:  # an error drops the file; otherwise it is finished, also for a run stopped early
+        result = advance_recorded(session, place, saved, progress, stop, cold or WarmStart(), recorder)
+    return RunResult(result.status, result.out, result.done, result.cycles, result.metrics, recorder.spec.path,
+                     recorder.frames)  # fmt: skip
+
+
+def advance_recorded(session: Session, place: Place, saved: RunArgs, progress: bool, stop: StopFlag,
+                     cold: ColdStart, recorder: Recorder | None) -> RunResult:  # fmt: skip
     every = saved.checkpoint_every or 0  # 0: no checkpoints but on a stop
     next_save = (session.done // every + 1) * every if every else None
     writer = trace_writer(session, place, saved)
-    bar = progress_bar(progress, session.cycles)
-    bar.update(session.done)
+    if recorder is not None:
+        listen(session, recorder)
+    bar: tqdm | None = None
     start = time.perf_counter()
     with stop:
         while not session.finished and not stop.requested:
             n = CHUNK if next_save is None else min(CHUNK, next_save - session.done)
-            bar.update(session.advance(n) - bar.n)
+            if recorder is not None:
+                n = min(n, recorder.until_next(session.done))
+            done = session.advance(n)
+            if bar is None:  # after the first chunk: a cold start's notice has ended by then
+                cold.end()
+                bar = progress_bar(progress, session.cycles)
+            bar.update(done - bar.n)
             if next_save is not None and session.done == next_save:
                 if not session.finished:
                     if writer is not None:
                         writer.flush()  # trace files end where the checkpoint is
                     checkpoint.save(place.work, session, saved, place.staging)
                 next_save += every
-        bar.close()
+        if bar is not None:
+            bar.close()
         if writer is not None:
             writer.flush()
         if not session.finished:
@@ -352,14 +423,28 @@ def progress_bar(progress: bool, cycles: int) -> tqdm:
     return tqdm(total=cycles, unit="cycle", disable=None if progress else True, file=sys.stderr, leave=False)
 
 
+def listen(session: Session, recorder: Recorder) -> None:
+    """Give each chunk to ``recorder`` too (after any trace writer), with the learner's Q-table after it."""
+    before = session.on_chunk
+
+    def both(out: Any, done: int, n: int) -> None:
+        if before is not None:
+            before(out, done, n)
+        table = session.arrays.tables[0] if session.arrays is not None else session.agents[0].q.table
+        recorder.on_chunk(out, done, n, table)
+
+    session.on_chunk = both
+
+
 def trace_writer(session: Session, place: Place, saved: RunArgs) -> TraceWriter | None:
     """The trace's writer (``--trace``): into the temporary folder, or beside the checkpoints (resumed there)."""
     if not saved.trace:
         return None
+    sense = session.robots[0].sense_at  # the readings at the chunk's poses: what the run sensed there
     if place.tmp is not None:
-        writer = TraceWriter(place.tmp, None)
+        writer = TraceWriter(place.tmp, None, sense=sense)
     else:
-        writer = TraceWriter.resume(place.work, place.staging, session.done)
+        writer = TraceWriter.resume(place.work, place.staging, session.done, sense=sense)
     session.on_chunk = writer.add
     return writer
 

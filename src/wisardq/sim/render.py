@@ -8,6 +8,7 @@ Headless use needs no display: frames are drawn on an off-screen ``pygame.Surfac
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -151,6 +152,33 @@ def render_rgb(
     surface = pygame.Surface(tf.size)
     _draw(surface, world, frame, tf)
     return np.ascontiguousarray(pygame.surfarray.array3d(surface).transpose(1, 0, 2))
+
+
+HEADLESS_DRIVERS = ("dummy", "offscreen")  # SDL's video drivers that draw nowhere
+
+
+def display_problem() -> str | None:
+    """Why a window could not be seen here (None when one can): what :class:`Viewer` needs.
+
+    SDL falls back to an off-screen driver when there is no display, and a window then runs
+    invisibly. So a headless driver in ``SDL_VIDEODRIVER``, or a Linux session with neither
+    ``DISPLAY`` nor ``WAYLAND_DISPLAY`` (and no driver named), counts as no display, without asking
+    SDL (whose probe prints its own messages); otherwise SDL is asked which driver it would use.
+    """
+    driver = os.environ.get("SDL_VIDEODRIVER", "").strip().lower()
+    if driver in HEADLESS_DRIVERS:
+        return f"SDL_VIDEODRIVER={driver} shows no window"
+    if not driver and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY")
+                                                                or os.environ.get("WAYLAND_DISPLAY")):
+        return "no display (DISPLAY and WAYLAND_DISPLAY are unset)"
+    try:
+        pygame.display.init()
+        used = pygame.display.get_driver()
+    except pygame.error as e:
+        return f"no display ({e})"
+    finally:
+        pygame.display.quit()
+    return f"no display (SDL fell back to its {used} driver)" if used in HEADLESS_DRIVERS else None
 
 
 def world_to_pixel(world: World, size_px: int | tuple[int, int], x: float, y: float) -> tuple[int, int]:

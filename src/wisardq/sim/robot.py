@@ -357,6 +357,24 @@ def ev3_sense_kernel(
         out3[1 + side] = pressed
 
 
+@njit(cache=True)
+def sense_poses_kernel(
+    index: GridIndex, poses: np.ndarray, sonar: bool, radius_m: float, max_range_m: float, beam_deg: float,
+    touch_reach_m: float, out: np.ndarray,
+) -> None:  # fmt: skip
+    """Row i of ``out``: the reading :meth:`SimRobot.sense` takes at ``poses[i]`` (13 ranges, or the ev3's
+    [distance_cm, touch_left, touch_right]); the kernels of the loop itself, so the values are the same."""
+    pose = np.empty(3, dtype=np.float64)
+    for i in range(poses.shape[0]):
+        pose[0] = poses[i, 0]
+        pose[1] = poses[i, 1]
+        pose[2] = poses[i, 2]
+        if sonar:
+            sonar13_kernel(index, pose, radius_m, max_range_m, beam_deg, out[i])
+        else:
+            ev3_sense_kernel(index, pose, radius_m, max_range_m, touch_reach_m, out[i])
+
+
 class SimRobot:
     """A simulated round robot: ``sense()``, ``act(action)``, ``pose`` (the Robot protocol).
 
@@ -453,6 +471,19 @@ class SimRobot:
             distance_cm=float(self._out[0]), touch_left=bool(self._out[1]), touch_right=bool(self._out[2])
         )
 
+    def sense_at(self, poses: np.ndarray) -> np.ndarray:
+        """The raw readings :meth:`sense` would take at each of ``poses`` ((N, 3) x, y, heading_deg), as an
+        (N, 13) array of ranges in metres or (N, 3) [distance_cm, touch_left, touch_right] for the ev3.
+
+        Sensing depends on the pose alone, so this gives a run's readings from its recorded poses
+        (the ``--trace`` files, recordings); the robot's own pose is left as it is.
+        """
+        p = np.ascontiguousarray(np.asarray(poses, dtype=np.float64).reshape(-1, 3))
+        out = np.zeros((p.shape[0], self._out.size), dtype=np.float64)
+        sense_poses_kernel(self.world.index, p, self.kind == "sonar13", self.radius_m, self.max_range_m, self.beam_deg,
+                           self.touch_reach_m, out)  # fmt: skip
+        return out
+
     def act(self, action: int) -> Outcome:
         if isinstance(action, bool) or not isinstance(action, int | np.integer) or int(action) not in (0, 1, 2):
             raise ValueError(f"action must be 0 (forward), 1 (spin left) or 2 (spin right), got {action!r}")
@@ -465,9 +496,10 @@ class SimRobot:
         """Directions of the range rays relative to the heading (13 sonars or the 3 US rays)."""
         return sonar13_offsets_deg() if self.kind == "sonar13" else np.array(EV3_US_OFFSETS_DEG)
 
-    def ray_segments(self) -> np.ndarray:
-        """(K, 4) x0, y0, x1, y1 of the range rays from the body surface to what they hit (drawing)."""
-        x, y, heading = self.pose
+    def ray_segments(self, pose: tuple[float, float, float] | np.ndarray | None = None) -> np.ndarray:
+        """(K, 4) x0, y0, x1, y1 of the range rays from the body surface to what they hit (drawing), at the
+        robot's pose or at ``pose``."""
+        x, y, heading = self.pose if pose is None else (float(pose[0]), float(pose[1]), float(pose[2]))
         limit = self.max_range_m + self.radius_m
         out = np.zeros((self.ray_offsets_deg().size, 4))
         for k, off in enumerate(self.ray_offsets_deg()):

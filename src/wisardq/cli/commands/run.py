@@ -13,6 +13,11 @@ contradicts the file is refused. ``--resume`` keeps the settings the run was sta
 Ctrl-C (SIGINT) or SIGTERM stops a run between two chunks: it saves a checkpoint into the run
 folder (or ``.DIR.replacing`` when it replaces one) and exits 130 or 143; ``--resume DIR`` finishes
 it. Memory does not grow with ``--cycles``: metrics and figures are tallied as the run goes.
+
+``--record run.gif`` (or ``.mp4``, ``.mcap``) also records the run: a frame every ``--record-stride``
+cycles of the world, the path, the rays, the pattern, the state and its Q-values, streamed to the
+file as the run goes (docs/recording.md). ``--trace`` keeps every cycle, sensor readings included,
+for ``wisardq replay DIR``. On an empty numba cache the first run says that it compiles its kernels.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
+from wisardq.cli.recording import CompileNotice, add_record_arguments, record_spec
 from wisardq.cli.stopping import StopRequests, exit_code
 from wisardq.config.presets import PRESETS, ROBOTS
 from wisardq.errors import UsageError
@@ -68,7 +74,9 @@ def add_parser(sub: Any) -> None:
     )
     p.add_argument("--resume", metavar="DIR", help="continue a checkpointed run that was interrupted")
     p.add_argument("--trace", action="store_true",
-                   help="also write the per-cycle trace into DIR/trace/, streamed in chunks (73 bytes a cycle)")
+                   help="also write the per-cycle trace, with the sensor readings, into DIR/trace/, streamed in chunks "
+                   "(177 bytes a cycle for sonar13, 97 for ev3); `wisardq replay DIR` plays it back")
+    add_record_arguments(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     p.add_argument("--json", action="store_true", help="print metrics.json to stdout")
     p.set_defaults(func=run)
@@ -108,7 +116,7 @@ def request(args: argparse.Namespace) -> RunRequest:
     return RunRequest(world=args.world, robot=args.robot, preset=args.preset, cycles=args.cycles, seed=args.seed,
                       settings=tuple(args.settings or ()), reward=args.reward, knowledge=args.knowledge, out=args.out,
                       overwrite=args.overwrite, checkpoint_every=args.checkpoint_every, trace=bool(args.trace),
-                      progress=not (args.quiet or args.json))  # fmt: skip
+                      progress=not (args.quiet or args.json), record=record_spec(args))  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
@@ -116,9 +124,11 @@ def run(args: argparse.Namespace) -> int:
     if args.resume:
         if args.settings or args.reward:
             raise UsageError("--set or --reward with --resume: a resumed run keeps the settings it was started with")
+        if record_spec(args) is not None:
+            raise UsageError("--record with --resume: a recording starts with the run (record a new run)")
         result = resume_folder(args.resume, progress=not (args.quiet or args.json), stop=stop)
     else:
-        result = run_to_folder(request(args), stop)
+        result = run_to_folder(request(args), stop, CompileNotice("run"))
     return report(args, result, stop)
 
 
@@ -129,6 +139,9 @@ def report(args: argparse.Namespace, result: RunResult, stop: StopRequests) -> i
         echo(f"wisardq run --resume {out}: the run had finished and was stopped while it cleared its checkpoint; "
              "cleared it", file=sys.stderr)  # fmt: skip
         return 0
+    recording = "" if result.recording is None else f"recording: {result.recording} ({result.frames:,} frames)"
+    if recording and result.status != "finished" and not args.quiet:
+        echo(f"wisardq run: {recording}", file=sys.stderr)
     if result.status == "stopped":
         echo(f"wisardq run: {stop.name}: stopped after {result.done:,} of {result.cycles:,} cycles; checkpoint "
              f"saved, continue with: wisardq run --resume {out}", file=sys.stderr)  # fmt: skip
@@ -142,4 +155,6 @@ def report(args: argparse.Namespace, result: RunResult, stop: StopRequests) -> i
     elif not args.quiet:
         echo(summary(m, out))
         echo(f"figures: {out}/trace.png, states.png, hits.png, patterns.png")
+        if recording:
+            echo(recording)
     return 0
