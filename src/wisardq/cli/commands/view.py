@@ -52,15 +52,15 @@ def check_screenshot(path: str) -> None:
         raise UsageError(f"--screenshot {path}: no such folder {parent}")
 
 
-def no_window(command: str) -> None:
+def no_window(command: str, screenshot: bool = True) -> None:
     """Refuse a live window where none can be seen (exit 2), suggesting the headless options."""
     from wisardq.sim.render import display_problem
 
     problem = display_problem()
     if problem is not None:
-        raise UsageError(f"{problem}: a live window would run unseen; use --screenshot FILE for the last frame or "
-                         f"--record FILE (.gif, .mp4, .mcap) for the whole run, e.g. wisardq {command} --record "
-                         "run.gif")  # fmt: skip
+        shot = "--screenshot FILE for the last frame or " if screenshot else ""
+        raise UsageError(f"{problem}: a live window would run unseen; use {shot}--record FILE (.gif, .mp4, .mcap) "
+                         f"for the whole run, e.g. wisardq {command} --record run.gif")  # fmt: skip
 
 
 def run(args: argparse.Namespace) -> int:
