@@ -165,5 +165,5 @@ def trace_figure(out: Path, name: str, run: Run, title: str) -> str:
 def patterns_figure(out: Path, name: str, run: Run, title: str) -> str:
     aw = run.agent.states
     fname = f"{name}.png"
-    figures.patterns(out / fname, [aw.mental_image(s) for s in range(aw.n_classes)], title)
+    figures.patterns(out / fname, [aw.mental_image(s) for s in range(aw.n_classes)], title, run.robot.kind)
     return fname

@@ -10,6 +10,7 @@ report figures stay in :mod:`wisardq.output.plots` (matplotlib).
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from functools import lru_cache
@@ -18,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from wisardq.encoding import COLS, ROWS
+from wisardq.encoding import COLS, ROWS, TABLE1, TABLE4
 from wisardq.sim.world import World
 
 SUPERSAMPLE = 2
@@ -26,6 +27,10 @@ BLUE, RED, GREEN, PURPLE, ORANGE = "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "
 SERIES_COLOURS = (BLUE, ORANGE, GREEN, RED, PURPLE, "#8c564b", "#e377c2", "#7f7f7f")
 GRID = "#e0e0e0"
 SOLID = "#bfbfbf"
+HEAT_MAP_CYCLES = 50_000  # a trace figure of a longer run shows where the robot went as a visit heat map
+HEAT_CELL_M = 0.1  # the heat map's cells
+HIT_BLOCKS = 50  # hits.png: the hit rate in this many blocks of the run (fewer for a run of fewer cycles)
+TICK_GAP_PX = 8  # the least room between two tick labels
 
 Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
 
@@ -49,7 +54,12 @@ def nice_ticks(lo: float, hi: float, n: int = 7) -> list[float]:
 
 
 def _label(v: float) -> str:
-    return f"{v:g}" if abs(v) < 1e6 else f"{v:.3g}"
+    """A tick label: 0.5, 120, 25k, 2.5M, 1G (no exponents, so long runs keep short labels)."""
+    for scale, suffix in ((1e9, "G"), (1e6, "M"), (1e4, "k")):
+        if abs(v) >= scale:
+            div = 1e3 if suffix == "k" else scale
+            return f"{v / div:.4g}{suffix}"
+    return f"{v:g}"
 
 
 class Canvas:
@@ -96,16 +106,34 @@ class Axes:
         fy = (np.asarray(y, dtype=float) - self.ylim[0]) / (self.ylim[1] - self.ylim[0] or 1.0)
         return (left + fx * (right - left)) * s, (bottom - fy * (bottom - top)) * s
 
+    def ticks(self, axis: str) -> list[tuple[float, str, float, float]]:
+        """The ticks drawn on ``axis`` ("x" or "y"): (value, label, start, end), where start-end is the span the
+        label takes along the axis in final-image pixels. As many round ticks as fit without two labels
+        coming within TICK_GAP_PX of each other."""
+        f = font(10)
+        lo, hi = self.xlim if axis == "x" else self.ylim
+        for n in range(7, 1, -1):
+            spans = []
+            for v in nice_ticks(lo, hi, n):
+                x, y = self.px(v, v)
+                at = float(x if axis == "x" else y) / self.c.s
+                size = (self.c.draw.textlength(_label(v), font=f) if axis == "x" else 10 * self.c.s) / self.c.s
+                spans.append((v, _label(v), at - size / 2, at + size / 2))
+            ordered = sorted(spans, key=lambda t: t[2])
+            if all(b[2] - a[3] >= TICK_GAP_PX for a, b in itertools.pairwise(ordered)):
+                return spans
+        return spans[:1]
+
     def frame(self, xlabel: str, ylabel: str, grid: bool = True) -> None:
         left, top, right, bottom = self.box
         d, s = self.c.draw, self.c.s
-        for v in nice_ticks(*self.xlim):
+        for v, _, _, _ in self.ticks("x"):
             x, _ = self.px(v, self.ylim[0])
             if grid:
                 d.line([(float(x), top * s), (float(x), bottom * s)], fill=GRID, width=s)
             d.line([(float(x), bottom * s), (float(x), (bottom + 4) * s)], fill="black", width=s)
             self.c.text((float(x) / s, bottom + 12), _label(v), size=10)
-        for v in nice_ticks(*self.ylim):
+        for v, _, _, _ in self.ticks("y"):
             _, y = self.px(self.xlim[0], v)
             if grid:
                 d.line([(left * s, float(y)), (right * s, float(y))], fill=GRID, width=s)
@@ -145,7 +173,9 @@ class Axes:
                               width=s)  # fmt: skip
         for k, (label, colour, mark) in enumerate(entries):
             cy = y0 + 10 + 15 * k
-            if mark == "line":
+            if mark == "none":
+                pass
+            elif mark == "line":
                 self.c.draw.line([(x0 + 5) * s, cy * s, (x0 + 23) * s, cy * s], fill=colour, width=2 * s)
             elif mark == "x":
                 for dx in (-3, 3):
@@ -167,13 +197,19 @@ def trace(
     *,
     hit_at: np.ndarray | None = None,
     n_hits: int | None = None,
-) -> None:
-    """The path over the world with hits marked (Figures 10 and 12).
+    cycles: int | None = None,
+) -> str:
+    """The path over the world with hits marked (Figures 10 and 12); returns what it drew, "path" or "heat map".
 
     ``hits[i]`` marks a hit at ``poses[i + 1]``. A long run passes a sample of its path instead, with
     the hit marks to draw as ``hit_at`` (x, y rows) and the number of hits as ``n_hits`` (wisardq.loop.tally).
+    A run of more than :data:`HEAT_MAP_CYCLES` ``cycles`` (default: the rows of ``poses`` less one)
+    would draw its path as a solid block: it gets a heat map of the poses' visits per
+    :data:`HEAT_CELL_M` cell instead (of its evenly spaced sample, for a sampled path).
     """
     n_hits = int(np.sum(hits)) if n_hits is None else n_hits
+    cycles = poses.shape[0] - 1 if cycles is None else cycles
+    style = "heat map" if cycles > HEAT_MAP_CYCLES else "path"
     width = 700
     plot_w = width - 100
     plot_h = plot_w * world.height / world.width
@@ -184,22 +220,49 @@ def trace(
         ax.polygon(poly, fill=SOLID)
     for cx, cy, r in world.circles:
         ax.circle(cx, cy, r, fill=SOLID, outline="black")
+    if style == "heat map":
+        heat_map(ax, world, poses)
     for x0, y0, x1, y1 in world.segments:
         ax.polyline(np.array([x0, x1]), np.array([y0, y1]), "black", width=1.6)
-    ax.polyline(poses[:, 0], poses[:, 1], BLUE, width=0.9)
-    if hit_at is None:
-        hit_at = poses[1:][np.asarray(hits, dtype=bool)]
-    hx, hy = ax.px(hit_at[:, 0], hit_at[:, 1])
     s = canvas.s
-    for x, y in zip(hx.tolist(), hy.tolist(), strict=True):
-        for d in (-3.5 * s, 3.5 * s):
-            canvas.draw.line([x - d, y - 3.5 * s, x + d, y + 3.5 * s], fill=RED, width=s + 1)
+    if style == "path":
+        ax.polyline(poses[:, 0], poses[:, 1], BLUE, width=0.9)
+        if hit_at is None:
+            hit_at = poses[1:][np.asarray(hits, dtype=bool)]
+        hx, hy = ax.px(hit_at[:, 0], hit_at[:, 1])
+        for x, y in zip(hx.tolist(), hy.tolist(), strict=True):
+            for d in (-3.5 * s, 3.5 * s):
+                canvas.draw.line([x - d, y - 3.5 * s, x + d, y + 3.5 * s], fill=RED, width=s + 1)
     ax.circle(poses[0, 0], poses[0, 1], radius, fill=None, outline=GREEN, width=1.5)
     ax.circle(poses[-1, 0], poses[-1, 1], radius, fill=None, outline=PURPLE, width=1.5)
-    ax.legend([("path", BLUE, "line"), (f"hits ({n_hits})", RED, "x"), ("start", GREEN, "circle"),
-               ("end", PURPLE, "circle")])  # fmt: skip
+    if style == "path":
+        first = [("path", BLUE, "line"), (f"hits ({n_hits})", RED, "x")]
+    else:
+        first = [(f"visits per {HEAT_CELL_M:g} m cell, log scale ({poses.shape[0]:,} poses)", HEAT_DARK, "line"),
+                 (f"hits: {n_hits:,}", RED, "none")]  # fmt: skip
+    ax.legend([*first, ("start", GREEN, "circle"), ("end", PURPLE, "circle")])
     canvas.text((width / 2, 20), title, size=12)
     canvas.save(path)
+    return style
+
+
+HEAT_DARK = "#08306b"  # the heat map's most visited cells; white the ones never visited
+
+
+def heat_map(ax: Axes, world: World, poses: np.ndarray) -> None:
+    """Cells of HEAT_CELL_M shaded by the log of the poses in each, from white (none) to HEAT_DARK."""
+    nx, ny = max(1, math.ceil(world.width / HEAT_CELL_M)), max(1, math.ceil(world.height / HEAT_CELL_M))
+    counts, _, _ = np.histogram2d(poses[:, 0], poses[:, 1], bins=(nx, ny),
+                                  range=((0.0, nx * HEAT_CELL_M), (0.0, ny * HEAT_CELL_M)))  # fmt: skip
+    top = float(counts.max())
+    if top <= 0:
+        return
+    level = np.log1p(counts) / math.log1p(top)
+    dark = np.array([0x08, 0x30, 0x6B], dtype=float)
+    for i, j in zip(*np.nonzero(counts), strict=True):
+        rgb = tuple(int(v) for v in np.rint(255.0 + (dark - 255.0) * (0.15 + 0.85 * level[i, j])))
+        (x0, x1), (y1, y0) = ax.px(np.array([i, i + 1]) * HEAT_CELL_M, np.array([j, j + 1]) * HEAT_CELL_M)
+        ax.c.draw.rectangle([float(x0), float(y0), float(x1) - 1, float(y1) - 1], fill=rgb)
 
 
 def curves(
@@ -245,6 +308,44 @@ def curves(
     canvas.save(path)
 
 
+def block_rates(x: np.ndarray, cumulative: np.ndarray, blocks: int = HIT_BLOCKS) -> tuple[np.ndarray, np.ndarray]:
+    """(block ends, rate in each block) of a cumulative count sampled at cycles ``x`` (1-based, increasing):
+    about ``blocks`` blocks of the run, each rate the count's rise over the block's cycles."""
+    xs = np.concatenate([[0.0], np.asarray(x, dtype=float)])
+    ys = np.concatenate([[0.0], np.asarray(cumulative, dtype=float)])
+    edges = np.unique(np.linspace(0, xs.size - 1, min(blocks, xs.size - 1) + 1).round().astype(np.int64))
+    return xs[edges[1:]], np.diff(ys[edges]) / np.diff(xs[edges])
+
+
+def hits(path: Path, x: Sequence[int] | np.ndarray, cumulative: Sequence[int] | np.ndarray, title: str,
+         blocks: int = HIT_BLOCKS) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Hits against run cycles (Figure 18): the cumulative count above, the hit rate per block below.
+
+    Returns the blocks drawn (their last cycles and rates), as :func:`block_rates` gives them.
+    """
+    canvas = Canvas(700, 600)
+    xs, ys = np.asarray(x, dtype=float), np.asarray(cumulative, dtype=float)
+    xpad = 0.02 * (xs.max() - 0 or 1.0)
+    xlim = (-xpad, xs.max() + xpad)
+    top = Axes(canvas, (80, 40, 680, 270), xlim, (-0.05 * (ys.max() or 1.0), 1.05 * (ys.max() or 1.0)))
+    top.frame("run cycles", "cumulative hits")
+    top.polyline(np.concatenate([[0.0], xs]), np.concatenate([[0.0], ys]), BLUE, width=1.6)
+    top.legend([("cumulative hits", BLUE, "line")], corner="lower right")
+    ends, rates = block_rates(xs, ys, blocks)
+    peak = float(rates.max()) * 100 if rates.size else 0.0
+    bottom = Axes(canvas, (80, 340, 680, 545), xlim, (0.0, 1.08 * (peak or 1.0)))
+    bottom.frame("run cycles", "hit rate per block (%)")
+    starts = np.concatenate([[0.0], ends[:-1]])
+    for a, b, r in zip(starts.tolist(), ends.tolist(), rates.tolist(), strict=True):
+        (x0, x1), (y0, y1) = bottom.px(np.array([a, b]), np.array([r * 100, 0.0]))
+        canvas.draw.rectangle([float(x0), float(y0), max(float(x0), float(x1) - canvas.s), float(y1)], fill=ORANGE)
+    size = int(round(float(np.median(np.diff(np.concatenate([[0.0], ends]))))) if ends.size else 0)
+    bottom.legend([(f"hits / cycles in blocks of about {size:,} cycles", ORANGE, "line")])
+    canvas.text((380, 20), title, size=12)
+    canvas.save(path)
+    return ends, rates
+
+
 def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
     """All 6x5 images side by side in one array, NaN in the gaps (drawn as background)."""
     n = max(1, len(images))
@@ -259,11 +360,21 @@ def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -
     return out
 
 
-def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
+def cell_labels(kind: str = "sonar13") -> list[str]:
+    """What each of the 30 cells says, row by row: ``S3<=t`` / ``S3>t`` (Table 1: sonar S3 within or beyond the
+    threshold), ``L``/``R`` (Table 4: the left or right bumper pressed), ``X``/``Y`` (the ultrasonic under / not
+    under 30 cm), ``0`` (a cell fixed at 0)."""
+    if kind == "sonar13":
+        return ["0" if c is None else f"S{c[0]}{'<=' if c[1] == 'le' else '>'}t" for row in TABLE1 for c in row]
+    return [{"L": "L touch", "R": "R touch", "X": "US<30", "Y": "US>=30", "0": "0"}[ch] for row in TABLE4 for ch in row]
+
+
+def patterns(path: Path, images: Sequence[np.ndarray], title: str, kind: str = "sonar13") -> list[str]:
     """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set.
 
     Cells are shaded from light grey (never set) to black (always set); each state's grid is framed
-    and labelled with its number.
+    and labelled with its number. A key above them names each cell's sensor (:func:`cell_labels` of the
+    robot ``kind``: Table 1 or Table 4); it returns those labels.
     """
     cell = 16
     cols = min(10, max(1, len(images)))
@@ -271,14 +382,26 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
     n_rows = (mosaic.shape[0] + 1) // (ROWS + 1)
     tile_w, tile_h = COLS * cell, ROWS * cell
     gap_x, gap_y = 14, 26
-    width = max(cols * (tile_w + gap_x) + 20, 420)
-    canvas = Canvas(width, 50 + n_rows * (tile_h + gap_y) + 10)
+    key_cell_w, key_cell_h = 52, 17
+    key_h = ROWS * key_cell_h + 34
+    width = max(cols * (tile_w + gap_x) + 20, 420, COLS * key_cell_w + 40)
+    canvas = Canvas(width, 50 + key_h + n_rows * (tile_h + gap_y) + 10)
     s = canvas.s
+    labels = cell_labels(kind)
+    key_left, key_top = (width - COLS * key_cell_w) / 2, 44
+    canvas.text((width / 2, key_top), "which cell is which sensor (t: the encoder's threshold)", size=9)
+    for i in range(ROWS):
+        for j in range(COLS):
+            x0, y0 = key_left + j * key_cell_w, key_top + 10 + i * key_cell_h
+            canvas.draw.rectangle([x0 * s, y0 * s, (x0 + key_cell_w) * s, (y0 + key_cell_h) * s], outline="#999999",
+                                  fill="#f4f4f4", width=s)  # fmt: skip
+            canvas.text((x0 + key_cell_w / 2, y0 + key_cell_h / 2), labels[i * COLS + j], size=9)
+    key_bottom = key_h
     x0 = (width - (cols * (tile_w + gap_x) - gap_x)) / 2
     light = np.array([0xE8, 0xE8, 0xE8], dtype=float)
     for k, image in enumerate(images):
         r, c = divmod(k, cols)
-        left, top = x0 + c * (tile_w + gap_x), 50 + gap_y + r * (tile_h + gap_y) - 10
+        left, top = x0 + c * (tile_w + gap_x), 50 + key_bottom + gap_y + r * (tile_h + gap_y) - 10
         values = np.asarray(image, dtype=float).reshape(ROWS, COLS)
         for i in range(ROWS):
             for j in range(COLS):
@@ -289,3 +412,4 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
         canvas.text((left + tile_w / 2, top - 8), f"state {k}", size=9)
     canvas.text((width / 2, 18), title, size=12)
     canvas.save(path)
+    return labels

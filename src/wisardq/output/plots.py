@@ -45,13 +45,16 @@ def banded_curves(
 
 def score_histograms(
     path: Path, series: Sequence[tuple[str, np.ndarray, int, int]], title: str
-) -> None:
+) -> Figure:
     """Share of learn steps per winning score r (RAMs), one panel per (label, shares, W_min, W_max).
 
     The learning window is drawn on each: r <= W_min creates, W_min < r < W_max trains, r >= W_max
-    is recognised (seed paper, Figures 5 and 6).
+    is recognised (seed paper, Figures 5 and 6); a legend says which colour is which. Returns the figure.
     """
-    fig = Figure(figsize=(3.2 * len(series), 3.2), dpi=DPI)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    fig = Figure(figsize=(3.2 * len(series), 3.9), dpi=DPI)
     axes = fig.subplots(1, len(series), squeeze=False)[0]
     for ax, (label, shares, w_min, w_max) in zip(axes, series, strict=True):
         r = np.arange(len(shares))
@@ -64,6 +67,12 @@ def score_histograms(
         ax.set_ylabel("learn steps (%)")
         ax.set_title(label, fontsize=9)
         ax.grid(alpha=0.3)
+    handles = [Patch(color="tab:red", label="r <= W_min: a new state"),
+               Patch(color="tab:orange", label="W_min < r < W_max: trained"),
+               Patch(color="tab:green", label="r >= W_max: recognised"),
+               Line2D([], [], color="k", lw=0.8, ls="--", label="the window W_min, W_max")]  # fmt: skip
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=7, frameon=False)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     fig.savefig(path, format="png")
+    return fig

@@ -168,15 +168,15 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     x = metrics.curve_points(m["cycles"])
     aw = agent.states
     no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
-    pngs: list[tuple[str, Callable[[Path], None]]] = [  # FIGURES
+    pngs: list[tuple[str, Callable[[Path], object]]] = [  # FIGURES
         ("trace.png", lambda p: figures.trace(p, world, tally.path, no_hits, robot.radius_m, f"Traced path: {label}",
-                                              hit_at=tally.hit_points, n_hits=int(tally.hits[0]))),
+                                              hit_at=tally.hit_points, n_hits=int(tally.hits[0]), cycles=m["cycles"])),
         ("states.png", lambda p: figures.curves(p, [("states", m["states_curve"])], "states",
                                               f"States vs run cycles: {label}", x)),
-        ("hits.png", lambda p: figures.curves(p, [("hits", m["hits_curve"])], "cumulative hits",
-                                            f"Hits vs run cycles: {label}", x)),
+        ("hits.png", lambda p: figures.hits(p, x, m["hits_curve"], f"Hits vs run cycles: {label}")),
         ("patterns.png", lambda p: figures.patterns(p, [aw.mental_image(s) for s in range(aw.n_classes)],
-                                                  f"The {aw.n_classes} states the robot invented ({label})")),
+                                                  f"The {aw.n_classes} states the robot invented ({label})",
+                                                  robot.kind)),
     ]  # fmt: skip
     for name, draw in pngs:
         with atomic.atomic_output(folder / name, staging) as tmp:
