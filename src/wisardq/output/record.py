@@ -5,8 +5,9 @@ readings, the 6x5 pattern they encode to, the state, the action, the Q-values of
 and the path in between, and streams each frame to its file as it comes, so memory does not grow with
 the run: only the drawn trail (:data:`TRAIL` poses) and the last :data:`HIT_MARKS` hit marks are held.
 
-- ``.gif`` - frames drawn off screen by :func:`wisardq.sim.render.render_rgb` (the live view's
-  drawing), encoded by Pillow's GIF encoder frame by frame on a fixed palette
+- ``.gif`` - frames drawn off screen: the world by :func:`wisardq.sim.render.render_rgb` (the live view's
+  drawing) above a panel of text and the pattern (:func:`~wisardq.sim.render.panel_rgb`), so that
+  neither hides the robot; encoded by Pillow's GIF encoder frame by frame on a fixed palette
   (``GifImagePlugin.getheader``/``getdata``: Pillow's own ``save_all`` holds every frame in memory).
 - ``.mp4`` - the same frames, H.264 through the ffmpeg that ``imageio-ffmpeg`` ships.
 - ``.mcap`` - for Foxglove (or RViz through Foxglove's bridge): one message per frame on each of
@@ -85,8 +86,9 @@ class RecordSpec:
     def kind(self) -> str:
         return self.path.suffix.lower()
 
-    def check(self, overwrite: bool = False) -> None:
-        """Refuse, before any work, a file this cannot write (UsageError naming it and what was expected)."""
+    def check(self, overwrite: bool = False, cycles: int | None = None) -> None:
+        """Refuse, before any work, a file this cannot write (UsageError naming it and what was expected);
+        with ``cycles``, also a stride that leaves a run of that length with no frame."""
         if self.kind not in FORMATS:
             kinds = ", ".join(f"{k} ({v})" for k, v in FORMATS.items())
             raise UsageError(f"--record {self.path}: expected a file name ending in {kinds}")
@@ -104,6 +106,14 @@ class RecordSpec:
             raise UsageError(f"--record {self.path}: is a folder, expected a file name")
         if self.path.exists() and not overwrite:
             raise UsageError(f"--record {self.path}: the file exists (remove it, choose another name, or --overwrite)")
+        if cycles is not None:
+            check_frames(self.stride or auto_stride(cycles), cycles)
+
+
+def check_frames(stride: int, cycles: int) -> None:
+    """Refuse a stride longer than the run: there would be no frame."""
+    if cycles // stride == 0:
+        raise UsageError(f"--record-stride {stride}: more than the run's {cycles:,} cycles, so there would be no frame")
 
 
 @dataclass(frozen=True)
@@ -151,9 +161,8 @@ class Recorder:
         self.spec, self.world, self.robot, self.threshold = spec, world, robot, threshold
         self.cycles, self.title = cycles, title
         self.stride = spec.stride or auto_stride(cycles)
-        if cycles // self.stride == 0:
-            raise UsageError(f"--record-stride {self.stride}: more than the run's {cycles:,} cycles, so there would be "
-                             "no frame")  # fmt: skip
+        check_frames(self.stride, cycles)
+        self._layout: FrameLayout | None = None
         self.trail: deque[np.ndarray] = deque(maxlen=TRAIL)
         self.hit_marks: deque[np.ndarray] = deque(maxlen=HIT_MARKS)
         self.frames = 0
@@ -164,7 +173,7 @@ class Recorder:
         if spec.kind == ".gif":
             self.sink = GifSink(self._tmp, spec.fps)
         elif spec.kind == ".mp4":
-            self.sink = Mp4Sink(self._tmp, spec.fps, frame_size(world, spec.size, 16))
+            self.sink = Mp4Sink(self._tmp, spec.fps, FrameLayout.of(world, spec.size, 16).size)
         elif spec.kind == ".mcap":
             self.sink = McapSink(self._tmp, self)
         else:
@@ -220,25 +229,34 @@ class Recorder:
                                    event=int(out.events[0, n]), q=q_table[s]))  # fmt: skip
 
     # -- drawing ---------------------------------------------------------------------------------
-    def overlay(self, m: Moment) -> dict[str, str]:
-        q = "-" if m.q is None else "  ".join(f"{a} {v:+.2f}" for a, v in zip(ACTIONS, m.q, strict=True))
-        return {
-            "cycle": f"{m.cycle} / {self.cycles}",
-            "state": f"{m.state} of {m.states}",
-            "action": ACTIONS[m.action] if 0 <= m.action < len(ACTIONS) else "-",
-            "Q": q,
-            "hits": str(m.hits),
-        }
+    @property
+    def layout(self) -> FrameLayout:
+        """Where a drawn frame's parts go (an MP4's sides multiples of 16)."""
+        if self._layout is None:
+            self._layout = FrameLayout.of(self.world, self.spec.size, 16 if self.spec.kind == ".mp4" else 1)
+        return self._layout
 
-    def rgb(self, m: Moment, size: int | tuple[int, int]) -> np.ndarray:
-        """The frame as the live view draws it (world, trail, rays, robot, hits, pattern, text)."""
-        from wisardq.sim.render import render_rgb  # pygame: only for a drawn recording
+    def panel_lines(self, m: Moment) -> list[str]:
+        """The text under the world: the run, the cycle, the state, the action, the hits, the Q-values."""
+        action = ACTIONS[m.action] if 0 <= m.action < len(ACTIONS) else "-"
+        q = "-" if m.q is None else "  ".join(f"{a} {v:+.2f}" for a, v in zip(ACTIONS, m.q, strict=True))
+        return [self.title,
+                f"cycle {m.cycle:,} / {self.cycles:,}   state {m.state} of {m.states}   {action}   hits {m.hits:,}",
+                f"Q: {q}"]  # fmt: skip
+
+    def rgb(self, m: Moment) -> np.ndarray:
+        """The frame: the world as the live view draws it (trail, rays, robot, hits) above a panel with the
+        text and the pattern, so that neither hides the robot. Its size is :attr:`layout`'s."""
+        from wisardq.sim.render import panel_rgb, render_rgb  # pygame: only for a drawn recording
 
         trail = np.array(self.trail)[:, :2] if self.trail else None
         hits = np.array(self.hit_marks).reshape(-1, 2)
-        return render_rgb(self.world, (float(m.pose[0]), float(m.pose[1]), float(m.pose[2])),
-                          radius=self.robot.radius_m, rays=self.robot.ray_segments(m.pose), trail=trail, hits=hits,
-                          overlay=self.overlay(m), pattern_bits=m.bits, size_px=size)  # fmt: skip
+        lay = self.layout
+        world = render_rgb(self.world, (float(m.pose[0]), float(m.pose[1]), float(m.pose[2])),
+                           radius=self.robot.radius_m, rays=self.robot.ray_segments(m.pose), trail=trail, hits=hits,
+                           size_px=lay.world_px)  # fmt: skip
+        panel = panel_rgb(lay.size[0], self.panel_lines(m), m.bits, lay.font_px, height=lay.panel_height)
+        return np.ascontiguousarray(np.concatenate([world, panel], axis=0))
 
     # -- the file --------------------------------------------------------------------------------
     def close(self) -> None:
@@ -289,6 +307,41 @@ def record_live(live: LiveRun, spec: RecordSpec, title: str) -> int:
     return recorder.frames
 
 
+PANEL_LINES = 3  # the lines of text under the world (Recorder.panel_lines)
+
+
+@dataclass(frozen=True)
+class FrameLayout:
+    """Where a drawn frame's parts go: the world (``world_px``, the size given to ``render_rgb``) on top,
+    the panel (``panel_height`` rows, text in ``font_px``) under it; ``size`` is the whole frame's (w, h)."""
+
+    world_px: int | tuple[int, int]
+    world_size: tuple[int, int]
+    panel_height: int
+    font_px: int
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.world_size[0], self.world_size[1] + self.panel_height
+
+    @classmethod
+    def of(cls, world: World, size: int, multiple: int = 1) -> FrameLayout:
+        """The layout of a frame whose world's longer side is ``size`` (about, for ``multiple`` > 1: then both
+        sides of the whole frame are multiples of it, as H.264 wants)."""
+        from wisardq.sim.render import frame_px, panel_height  # pygame: only for a drawn recording
+
+        font_px = max(12, size // 32)
+        world_px: int | tuple[int, int]
+        if multiple > 1:
+            world_px = frame_size(world, size, multiple)
+            world_size = world_px
+        else:
+            world_px, world_size = size, frame_px(world, size)
+        panel = panel_height(PANEL_LINES, font_px)
+        panel += -(world_size[1] + panel) % multiple
+        return cls(world_px, world_size, panel, font_px)
+
+
 def frame_size(world: World, size: int, multiple: int) -> tuple[int, int]:
     """(width, height) of a frame whose longer side is about ``size``, each a multiple of ``multiple``
     (H.264 in yuv420p wants even sides, ffmpeg's encoders blocks of 16)."""
@@ -332,7 +385,7 @@ class GifSink:
     def add(self, m: Moment, recorder: Recorder) -> None:
         from PIL import GifImagePlugin, Image
 
-        rgb = recorder.rgb(m, recorder.spec.size)
+        rgb = recorder.rgb(m)
         im = Image.fromarray(rgb, "RGB").quantize(palette=self.palette, dither=Image.Dither.NONE)
         if not self.started:
             header, _ = GifImagePlugin.getheader(im, info={"loop": 0, "duration": self.duration})
@@ -370,7 +423,7 @@ class Mp4Sink:
         self.closed = False
 
     def add(self, m: Moment, recorder: Recorder) -> None:
-        rgb = recorder.rgb(m, self.size)
+        rgb = recorder.rgb(m)
         self.writer.send(np.ascontiguousarray(rgb))
         self.frames += 1
 

@@ -78,6 +78,7 @@ class Replay:
         self.world: World = resolve_world(self.world_name)
         with np.load(self.files[0][2], allow_pickle=False) as z:
             start = z["poses"][0]
+        self.start = np.array(start, dtype=np.float64)  # the pose before cycle 1
         try:
             self.robot = SimRobot(self.world, self.kind, pose=(float(start[0]), float(start[1]), float(start[2])),
                                   **config["sim"])  # fmt: skip
@@ -121,6 +122,7 @@ class Replay:
         spec.check()
         recorder = Recorder(spec, self.world, self.robot, self.threshold, self.cycles, self.title)
         with recorder:
+            recorder.add_path(self.start[None, :])  # the path starts where the run's did, before cycle 1
             for row, hit_xy in self.rows():
                 recorder.add_path(row.pose[None, :], None if hit_xy is None else hit_xy[None, :])
                 recorder.hits = row.hits
@@ -132,7 +134,7 @@ class Replay:
 
     def frames(self) -> Iterator[Frame]:
         """A :class:`~wisardq.sim.render.Frame` per cycle, for the live window."""
-        trail: deque[tuple[float, float]] = deque(maxlen=TRAIL)
+        trail: deque[tuple[float, float]] = deque([(float(self.start[0]), float(self.start[1]))], maxlen=TRAIL)
         marks: deque[tuple[float, float]] = deque(maxlen=TRAIL)
         for row, hit_xy in self.rows():
             trail.append((float(row.pose[0]), float(row.pose[1])))

@@ -285,6 +285,8 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None, cold: ColdS
     world_name = request.world or DEFAULT_WORLD[request.robot]
     world = resolve_world(world_name)
     cycles = request.cycles or DEFAULT_CYCLES[request.robot]
+    if request.record is not None:
+        request.record.check(request.overwrite, cycles)
     out = Path(request.out) if request.out else default_run_folder(world.name, request.robot, request.seed)
     check_target(out, request.overwrite)  # fail before the work, not after
     resolved = resolve_settings(request, world)

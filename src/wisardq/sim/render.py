@@ -125,6 +125,53 @@ def _draw_pattern(surface: pygame.Surface, bits: np.ndarray) -> None:
             pygame.draw.rect(surface, colour, pygame.Rect(left + j * cell, top + i * cell, cell, cell))
 
 
+def panel_rgb(width: int, lines: list[str], pattern_bits: np.ndarray | None, font_px: int,
+              height: int | None = None) -> np.ndarray:  # fmt: skip
+    """A strip of text lines with the 6 x 5 pattern at its right, as an (H, width, 3) uint8 array.
+
+    A recording (:mod:`wisardq.output.record`) puts it under the world so that neither hides the robot.
+    ``height`` (at least :func:`panel_height` for ``len(lines)`` lines of ``font_px``, the default) pads it.
+    """
+    pygame.font.init()
+    font = pygame.font.Font(None, font_px)
+    pad, line = panel_pad(font_px), font.get_linesize()
+    least = panel_height(len(lines), font_px)
+    if height is not None and height < least:
+        raise ValueError(f"height {height} is less than the {least} rows of {len(lines)} lines")
+    surface = pygame.Surface((width, least if height is None else height))
+    surface.fill(FLOOR)
+    cell = max(2, (len(lines) * line) // 6)
+    right = width
+    if pattern_bits is not None:
+        bits = np.asarray(pattern_bits).reshape(6, 5)
+        left, top = width - pad - 5 * cell, pad
+        pygame.draw.rect(surface, HIT, pygame.Rect(left - 1, top - 1, 5 * cell + 2, 6 * cell + 2), 1)
+        for i in range(6):
+            for j in range(5):
+                colour = BIT_ON if bits[i, j] else BIT_OFF
+                pygame.draw.rect(surface, colour, pygame.Rect(left + j * cell, top + i * cell, cell, cell))
+        right = left - pad
+    for k, text in enumerate(lines):
+        image = font.render(text, True, TEXT, FLOOR)
+        surface.blit(image, (pad, pad + k * line), pygame.Rect(0, 0, max(0, right - pad), line))
+    return np.ascontiguousarray(pygame.surfarray.array3d(surface).transpose(1, 0, 2))
+
+
+def panel_pad(font_px: int) -> int:
+    return max(3, font_px // 4)
+
+
+def panel_height(n_lines: int, font_px: int) -> int:
+    """The height of :func:`panel_rgb`'s strip."""
+    pygame.font.init()
+    return n_lines * pygame.font.Font(None, font_px).get_linesize() + 2 * panel_pad(font_px)
+
+
+def frame_px(world: World, size_px: int) -> tuple[int, int]:
+    """(width, height) of :func:`render_rgb`'s frame of ``world`` at ``size_px`` (an int)."""
+    return _Transform(world, size_px).size
+
+
 def render_rgb(
     world: World,
     pose: tuple[float, float, float],
