@@ -70,11 +70,16 @@ class Canvas:
         self.size = (width, height)
         self.image = Image.new("RGB", (width * self.s, height * self.s), "white")
         self.draw = ImageDraw.Draw(self.image)
+        self.texts: list[str] = []  # every text drawn, in order (what a test or a caller can read back)
+        self.axes: list[Axes] = []
+        self.legends: list[list[str]] = []  # the labels of each legend drawn
 
     def text(self, xy: tuple[float, float], s: str, size: int = 11, anchor: str = "mm", fill: str = "black") -> None:
+        self.texts.append(s)
         self.draw.text((xy[0] * self.s, xy[1] * self.s), s, font=font(size), fill=fill, anchor=anchor)
 
     def vertical_text(self, xy: tuple[float, float], s: str, size: int = 11) -> None:
+        self.texts.append(s)
         f = font(size)
         box = self.draw.textbbox((0, 0), s, font=f)
         tile = Image.new("RGB", (int(box[2] - box[0]) + 4, int(box[3] - box[1]) + 4), "white")
@@ -97,6 +102,8 @@ class Axes:
         self.box = box  # left, top, right, bottom in final-image pixels
         self.xlim = xlim
         self.ylim = ylim
+        self.labels: tuple[str, str] | None = None  # (x label, y label) once framed
+        canvas.axes.append(self)
 
     def px(self, x: np.ndarray | float, y: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """Data coordinates to supersampled pixels."""
@@ -127,6 +134,7 @@ class Axes:
     def frame(self, xlabel: str, ylabel: str, grid: bool = True) -> None:
         left, top, right, bottom = self.box
         d, s = self.c.draw, self.c.s
+        self.labels = (xlabel, ylabel)
         for v, _, _, _ in self.ticks("x"):
             x, _ = self.px(v, self.ylim[0])
             if grid:
@@ -164,6 +172,7 @@ class Axes:
         """Entries (label, colour, mark: 'line', 'x' or 'circle') in a framed box in a corner."""
         s = self.c.s
         f = font(9)
+        self.c.legends.append([label for label, _, _ in entries])
         width = max(self.c.draw.textlength(label, font=f) for label, _, _ in entries) / s + 34
         height = 15 * len(entries) + 6
         left, top, right, bottom = self.box
@@ -199,7 +208,25 @@ def trace(
     n_hits: int | None = None,
     cycles: int | None = None,
 ) -> str:
-    """The path over the world with hits marked (Figures 10 and 12); returns what it drew, "path" or "heat map".
+    """The path over the world with hits marked (Figures 10 and 12), saved at ``path``; returns what it drew,
+    "path" or "heat map" (:func:`trace_figure` draws it)."""
+    canvas, style = trace_figure(world, poses, hits, radius, title, hit_at=hit_at, n_hits=n_hits, cycles=cycles)
+    canvas.save(path)
+    return style
+
+
+def trace_figure(
+    world: World,
+    poses: np.ndarray,
+    hits: np.ndarray,
+    radius: float,
+    title: str,
+    *,
+    hit_at: np.ndarray | None = None,
+    n_hits: int | None = None,
+    cycles: int | None = None,
+) -> tuple[Canvas, str]:
+    """The figure of :func:`trace`, not saved, and what it drew ("path" or "heat map").
 
     ``hits[i]`` marks a hit at ``poses[i + 1]``. A long run passes a sample of its path instead, with
     the hit marks to draw as ``hit_at`` (x, y rows) and the number of hits as ``n_hits`` (wisardq.loop.tally).
@@ -216,12 +243,12 @@ def trace(
     canvas = Canvas(width, int(plot_h + 110))
     ax = Axes(canvas, (75, 40, 75 + plot_w, 40 + plot_h), (-0.05, world.width + 0.05), (-0.05, world.height + 0.05))
     ax.frame("x (m)", "y (m)", grid=False)
+    if style == "heat map":
+        heat_map(ax, world, poses)  # under the obstacles, which stay grey
     for poly in world.solids():
         ax.polygon(poly, fill=SOLID)
     for cx, cy, r in world.circles:
         ax.circle(cx, cy, r, fill=SOLID, outline="black")
-    if style == "heat map":
-        heat_map(ax, world, poses)
     for x0, y0, x1, y1 in world.segments:
         ax.polyline(np.array([x0, x1]), np.array([y0, y1]), "black", width=1.6)
     s = canvas.s
@@ -242,8 +269,7 @@ def trace(
                  (f"hits: {n_hits:,}", RED, "none")]  # fmt: skip
     ax.legend([*first, ("start", GREEN, "circle"), ("end", PURPLE, "circle")])
     canvas.text((width / 2, 20), title, size=12)
-    canvas.save(path)
-    return style
+    return canvas, style
 
 
 HEAT_DARK = "#08306b"  # the heat map's most visited cells; white the ones never visited
@@ -273,7 +299,19 @@ def curves(
     x: Sequence[int] | np.ndarray | None = None,
     band: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> None:
-    """Curves against run cycles (states: Figures 11, 13, 17; hits: Figure 18), optionally a min-max band."""
+    """Curves against run cycles (states: Figures 11, 13, 17; hits: Figure 18), optionally a min-max band,
+    saved at ``path`` (:func:`curves_figure` draws it)."""
+    curves_figure(series, ylabel, title, x, band).save(path)
+
+
+def curves_figure(
+    series: Sequence[tuple[str, Sequence[float] | np.ndarray]],
+    ylabel: str,
+    title: str,
+    x: Sequence[int] | np.ndarray | None = None,
+    band: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Canvas:
+    """The figure of :func:`curves`, not saved."""
     canvas = Canvas(700, 400)
     lines = []
     for label, ys in series:
@@ -305,7 +343,7 @@ def curves(
         legend.insert(k, (label, colour, "line"))
     ax.legend(legend, corner="lower right" if lines and lines[0][2][-1] >= lines[0][2][0] else "upper right")
     canvas.text((380, 20), title, size=12)
-    canvas.save(path)
+    return canvas
 
 
 def block_rates(x: np.ndarray, cumulative: np.ndarray, blocks: int = HIT_BLOCKS) -> tuple[np.ndarray, np.ndarray]:
@@ -321,8 +359,17 @@ def hits(path: Path, x: Sequence[int] | np.ndarray, cumulative: Sequence[int] | 
          blocks: int = HIT_BLOCKS) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Hits against run cycles (Figure 18): the cumulative count above, the hit rate per block below.
 
-    Returns the blocks drawn (their last cycles and rates), as :func:`block_rates` gives them.
+    Returns the blocks drawn (their last cycles and rates), as :func:`block_rates` gives them
+    (:func:`hits_figure` draws it).
     """
+    canvas, ends, rates = hits_figure(x, cumulative, title, blocks)
+    canvas.save(path)
+    return ends, rates
+
+
+def hits_figure(x: Sequence[int] | np.ndarray, cumulative: Sequence[int] | np.ndarray, title: str,
+                blocks: int = HIT_BLOCKS) -> tuple[Canvas, np.ndarray, np.ndarray]:  # fmt: skip
+    """The figure of :func:`hits`, not saved, and the blocks it drew."""
     canvas = Canvas(700, 600)
     xs, ys = np.asarray(x, dtype=float), np.asarray(cumulative, dtype=float)
     xpad = 0.02 * (xs.max() - 0 or 1.0)
@@ -342,8 +389,7 @@ def hits(path: Path, x: Sequence[int] | np.ndarray, cumulative: Sequence[int] | 
     size = int(round(float(np.median(np.diff(np.concatenate([[0.0], ends]))))) if ends.size else 0)
     bottom.legend([(f"hits / cycles in blocks of about {size:,} cycles", ORANGE, "line")])
     canvas.text((380, 20), title, size=12)
-    canvas.save(path)
-    return ends, rates
+    return canvas, ends, rates
 
 
 def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
@@ -374,8 +420,15 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str, kind: str = "
 
     Cells are shaded from light grey (never set) to black (always set); each state's grid is framed
     and labelled with its number. A key above them names each cell's sensor (:func:`cell_labels` of the
-    robot ``kind``: Table 1 or Table 4); it returns those labels.
+    robot ``kind``: Table 1 or Table 4); it returns those labels (:func:`patterns_figure` draws it).
     """
+    canvas, labels = patterns_figure(images, title, kind)
+    canvas.save(path)
+    return labels
+
+
+def patterns_figure(images: Sequence[np.ndarray], title: str, kind: str = "sonar13") -> tuple[Canvas, list[str]]:
+    """The figure of :func:`patterns`, not saved, and the key's labels."""
     cell = 16
     cols = min(10, max(1, len(images)))
     mosaic = pattern_mosaic(images, cols)
@@ -411,5 +464,4 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str, kind: str = "
         canvas.draw.rectangle([left * s, top * s, (left + tile_w) * s, (top + tile_h) * s], outline="#666666", width=s)
         canvas.text((left + tile_w / 2, top - 8), f"state {k}", size=9)
     canvas.text((width / 2, 18), title, size=12)
-    canvas.save(path)
-    return labels
+    return canvas, labels
