@@ -13,7 +13,24 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from wisardq.errors import UsageError
+
 DPI = 110
+
+
+def check_figure_file(option: str, path: Path) -> None:
+    """Refuse, before any work, a figure file matplotlib cannot write: an unknown extension or a missing folder."""
+    kinds = Figure().canvas.get_supported_filetypes()
+    suffix = path.suffix.lower().lstrip(".")
+    if suffix not in kinds:
+        names = ", ".join(f".{k}" for k in sorted(kinds))
+        raise UsageError(f"{option} {path}: expected a file name ending in one of {names} "
+                         f"(got {'.' + suffix if suffix else 'no extension'})")  # fmt: skip
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(f"{option} {path}: no such folder {parent}")
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a folder, expected a file name")
 
 
 def banded_curves(

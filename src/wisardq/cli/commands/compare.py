@@ -97,6 +97,10 @@ def run(args: argparse.Namespace) -> int:
     verbose = not args.json
     out = Path(args.out)
     plot = Path(args.plot) if args.plot else out.with_name("comparison.png")
+    if args.plot:
+        from wisardq.output.plots import check_figure_file
+
+        check_figure_file("--plot", plot)
     claim_outputs(out, [plot])  # before the work, not after it
     rows = C.run_all(seeds, tasks, methods, (lambda m: echo(f"running {m} ...", file=sys.stderr)) if verbose else None)
     summary = C.summarise(rows)

@@ -201,6 +201,10 @@ def run(args: argparse.Namespace) -> int:
     if args.reward is not None:
         cfg = replace(cfg, reward=args.reward)
     env_args = _pairs(args.env_arg, "--env-arg")
+    if args.plot:
+        from wisardq.output.plots import check_figure_file
+
+        check_figure_file("--plot", Path(args.plot))  # before the training, not after it
     episodes = args.episodes or cfg.episodes
     eval_episodes = args.eval_episodes or cfg.eval_episodes
     check_body_signals(args.env_id, _make(args.env_id, env_args), cfg, args.seed)
