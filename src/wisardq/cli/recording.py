@@ -28,7 +28,8 @@ def add_record_arguments(p: Any, what: str = "the run") -> None:
                    help=f"a frame every K cycles (default: every cycle, or fewer so that at most {MAX_AUTO_FRAMES:,} "
                    "frames are drawn)")  # fmt: skip
     p.add_argument("--record-size", type=positive_int, metavar="PX",
-                   help=f"the longer side of a drawn frame in pixels (default {DEFAULT.size})")
+                   help=f"the longer side of the world in a drawn frame, in pixels (default {DEFAULT.size}); a "
+                   "panel with the text and the pattern is added under it")  # fmt: skip
     p.add_argument("--record-fps", type=positive_int, metavar="F",
                    help=f"frames per second of a GIF or MP4 (default {DEFAULT.fps})")
 

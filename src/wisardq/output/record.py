@@ -10,7 +10,7 @@ the run: only the drawn trail (:data:`TRAIL` poses) and the last :data:`HIT_MARK
   neither hides the robot; encoded by Pillow's GIF encoder frame by frame on a fixed palette
   (``GifImagePlugin.getheader``/``getdata``: Pillow's own ``save_all`` holds every frame in memory).
 - ``.mp4`` - the same frames, H.264 through the ffmpeg that ``imageio-ffmpeg`` ships.
-- ``.mcap`` - for Foxglove (or RViz through Foxglove's bridge): one message per frame on each of
+- ``.mcap`` - for Foxglove (not ROS 2 message types: RViz does not read it as is): one message per frame on each of
   :data:`TOPICS`, in Foxglove's protobuf schemas (``foxglove-schemas-protobuf``) where one fits and
   a JSON schema for the learner's side. A frame at cycle c is logged at ``c * CYCLE_NS``.
 
@@ -48,7 +48,7 @@ EVENT_CODES = {name: i for i, name in enumerate(EVENT_NAMES)}
 FORMATS = {
     ".gif": "an animated GIF (Pillow)",
     ".mp4": "an H.264 video (imageio-ffmpeg)",
-    ".mcap": "an MCAP log with Foxglove schemas (Foxglove, RViz)",
+    ".mcap": "an MCAP log in Foxglove's schemas (for Foxglove)",
 }
 MAX_AUTO_FRAMES = 1_000  # the default stride keeps a recording at most this long
 TRAIL = 2_000  # poses of the drawn trail (as wisardq view)
@@ -79,7 +79,7 @@ class RecordSpec:
 
     path: Path
     stride: int | None = None  # None: auto_stride(cycles)
-    size: int = 600  # the longer side of a drawn frame, pixels (GIF, MP4)
+    size: int = 600  # the longer side of the world in a drawn frame, pixels (GIF, MP4); the panel goes under it
     fps: int = 20  # frames per second of an animation
 
     @property
