@@ -72,11 +72,12 @@ def _alarm(signum, frame):
 def files(tmp_path_factory):
     """Files for the pools: a real run folder (knowledge, trace), a world, and broken ones."""
     root = tmp_path_factory.mktemp("fuzz-files")
+    env = pytest.MonkeyPatch()
+    env.setenv("SDL_VIDEODRIVER", "dummy")  # undone after this module's tests
     run = root / "run"
     # also compiles what the runs below need, outside their budget
     assert main(["run", "--cycles", "30", "--seed", "1", "--out", str(run), "--trace", "--quiet"]) == 0
     assert main(["run", "--robot", "ev3", "--cycles", "20", "--out", str(root / "run-ev3"), "--quiet"]) == 0
-    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     assert main(["view", "--cycles", "2", "--screenshot", str(root / "shot.png")]) == 0
     assert main(["worlds", "generate", "--seed", "3", "--out", str(root / "w.yaml")]) == 0
     (root / "empty").write_bytes(b"")
@@ -93,9 +94,10 @@ def files(tmp_path_factory):
     bad = [root / "empty", root / "junk.json", root / "list.json", root / "bad.yaml", root / "folder",
            root / "broken-knowledge.json", root / "missing", root / "no" / "such" / "x", "out.txt", "out.mp4",
            "/proc/version", "/dev/null"]
-    return {"paths": ([str(p) for p in good], [str(p) for p in bad]),
+    yield {"paths": ([str(p) for p in good], [str(p) for p in bad]),
             "worlds": ([*WORLDS[0], str(root / "w.yaml")], [*WORLDS[1], str(root / "bad.yaml"),
                                                              str(root / "empty")])}  # fmt: skip
+    env.undo()
 
 
 def _values(action: argparse.Action, files: dict) -> tuple[list[str], list[str]]:
