@@ -295,3 +295,21 @@ def test_the_recording_libraries_are_declared():
     assert {"pillow", "imageio-ffmpeg", "mcap", "mcap-protobuf-support", "foxglove-schemas-protobuf",
             "pygame"} <= names(project["dependencies"])  # fmt: skip
     assert "imageio" in names(project["optional-dependencies"]["test"])
+
+
+def test_a_run_without_a_drawn_recording_never_imports_pygame(tmp_path):
+    """Recording is opt-in: a plain run (or one into an MCAP file) pays nothing for the drawing."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from wisardq.cli import main\n"
+            "for extra in ([], ['--record', sys.argv[2]]):\n"
+            "    argv = ['run', '--cycles', '20', '--out', sys.argv[1] + str(len(extra)), '--quiet', *extra]\n"
+            "    assert main(argv) == 0\n"
+            "print('pygame' in sys.modules, 'wisardq.loop.live' in sys.modules)")  # fmt: skip
+    env = {k: v for k, v in os.environ.items() if k != "SDL_VIDEODRIVER"}
+    done = subprocess.run([sys.executable, "-c", code, str(tmp_path / "run"), str(tmp_path / "r.mcap")], env=env,
+                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False", "False"]
+    assert (tmp_path / "r.mcap").stat().st_size > 0

@@ -29,7 +29,7 @@ from contextlib import ExitStack, suppress
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any, Protocol
+from typing import IO, TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -37,11 +37,13 @@ from wisardq import __version__
 from wisardq.encoding import COLS, ROWS, encode_ev3, encode_sonar13
 from wisardq.errors import UsageError
 from wisardq.files import atomic
-from wisardq.loop.live import LiveRun
 from wisardq.robot import ACTIONS
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
+
+if TYPE_CHECKING:  # the live run imports pygame (its frames): a run without a drawn recording never needs it
+    from wisardq.loop.live import LiveRun
 
 EVENT_CODES = {name: i for i, name in enumerate(EVENT_NAMES)}
 
