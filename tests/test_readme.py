@@ -41,7 +41,7 @@ def test_the_quick_start_summary_is_what_make_runs_command_prints(tmp_path):
     out_at = command.index("--out")
     command[out_at + 1] = str(tmp_path / "env1")
     shown = subprocess.run([sys.executable, "-m", "wisardq", *command], capture_output=True, text=True, check=True)
-    excerpt = re.search(r"A fresh run on seed 0:\n\n```\n(.*?)```", README.read_text(), flags=re.S).group(1)
+    excerpt = re.search(r"A\s+fresh\s+run\s+on\s+seed\s+0:\s*```\n(.*?)```", README.read_text(), flags=re.S).group(1)
     printed = {" ".join(line.split()) for line in shown.stdout.splitlines()}
     for line in excerpt.strip().splitlines():
         assert " ".join(line.split()) in printed, line
