@@ -50,6 +50,21 @@ class WorldError(WisardqError, ValueError):
         self.problems = problems or []
 
 
+class RobotFileError(WisardqError, ValueError):
+    """A robot file (docs/robots.md) that cannot be used. ``problems`` holds (key path, line or None, what is wrong)."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        source: str | None = None,
+        problems: list[tuple[str, int | None, str]] | None = None,
+    ) -> None:
+        super().__init__(message)
+        self.source = source
+        self.problems = problems or []
+
+
 class ManifestDamaged(UsageError):
     """A folder's manifest that cannot be read or does not validate: the folder counts as not wisardq's."""
 

@@ -1,5 +1,5 @@
-"""The hostile-input corpus (issue 15, item 5): world files, knowledge files, checkpoints, sweep specs
-and special files, written to a folder, each with the command line (or loader) that reads it.
+"""The hostile-input corpus (issue 15, item 5): world files, robot files (issue 27), knowledge files,
+checkpoints, sweep specs and special files, written to a folder, each with the command line (or loader) that reads it.
 
 Deterministic: :func:`build` writes the same files and cases for the same seed. Hand-written cases
 (``must_refuse``) are inputs wisardq must refuse with exit 2; generated mutations of valid documents
@@ -30,7 +30,7 @@ CYCLES = "5"  # a valid input runs a few cycles only
 class Case:
     """One input and how to read it: ``cli`` runs ``wisardq ARGV`` in-process, ``spec`` calls load_spec."""
 
-    kind: str  # world | knowledge | checkpoint | sweep spec | special file
+    kind: str  # world | robot | knowledge | checkpoint | sweep spec | special file
     name: str
     how: str  # "cli" or "spec"
     argv: list[str]
@@ -151,6 +151,66 @@ def hostile_worlds() -> dict[str, str]:
         "walls a number": f"size: [100, 100]\nwalls: {MAX_POINTS}\n",
     }
     return out
+
+
+def base_robot() -> str:
+    """The issue's minimal robot file (issue 27): a thermometer-coded, noisy two-sonar robot."""
+    return (
+        "robot: my-bot\nradius_m: 0.12\nstep_m: 0.05\nspin_deg: 30\nsensors:\n"
+        "  - {kind: sonar, angle_deg: -90, range_m: 1.2, beam_deg: 10}\n"
+        "  - {kind: sonar, angle_deg: 0, range_m: 1.2, beam_deg: 10}\n"
+        "encoding: {kind: thermometer, levels: 4}\nnoise: {sigma_m: 0.02, dropout: 0.01}\n"
+    )
+
+
+def hostile_robots() -> dict[str, str]:
+    """Robot files wisardq must refuse (issue 27's list first, then YAML-level hostility)."""
+    from wisardq.sim.robot_file import MAX_SENSORS, ROBOTS_DIR
+
+    good = base_robot()
+    sonar = "  - {kind: sonar, angle_deg: 0, range_m: 1.0}\n"
+    head = good.split("sensors:")[0]
+    sonar13 = (ROBOTS_DIR / "sonar13.yaml").read_text(encoding="utf-8")
+    return {
+        "unknown key": good + "colour: red\n",
+        "unknown sensor key": good.replace("beam_deg: 10}", "beam_deg: 10, port: 3}", 1),
+        "negative range": good.replace("range_m: 1.2", "range_m: -1.2", 1),
+        "no sensors": head + "sensors: []\nencoding: {kind: thermometer, levels: 4}\n",
+        "10000 sensors": head + "sensors:\n" + sonar * 10_000 + "encoding: {kind: thermometer, levels: 4}\n",
+        f"{MAX_SENSORS + 1} sensors": head + "sensors:\n" + sonar * (MAX_SENSORS + 1)
+        + "encoding: {kind: thermometer, levels: 1}\n",
+        "0 levels": good.replace("levels: 4", "levels: 0"),
+        "too many bits for the kernel": head + "sensors:\n" + sonar * 20
+        + "encoding: {kind: thermometer, levels: 64}\n",
+        "touch on table1": sonar13.replace("  - {kind: sonar, angle_deg: 0,", "  - {kind: touch, angle_deg: 0,"),
+        "table1 on two sonars": good.replace("kind: thermometer, levels: 4", "kind: table1"),
+        "unknown encoding": good.replace("kind: thermometer", "kind: fourier"),
+        "unknown sensor kind": good.replace("kind: sonar", "kind: lidar", 1),
+        "range nan": good.replace("range_m: 1.2", "range_m: .nan", 1),
+        "range inf": good.replace("range_m: 1.2", "range_m: .inf", 1),
+        "range a string": good.replace("range_m: 1.2", "range_m: far", 1),
+        "levels a float": good.replace("levels: 4", "levels: 4.5"),
+        "levels 10^9": good.replace("levels: 4", "levels: 1000000000"),
+        "beam 360": good.replace("beam_deg: 10", "beam_deg: 360", 1),
+        "dropout 2": good.replace("dropout: 0.01", "dropout: 2"),
+        "sigma negative": good.replace("sigma_m: 0.02", "sigma_m: -0.02"),
+        "step over the diameter": good.replace("step_m: 0.05", "step_m: 0.3"),
+        "radius zero": good.replace("radius_m: 0.12", "radius_m: 0"),
+        "no encoding": good.replace("encoding: {kind: thermometer, levels: 4}\n", ""),
+        "hit teleport": good + "hit: teleport\n",
+        "cuts not increasing": good.replace("levels: 4", "cuts_m: [0.5, 0.2]"),
+        "billion laughs": good + _bomb(),
+        "duplicate key": good + "radius_m: 0.2\n",
+        "python tag": good + "description: !!python/object/apply:os.system ['touch /tmp/wisardq-fuzz-pwned']\n",
+        "nested 5000 flow": good + "description: " + "[" * 5000 + "]" * 5000 + "\n",
+        "two documents": good + "---\n" + good,
+        "a list": "- robot\n",
+        "empty": "",
+        "NUL byte": good + "\x00\n",
+        "not UTF-8": good + "description: \udcff\n",
+        "huge integer": good.replace("levels: 4", "levels: " + "9" * 5000),
+        "over the size limit": good + "#" + "x" * 1_000_001 + "\n",
+    }
 
 
 def hostile_knowledge(base: dict[str, Any]) -> dict[str, str]:
@@ -374,6 +434,11 @@ def build(root: Path, seed: int = SEED, mutations: int = 60) -> list[Case]:
         inputs = [path] if Path(path).is_file() and not Path(path).is_symlink() else []
         cases.append(Case(kind, name, "cli", argv, inputs, out, must_refuse))
 
+    def robot_case(name: str, path: str, must_refuse: bool = True) -> None:
+        """A robot file is read by ``wisardq robots show`` (it prints the file once it loads)."""
+        inputs = [path] if Path(path).is_file() and not Path(path).is_symlink() else []
+        cases.append(Case("robot", name, "cli", ["robots", "show", path], inputs, None, must_refuse))
+
     worlds = root / "worlds"
     for name, text in hostile_worlds().items():
         run_case("world", name, "--world", _write(worlds / f"{_slug(name)}.yaml", text))
@@ -381,6 +446,14 @@ def build(root: Path, seed: int = SEED, mutations: int = 60) -> list[Case]:
     for i in range(mutations * 2):
         text = mutate_text(rng, world_text)
         run_case("world", f"mutation {i}", "--world", _write(worlds / f"mutation-{i}.yaml", text), False)
+
+    robots = root / "robots"
+    for name, text in hostile_robots().items():
+        robot_case(name, _write(robots / f"{_slug(name)}.yaml", text))
+    robot_base, robot_rng = base_robot(), random.Random(seed + 27)  # its own stream: the other mutations stay
+    for i in range(mutations):
+        text = mutate_text(robot_rng, robot_base)
+        robot_case(f"mutation {i}", _write(robots / f"mutation-{i}.yaml", text), False)
 
     base = base_knowledge()
     kdir = root / "knowledge"
@@ -456,6 +529,7 @@ def build(root: Path, seed: int = SEED, mutations: int = 60) -> list[Case]:
     for name, path in special.items():
         run_case("special file", f"{name} as a world", "--world", path)
         run_case("special file", f"{name} as knowledge", "--knowledge", path)
+        cases.append(Case("special file", f"{name} as a robot", "cli", ["robots", "show", path], [], None))
         cases.append(Case("special file", f"{name} as a sweep spec", "spec", [path], []))
         folder = cdir / f"special-{_slug(name)}"
         folder.mkdir(parents=True)

@@ -35,7 +35,7 @@ def test_nothing_crashes_hangs_or_runs_out_of_memory(results):
 
 def test_every_hand_written_input_is_refused_with_exit_2_naming_the_file(results):
     hand = [r for r in results if r["must_refuse"]]
-    assert {r["kind"] for r in hand} == {"world", "knowledge", "checkpoint", "sweep spec", "special file"}
+    assert {r["kind"] for r in hand} == {"world", "robot", "knowledge", "checkpoint", "sweep spec", "special file"}
     not_refused = [(r["kind"], r["name"], r["outcome"]) for r in hand if r["outcome"] != "refused"]
     assert not not_refused
     unnamed = [(r["kind"], r["name"], r["message"][:120]) for r in hand if not r["names_input"]]

@@ -25,6 +25,7 @@ COMMANDS = {
     "view": "live pygame window of a learning run",
     "reproduce": "run every paper experiment over many seeds and write REPORT.md",
     "worlds": "list the built-in worlds (or describe world files)",
+    "robots": "list the built-in robot files (or print one as YAML)",
     "bench": "benchmark the simulator, the learners and the peers; print a table",
     "sweep": "sweep parameters over seeds and worlds (locally or on Ray); report a sweep table",
     "serve": "serve a simulated robot over TCP (JSON lines) for brick controllers",

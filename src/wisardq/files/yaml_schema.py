@@ -66,7 +66,9 @@ class Problems:
         return None
 
     def add(self, path: KeyPath, what: str) -> None:
-        self.items.append((fmt_path(path), self.line_of(path), what))
+        item = (fmt_path(path), self.line_of(path), what)
+        if item not in self.items:  # e.g. a shared key checked for each item that uses it
+            self.items.append(item)
 
     def raise_if_any(self) -> None:
         if not self.items:
@@ -135,7 +137,7 @@ def parse_document(
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc)
+        problem = " ".join((getattr(exc, "problem", None) or str(exc)).split())  # one line (a reader error has two)
         raise error(f"{source}{where}: not valid YAML: {problem}", source, []) from None
     except ValueError as exc:  # a scalar YAML cannot convert, e.g. an integer of 5,000 digits
         raise error(f"{source}: not valid YAML: {str(exc)[:100]}", source, []) from None
