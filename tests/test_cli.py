@@ -65,7 +65,7 @@ def test_knowledge_carries_to_a_new_world(tmp_path):
         (["run", "--cycles", "-5"], "expected a positive integer, got -5"),
         (["run", "--world", "atlantis"], "atlantis"),
         (["run", "--seed", "x"], "integer seed"),
-        (["run", "--robot", "hexapod"], "invalid choice"),
+        (["run", "--robot", "hexapod"], "unknown robot 'hexapod': not a built-in robot"),
         (["run", "--preset", "paper-ev3"], "preset 'paper-ev3' is for robot 'ev3'"),
         (["run", "--knowledge", "missing.json"], "no such knowledge file"),
     ],

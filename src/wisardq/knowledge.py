@@ -13,6 +13,8 @@ Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
     intrinsic   (with reward) the intrinsic reward's weights {block, place, cell_m, novelty, decay, slots}
     rng         {autowisard: "0x<16 hex>", qlearning: "0x<16 hex>"}
     preset      (optional) name of the preset the agent was first configured from, e.g. "paper-sim"
+    robot_file  (optional, issue 27) {name, digest} of the robot file the agent learned on (docs/robots.md);
+                absent for the paper's built-in sonar13 and ev3, whose files are today's byte for byte
     settings    (optional) the ``SECTION.FIELD: value`` changes to that preset (``--set``), {} for none
 
 Readable with nothing but a JSON parser (Python 3.5's ``json``, a few lines of Java). Loading
@@ -60,6 +62,8 @@ MAX_REWARD = 1e6
 
 TOP_KEYS = frozenset({"format", "version", "robot", "encoder", "autowisard", "qlearning", "rng"})
 ORIGIN_KEYS = frozenset({"preset", "settings"})  # optional: what the agent was learned with
+ROBOT_FILE_KEYS = frozenset({"robot_file"})  # optional: the robot file it learned on (absent: the paper's)
+RobotIdentity = tuple[str, str] | None  # (name, digest) of a robot file; None: the paper's built-in robot
 # optional: beyond the paper's pairing (absent for it, so the brick controllers read the file)
 PAIRING_KEYS = frozenset({"reward", "intrinsic", "state_maker", "state_options", "learner", "learner_options",
                           "states"})  # fmt: skip
@@ -67,9 +71,13 @@ PAIRING_KEYS = frozenset({"reward", "intrinsic", "state_maker", "state_options",
 
 # -- writing ------------------------------------------------------------------------------------
 def to_dict(
-    agent: SelfLearningAgent, preset: str | None = None, settings: dict[str, Any] | None = None
+    agent: SelfLearningAgent,
+    preset: str | None = None,
+    settings: dict[str, Any] | None = None,
+    robot_file: RobotIdentity = None,
 ) -> dict[str, Any]:
-    """The knowledge dict; with ``preset`` (or ``settings``) it records what the agent was learned with."""
+    """The knowledge dict; with ``preset`` (or ``settings``) it records what the agent was learned with,
+    with ``robot_file`` the robot it learned on."""
     q, cfg = agent.q, agent.config
     if isinstance(agent.states, AutoWiSARD):
         aw = agent.states
@@ -105,7 +113,11 @@ def to_dict(
             **({"learner_state": q.extra_state()} if cfg.learner != "q" else {}),
         },
         "rng": rng,
-    } | _pairing_keys(cfg) | _origin_keys(preset, settings)
+    } | _pairing_keys(cfg) | _origin_keys(preset, settings) | _robot_file_keys(robot_file)
+
+
+def _robot_file_keys(robot_file: RobotIdentity) -> dict[str, Any]:
+    return {} if robot_file is None else {"robot_file": {"name": robot_file[0], "digest": robot_file[1]}}
 
 
 def _pairing_keys(cfg: AgentConfig) -> dict[str, Any]:
@@ -141,9 +153,10 @@ def save(
     *,
     preset: str | None = None,
     settings: dict[str, Any] | None = None,
+    robot_file: RobotIdentity = None,
 ) -> None:
-    """Write the agent's knowledge atomically; ``preset`` and ``settings`` are recorded when given."""
-    write_atomic(path, dumps(to_dict(agent, preset, settings)), staging)
+    """Write the agent's knowledge atomically; ``preset``, ``settings`` and ``robot_file`` are recorded when given."""
+    write_atomic(path, dumps(to_dict(agent, preset, settings, robot_file)), staging)
 
 
 # -- reading ------------------------------------------------------------------------------------
@@ -176,8 +189,10 @@ def read(path: str | Path) -> dict[str, Any]:
 def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearningAgent:
     """Validate a knowledge dict and rebuild the agent that wrote it."""
     ck = _Checker(source)
-    top = ck.obj(data, "(top level)", TOP_KEYS | ORIGIN_KEYS | PAIRING_KEYS, optional=ORIGIN_KEYS | PAIRING_KEYS)
+    optional = ORIGIN_KEYS | PAIRING_KEYS | ROBOT_FILE_KEYS
+    top = ck.obj(data, "(top level)", TOP_KEYS | optional, optional=optional)
     origin(top, source)
+    robot_identity(top, source)
     if top["format"] != FORMAT:
         raise ck.fail("format", repr(FORMAT), top["format"])
     if isinstance(top["version"], bool) or not isinstance(top["version"], int) or top["version"] != VERSION:
@@ -365,6 +380,38 @@ def origin(data: dict[str, Any], source: str = "<knowledge>") -> tuple[str | Non
     return preset, dict(raw)
 
 
+MAX_NAME = 200
+
+
+def robot_identity(data: dict[str, Any], source: str = "<knowledge>") -> RobotIdentity:
+    """The robot file the knowledge was learned on, (name, digest), or None (the paper's built-in robot)."""
+    if "robot_file" not in data:
+        return None
+    ck = _Checker(source)
+    raw = ck.obj(data["robot_file"], "robot_file", {"name", "digest"})
+    name, digest = raw["name"], raw["digest"]
+    if not (isinstance(name, str) and 0 < len(name) <= MAX_NAME):
+        raise ck.fail("robot_file.name", "the robot's name (a non-empty string)", name)
+    if not (isinstance(digest, str) and digest.startswith("sha256:") and len(digest) == 71):
+        raise ck.fail("robot_file.digest", '"sha256:" and 64 hex digits', digest)
+    return name, digest
+
+
+def check_robot(path: str | Path, learned: RobotIdentity, learned_kind: str, run: RobotIdentity,
+                run_kind: str) -> None:  # fmt: skip
+    """Refuse knowledge learned on another robot than the run's, by name (a paper robot is named by its
+    kind; the same name with another definition is another robot too: its digest differs)."""
+    was = learned_kind if learned is None else learned[0]
+    now = run_kind if run is None else run[0]
+    if was != now:
+        raise KnowledgeError(f"{path}: robot_file: learned on robot {was!r}, not on {now!r} (the robot of this run): "
+                             "a knowledge file runs on the robot it was learned on")  # fmt: skip
+    if learned != run:
+        assert learned is not None and run is not None
+        raise KnowledgeError(f"{path}: robot_file.digest: learned on robot {was!r} defined as {learned[1]}, but this "
+                             f"run's {now!r} is {run[1]}: the robot file has changed")  # fmt: skip
+
+
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
     keys = {"input_bits", "tuple_size", "w_min", "w_max", "theta", "partial", "max_classes", "seed",
             "rams", "w_min_count", "w_max_count", "score"}  # fmt: skip
@@ -428,19 +475,25 @@ def _load_mapping(ck: _Checker, d: object, out: np.ndarray, input_bits: int) -> 
     out[:] = np.array(flat, dtype=np.int64).reshape(out.shape)
 
 
-def load(path: str | Path, robot: str | None = None) -> SelfLearningAgent:
-    """Load and validate a knowledge file; ``robot`` (if given) must match the file's robot."""
-    return load_with_origin(path, robot)[0]
+def load(path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None) -> SelfLearningAgent:
+    """Load and validate a knowledge file; ``robot`` (if given) must match the file's robot kind, and the
+    robot file it was learned on must be ``robot_file`` (:func:`check_robot`)."""
+    return load_with_origin(path, robot, robot_file)[0]
 
 
 def load_with_origin(
-    path: str | Path, robot: str | None = None
+    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None
 ) -> tuple[SelfLearningAgent, str | None, dict[str, Any]]:
     """:func:`load`, and the preset and settings the file records (:func:`origin`)."""
     data = read(path)
     agent = from_dict(data, str(path))
-    if robot is not None and agent.config.robot != robot:
-        raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got {agent.config.robot!r}")
+    if robot is not None:
+        learned = robot_identity(data, str(path))
+        if learned is not None or robot_file is not None:  # a robot file on either side: told apart by name
+            check_robot(path, learned, agent.config.robot, robot_file, robot)
+        if agent.config.robot != robot:
+            raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got "
+                                 f"{agent.config.robot!r}")  # fmt: skip
     return (agent, *origin(data, str(path)))
 
 

@@ -23,6 +23,7 @@ from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
 from wisardq.rng import derive_seed
 from wisardq.sim.robot import SimRobot
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World, WorldError, load_world
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
@@ -84,13 +85,15 @@ def make_robot(
     seed: int,
     robot_params: dict[str, Any] | None = None,
     preset_name: str | None = None,
+    robot_def: RobotDef | None = None,
 ) -> SimRobot:
     """The simulated robot of a run with this seed (its start pose draws from stream 3).
 
-    The body is the preset's (:func:`~wisardq.config.presets.preset_body`, e.g. nav's beam sonars) with
-    ``robot_params`` on top.
+    The body is the robot file's (``robot_def``; none: the paper's built-in one), then the preset's
+    (:func:`~wisardq.config.presets.preset_body`, e.g. nav's beam sonars), then ``robot_params`` on top.
     """
-    params = {**preset_body(preset_name), **(robot_params or {})}
+    body = robot_def.body() if robot_def is not None else {}
+    params = {**body, **preset_body(preset_name), **(robot_params or {})}
     try:
         return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **params)
     except WorldError:
@@ -105,6 +108,7 @@ def make_agent(
     seed: int,
     knowledge_in: str | Path | None,
     config: AgentConfig | None = None,
+    robot_def: RobotDef | None = None,
 ) -> tuple[SelfLearningAgent, str]:
     """A fresh agent from a preset (or an explicit config), or one that continues from a knowledge file."""
     name = preset_name or DEFAULT_PRESET[robot_kind]
@@ -115,7 +119,8 @@ def make_agent(
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:
-        return knowledge.load(knowledge_in, robot=robot_kind), name
+        identity = robot_def.identity if robot_def is not None else None
+        return knowledge.load(knowledge_in, robot=robot_kind, robot_file=identity), name
     return SelfLearningAgent(cfg.with_seed(seed)), name
 
 
@@ -181,14 +186,27 @@ class RobotRun:
 class Session:
     """Runs in progress: B robots advanced chunk by chunk, which a checkpoint can save and resume."""
 
-    def __init__(self, world: World, robot_runs: list[RobotRun], cycles: int, done: int = 0) -> None:
+    def __init__(self, world: World, robot_runs: list[RobotRun], cycles: int, done: int = 0,
+                 robot_def: RobotDef | None = None) -> None:  # fmt: skip
         """One :class:`RobotRun` per robot; a robot's ``trace`` holds every cycle, its ``tally`` only what
-        metrics.json and the figures need, in memory that does not grow with ``cycles``."""
+        metrics.json and the figures need, in memory that does not grow with ``cycles``. ``robot_def`` is
+        the robot file they were built from (None: the paper's built-in robot of their kind)."""
         self.world, self.robot_runs = world, robot_runs
+        self.robot_def = robot_def
         self.cycles, self.done = cycles, done
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
         # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
         self.arrays = AgentArrays.stack(self.agents, self.robots) if all(a.fused for a in self.agents) else None
+
+    @property
+    def robot_identity(self) -> knowledge.RobotIdentity:
+        """(name, digest) of the robot file, which knowledge.json records; None for a paper robot."""
+        return None if self.robot_def is None else self.robot_def.identity
+
+    @property
+    def robot_name(self) -> str | None:
+        """The robot file's name (metrics.json's ``robot``); None: the robots' kind."""
+        return None if self.robot_def is None else self.robot_def.name
 
     @property
     def robots(self) -> list[SimRobot]:
@@ -211,18 +229,22 @@ class Session:
         config: AgentConfig | None = None,
         robot_params: dict[str, Any] | None = None,
         streamed: bool = False,
+        robot_def: RobotDef | None = None,
     ) -> Session:
-        """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace."""
+        """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace.
+        ``robot_def`` is the robot file the robots are built from (None: the paper's built-in ``robot_kind``)."""
         if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
             raise UsageError(f"cycles must be an integer in [1, {MAX_CYCLES:.0e}], got {cycles!r}")
         if not seeds:
             raise UsageError("at least one seed is needed")
         starts = knowledge_in or [None] * len(seeds)
-        made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
+        made = [make_agent(robot_kind, preset_name, s, k, config, robot_def)
+                for s, k in zip(seeds, starts, strict=True)]
         agents = [a for a, _ in made]
         for a, k in zip(agents, starts, strict=True):
             knowledge.check_room_to_run(a, cycles, str(k) if k is not None else "--cycles")  # nothing can wrap
-        robots = [make_robot(world, robot_kind, s, robot_params, n) for s, (_, n) in zip(seeds, made, strict=True)]
+        robots = [make_robot(world, robot_kind, s, robot_params, n, robot_def)
+                  for s, (_, n) in zip(seeds, made, strict=True)]
         before = [a.n_states for a in agents]
         for a in agents:
             a.state = -1  # a new run starts from a new reading, whatever was learned before
@@ -234,7 +256,7 @@ class Session:
                      RunTally.for_run(cycles, world, r.radius_m, a.max_score) if streamed else None)
             for r, (a, n), s, b in zip(robots, made, seeds, before, strict=True)
         ]  # fmt: skip
-        return cls(world, runs, cycles)
+        return cls(world, runs, cycles, robot_def=robot_def)
 
     @property
     def finished(self) -> bool:

@@ -37,6 +37,7 @@ from wisardq.files import atomic, manifest, safe_read
 from wisardq.loop.session import MAX_CYCLES, RobotRun, Session, resolve_world
 from wisardq.loop.tally import MAX_HIT_POINTS, RunTally
 from wisardq.sim.robot import SimRobot
+from wisardq.sim.robot_file import load_robot
 
 CHECKPOINT = "checkpoint.json"
 FORMAT = "wisardq-checkpoint"
@@ -91,7 +92,7 @@ def save(folder: Path, session: Session, args: RunArgs, staging: Path | None = N
         "state": agent.state,
         "states_before": run.states_before,
         "preset": run.preset,
-        "knowledge": knowledge.to_dict(agent),
+        "knowledge": knowledge.to_dict(agent, robot_file=session.robot_identity),
         **({"intrinsic": agent.intrinsic.to_dict()} if agent.intrinsic is not None else {}),
     }
     atomic.write_text(folder / CHECKPOINT, json.dumps(doc, allow_nan=False) + "\n", staging)
@@ -119,7 +120,7 @@ class _Args(_Strict):
     """The arguments of the ``wisardq run`` that wrote the checkpoint (what ``--resume`` reruns)."""
 
     world: Annotated[str, Field(min_length=1, max_length=4096)]
-    robot: Literal["sonar13", "ev3"]
+    robot: Annotated[str, Field(min_length=1, max_length=4096)]  # a built-in robot's name or a robot file, as given
     preset: str | None
     cycles: _Cycles
     seed: _Seed
@@ -237,8 +238,15 @@ def load(folder: Path) -> tuple[Session, RunArgs]:
     """
     path, doc = _document(folder)
     agent = knowledge.from_dict(doc.knowledge, f"{path}: knowledge")
-    if agent.config.robot != doc.args.robot:
+    robot_def = load_robot(doc.args.robot)  # a robot file that no longer loads: RobotFileError, naming it
+    kind = robot_def.builtin_kind
+    if kind is None:
+        raise UsageError(f"{path}: args.robot: {doc.args.robot!r} needs the general sensor model, which --resume "
+                         "does not have yet")  # fmt: skip
+    if agent.config.robot != kind:
         raise UsageError(f"{path}: knowledge.robot: {agent.config.robot!r}, but args.robot is {doc.args.robot!r}")
+    knowledge.check_robot(f"{path}: knowledge", knowledge.robot_identity(doc.knowledge, f"{path}: knowledge"),
+                          agent.config.robot, robot_def.identity, kind)  # fmt: skip
     k = agent.n_states
     # the loop's state indexes the Q-table and AutoWiSARD's classes in the kernels: -1 (no reading yet)
     # only before the first cycle, else one of the carried knowledge's states
@@ -255,8 +263,8 @@ def load(folder: Path) -> tuple[Session, RunArgs]:
         raise UsageError(f"{path}: pose: expected a point inside world {world.name} "
                          f"({world.width} x {world.height} m), got {doc.pose}")  # fmt: skip
     try:
-        setting = check_mapping(doc.args.settings, doc.args.robot)  # wisardq run --set
-        robot = SimRobot(world, doc.args.robot, pose=(x, y, heading), **robot_params(setting, doc.preset))
+        setting = check_mapping(doc.args.settings, kind)  # wisardq run --set
+        robot = SimRobot(world, kind, pose=(x, y, heading), **{**robot_def.body(), **robot_params(setting, doc.preset)})
     except (ValueError, TypeError) as e:
         raise UsageError(f"{path}: args.settings / pose: {e}") from None
     tally = _tally(folder, doc, RunTally.for_run(doc.cycles, world, robot.radius_m, agent.max_score),
@@ -270,7 +278,7 @@ def load(folder: Path) -> tuple[Session, RunArgs]:
             raise UsageError(str(e)) from None
     agent.state = doc.state
     session = Session(world, [RobotRun(robot, agent, doc.preset, doc.args.seed, doc.states_before, tally=tally)],
-                      doc.cycles, doc.done)  # fmt: skip
+                      doc.cycles, doc.done, robot_def)  # fmt: skip
     return session, RunArgs(**doc.args.model_dump())
 
 

@@ -71,6 +71,7 @@ def from_tally(
     states_before: int,
     world_name: str,
     elapsed_s: float | None = None,
+    robot_name: str | None = None,
 ) -> dict[str, Any]:
     """metrics.json of a run from its tally (the run may have been any length: nothing here grows with it)."""
     cycles = t.cycles
@@ -78,7 +79,7 @@ def from_tally(
     states = int(agent.n_states)
     m: dict[str, Any] = {
         "world": world_name,
-        "robot": robot.kind,
+        "robot": robot_name or robot.kind,  # a robot file's name (issue 27); the paper's are their kinds
         "preset": preset,
         "seed": seed,
         "cycles": cycles,

@@ -53,6 +53,7 @@ from wisardq.output.runfolder import (
     replacing_folder,
 )
 from wisardq.output.trace_stream import TraceWriter
+from wisardq.sim.robot_file import RobotDef, load_robot
 from wisardq.sim.world import World
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
@@ -66,7 +67,7 @@ class RunRequest:
     """What one run is: the options of ``wisardq run`` (a ``None`` is that option left out)."""
 
     world: str | None = None  # a built-in world's name or a YAML path (None: env1 for sonar13, ev3-arena for ev3)
-    robot: str = "sonar13"
+    robot: str = "sonar13"  # a built-in robot's name (wisardq robots) or a robot file (docs/robots.md)
     preset: str | None = None  # None: the robot's paper preset (or a knowledge file's own)
     cycles: int | None = None  # None: 500 for sonar13, 250 for ev3
     seed: int = 0
@@ -138,7 +139,8 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     world, run = session.world, session.robot_runs[0]
     robot, agent, tally = run.robot, run.agent, run.tally
     assert tally is not None  # a streamed session
-    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}))
+    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}),
+                   robot_file=session.robot_identity)  # fmt: skip
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
     x = metrics.curve_points(m["cycles"])
@@ -169,26 +171,42 @@ def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
     return out
 
 
-def given_settings(request: RunRequest) -> S.Setting:
+def robot_of(request: RunRequest) -> RobotDef:
+    """The run's robot file (a built-in by name, or a YAML path); RobotFileError (exit 2) naming file, line and key."""
+    return load_robot(request.robot)
+
+
+def robot_kind(robot_def: RobotDef) -> str:
+    """The body and encoder kind the run builds for the robot file."""
+    kind = robot_def.builtin_kind
+    if kind is None:
+        raise UsageError(f"robot {robot_def.name!r} ({robot_def.source}): its {robot_def.encoding} encoding needs the "
+                         "general sensor model, which wisardq run does not have yet")  # fmt: skip
+    return kind
+
+
+def given_settings(request: RunRequest, kind: str) -> S.Setting:
     """The run's ``settings`` and ``reward`` as one setting (ValueError naming a wrong key or value)."""
-    return S.parse_assignments(S.with_reward(list(request.settings), request.reward), request.robot)
+    return S.parse_assignments(S.with_reward(list(request.settings), request.reward), kind)
 
 
-def preset_name(request: RunRequest) -> str:
+def preset_name(request: RunRequest, kind: str) -> str:
     """The preset the run names, or its robot's paper preset."""
-    return str(request.preset or DEFAULT_PRESET[request.robot])
+    return str(request.preset or DEFAULT_PRESET[kind])
 
 
-def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:
+def resolve_settings(request: RunRequest, world: World,
+                     robot_def: RobotDef) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
     """(preset recorded, settings recorded, agent config or None from knowledge, robot parameters) of a run.
 
     Raises UsageError (or KnowledgeError) naming the key and what was expected, before any work.
     """
+    kind = robot_kind(robot_def)
     try:
-        given = given_settings(request)
+        given = given_settings(request, kind)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    name, robot, source = preset_name(request), request.robot, request.knowledge
+    name, robot, source = preset_name(request, kind), kind, request.knowledge
     if PRESETS[name].robot != robot:
         raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {robot!r}")
     if source is None:
@@ -196,7 +214,7 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
         if problem is not None:
             raise UsageError(f"--set {S.describe(given)}: refused: {problem}")
         return name, given, S.agent_config(PRESETS[name], given), S.robot_params(given)
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot)
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot, robot_file=robot_def.identity)
     try:
         learned = S.check_mapping(raw, robot)
     except ValueError as e:
@@ -223,7 +241,7 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
     return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
-def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
+def compile_ahead_for(request: RunRequest, kind: str) -> compile_ahead.LearnAhead:
     """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
 
     Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
@@ -232,7 +250,7 @@ def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
     if request.knowledge is not None:
         return compile_ahead.LearnAhead()
     try:
-        config = S.agent_config(PRESETS[preset_name(request)], given_settings(request))
+        config = S.agent_config(PRESETS[preset_name(request, kind)], given_settings(request, kind))
     except (ValueError, KeyError):
         return compile_ahead.LearnAhead()
     return compile_ahead.start_for(config)
@@ -254,24 +272,27 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None) -> RunResul
     ``stop`` (e.g. :class:`wisardq.cli.stopping.StopRequests`) may end the run early, with a
     checkpoint: status ``"stopped"``.
     """
-    ahead = compile_ahead_for(request)
-    world_name = request.world or DEFAULT_WORLD[request.robot]
+    robot_def = robot_of(request)
+    kind = robot_kind(robot_def)
+    ahead = compile_ahead_for(request, kind)
+    world_name = request.world or DEFAULT_WORLD[kind]
     world = resolve_world(world_name)
-    cycles = request.cycles or DEFAULT_CYCLES[request.robot]
-    out = Path(request.out) if request.out else default_run_folder(world.name, request.robot, request.seed)
+    cycles = request.cycles or DEFAULT_CYCLES[kind]
+    out = Path(request.out) if request.out else default_run_folder(world.name, robot_def.name, request.seed)
     check_target(out, request.overwrite)  # fail before the work, not after
-    resolved = resolve_settings(request, world)
+    resolved = resolve_settings(request, world, robot_def)
     with held(out, request.overwrite):  # one writer per folder, from here to the final rename
-        return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop())
+        return start(request, robot_def, world_name, world, cycles, out, ahead, resolved, stop or NeverStop())
 
 
-def start(request: RunRequest, world_name: str, world: World, cycles: int, out: Path, ahead: compile_ahead.LearnAhead,
-          resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]], stop: StopFlag) -> RunResult:
+def start(request: RunRequest, robot_def: RobotDef, world_name: str, world: World, cycles: int, out: Path,
+          ahead: compile_ahead.LearnAhead, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]],
+          stop: StopFlag) -> RunResult:  # fmt: skip
     """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
     label, setting, config, robot_params = resolved
-    session = Session.start(world, request.robot, cycles, [request.seed], preset_name=request.preset,
+    session = Session.start(world, robot_kind(robot_def), cycles, [request.seed], preset_name=request.preset,
                             knowledge_in=[request.knowledge], config=config, robot_params=robot_params,
-                            streamed=True)  # fmt: skip
+                            streamed=True, robot_def=robot_def)  # fmt: skip
     ahead.finish(session.world.index, session.arrays)
     session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
     source = None if request.knowledge is None else str(request.knowledge)
@@ -342,7 +363,8 @@ def advance_and_finish(session: Session, place: Place, saved: RunArgs, progress:
         assert run.tally is not None  # a streamed session
         m = with_settings(metrics.from_tally(run.tally, run.robot, run.agent, preset=run.preset, seed=run.seed,
                                              states_before=run.states_before, world_name=saved.world,
-                                             elapsed_s=elapsed), saved.settings)  # fmt: skip
+                                             elapsed_s=elapsed, robot_name=session.robot_name),
+                          saved.settings)  # fmt: skip
         finish(session, place, m)
     return RunResult("stopped-at-end" if stop.requested else "finished", place.out, session.done, session.cycles, m)
 
@@ -432,7 +454,7 @@ def rescue_knowledge(session: Session, place: Place, saved: RunArgs) -> Path | N
             else:
                 session.sync()
                 knowledge.save(target, session.agents[0], preset=session.robot_runs[0].preset,
-                               settings=saved.settings)  # fmt: skip
+                               settings=saved.settings, robot_file=session.robot_identity)  # fmt: skip
             return target
         except FileExistsError:
             continue

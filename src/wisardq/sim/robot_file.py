@@ -39,6 +39,7 @@ problem is a :class:`~wisardq.errors.RobotFileError` naming the file, line and k
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -245,6 +246,25 @@ class RobotDef:
         """sha256 of :meth:`definition` as canonical JSON: the same robot whatever its file's layout."""
         text = json.dumps(self.definition(), sort_keys=True, separators=(",", ":"))
         return "sha256:" + hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+    @property
+    def paper(self) -> bool:
+        """True for the paper's own robots exactly (the built-in ``sonar13`` and ``ev3`` files): their runs
+        are today's to the byte, so nothing about the robot file is recorded beyond the robot kind."""
+        kind = self.builtin_kind
+        return kind is not None and self.name == kind and self.digest == _builtin_digest(kind)
+
+    @property
+    def identity(self) -> tuple[str, str] | None:
+        """(name, digest) a knowledge file records to tell this robot from others; None for a :attr:`paper` one."""
+        return None if self.paper else (self.name, self.digest)
+
+    def body(self) -> dict[str, Any]:
+        """The :class:`~wisardq.sim.robot.SimRobot` keywords of a Table 1 / Table 4 robot, its kind left out:
+        empty for a :attr:`paper` robot, whose body is the simulator's defaults (sim/params.py)."""
+        if self.paper:
+            return {}
+        return {k: v for k, v in self.sim_params().items() if k != "kind"}
 
     def sim_params(self) -> dict[str, Any]:
         """The :class:`~wisardq.sim.robot.SimRobot` keywords of a Table 1 / Table 4 robot (its kind included)."""
@@ -454,6 +474,11 @@ def _check_table(spec: _Spec, problems: Problems) -> None:
 
 
 # -------------------------------------------------------------------------------------- loading
+
+
+@functools.cache
+def _builtin_digest(name: str) -> str:
+    return load_robot(name).digest
 
 
 def builtin_robots() -> list[str]:

@@ -27,10 +27,11 @@ from typing import Any
 from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
 from wisardq.cli.stopping import StopRequests, exit_code
-from wisardq.config.presets import PRESETS, ROBOTS
+from wisardq.config.presets import PRESETS
 from wisardq.errors import UsageError
 from wisardq.output.single_run import RunRequest, RunResult, resume_folder, run_to_folder
 from wisardq.rl.intrinsic import REWARD_MODES
+from wisardq.sim.robot_file import builtin_robots
 
 
 def add_parser(sub: Any) -> None:
@@ -41,7 +42,9 @@ def add_parser(sub: Any) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
-    p.add_argument("--robot", choices=ROBOTS, default="sonar13", help="robot body and sensors (default sonar13)")
+    p.add_argument("--robot", default="sonar13", metavar="NAME|FILE.yaml",
+                   help="robot body, sensors and encoding: a built-in robot (wisardq robots: "
+                   f"{', '.join(builtin_robots())}) or a robot file (docs/robots.md); default sonar13")  # fmt: skip
     p.add_argument("--preset", choices=sorted(PRESETS), help="learning preset (default: the robot's paper preset)")
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the whole run (default 0)")
