@@ -122,3 +122,52 @@ def test_a_stopped_run_of_a_robot_file_resumes_on_it_exactly(tmp_path):
     assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
     assert resume_folder(tmp_path / "cut").status == "finished"
     assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()
+
+
+def window(curve: list[int], first: int, last: int) -> int:
+    """What a cumulative curve (one point per cycle) gained over cycles first + 1 .. last."""
+    return curve[last - 1] - (curve[first - 1] if first else 0)
+
+
+def test_sonar13_fine_learns_under_nav_and_the_same_seed_is_the_same_run(tmp_path):
+    args = ("--robot", "sonar13-fine", "--preset", "nav", "--cycles", "20000")
+    for name, seed in (("a", "0"), ("b", "0"), ("c", "1")):
+        assert main(["run", *args, "--seed", seed, "--out", str(tmp_path / name), "--quiet"]) == 0
+    k = json.loads((tmp_path / "a" / "knowledge.json").read_text())
+    assert k["robot"] == "file" and k["robot_file"]["name"] == "sonar13-fine"
+    assert k["autowisard"]["config"]["input_bits"] == 104 and k["preset"] == "nav"
+    m = json.loads((tmp_path / "a" / "metrics.json").read_text())
+    assert m["robot"] == "sonar13-fine" and m["cycles"] == 20000
+    assert window(m["hits_curve"], 18000, 20000) < window(m["hits_curve"], 0, 2000)  # it learns to stop hitting
+    assert (tmp_path / "a" / "knowledge.json").read_bytes() == (tmp_path / "b" / "knowledge.json").read_bytes()
+    b = json.loads((tmp_path / "b" / "metrics.json").read_text())
+    m.pop("timing")
+    b.pop("timing")
+    assert m == b
+    # the noise (and the start pose) follow the run's seed
+    assert (tmp_path / "a" / "knowledge.json").read_bytes() != (tmp_path / "c" / "knowledge.json").read_bytes()
+
+
+def test_sonar13_fine_knowledge_goes_on_on_it_and_is_refused_elsewhere(tmp_path, capsys):
+    assert run(tmp_path / "fine", "--robot", "sonar13-fine") == 0
+    learned = tmp_path / "fine" / "knowledge.json"
+    assert run(tmp_path / "more", "--robot", "sonar13-fine", "--knowledge", str(learned)) == 0
+    more = json.loads((tmp_path / "more" / "metrics.json").read_text())
+    assert more["states"] >= json.loads((tmp_path / "fine" / "metrics.json").read_text())["states"]
+    capsys.readouterr()
+    assert run(tmp_path / "x", "--knowledge", str(learned)) == 2
+    assert "learned on robot 'sonar13-fine', not on 'sonar13'" in capsys.readouterr().err
+    assert run(tmp_path / "y", "--robot", "sonar13-fine", "--set", "robot.step_m=0.04") == 2
+    assert "change its file instead" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
+
+
+def test_a_stopped_sonar13_fine_run_resumes_exactly(tmp_path):
+    from wisardq.output.single_run import RunRequest, resume_folder, run_to_folder
+
+    whole = RunRequest(robot="sonar13-fine", cycles=300, seed=4, out=tmp_path / "whole")
+    assert run_to_folder(whole).status == "finished"
+    cut = RunRequest(robot="sonar13-fine", cycles=300, seed=4, out=tmp_path / "cut", checkpoint_every=100)
+    assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
+    assert resume_folder(tmp_path / "cut").status == "finished"
+    assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()

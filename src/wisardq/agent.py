@@ -25,7 +25,7 @@ from wisardq.encoding import encode_ev3, encode_sonar13
 from wisardq.rl.intrinsic import IntrinsicState
 from wisardq.rl.learners import make_learner
 from wisardq.rl.rewards import NO_SPIN, next_last_spin, reward
-from wisardq.robot import FORWARD, EV3Reading, Reading, Robot, SonarReading
+from wisardq.robot import FORWARD, EV3Reading, PatternReading, Reading, Robot, SonarReading
 from wisardq.wnn.autowisard import AutoWiSARD
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, make_state_maker
@@ -112,6 +112,10 @@ class SelfLearningAgent:
             if enc.kind != "ev3":
                 raise ValueError(f"an ev3 reading reached an agent configured for {enc.kind!r}")
             return encode_ev3(reading.distance_cm, reading.touch_left, reading.touch_right, enc.threshold)
+        if isinstance(reading, PatternReading):
+            if enc.kind != "file":
+                raise ValueError(f"a robot file's reading reached an agent configured for {enc.kind!r}")
+            return reading.bits  # the robot file's encoding made it (wisardq.sim.file_robot)
         raise TypeError(f"unknown reading type {type(reading).__name__}")
 
     def cycle(self, robot: Robot) -> Cycle:

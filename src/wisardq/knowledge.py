@@ -2,7 +2,7 @@
 
 Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
 
-    robot       "sonar13" | "ev3"
+    robot       "sonar13" | "ev3" | "file" (a robot file on the general sensor model, issue 27)
     encoder     {kind, threshold}
     autowisard  {config, mapping (N lists of n input positions), classes, counts, cap_events}
                 classes[c] = [[ram, address, value], ...] for every non-zero cell of class c
@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from wisardq.agent import SelfLearningAgent
-from wisardq.config.presets import ROBOTS, AgentConfig, EncoderConfig
+from wisardq.config.presets import AGENT_ROBOTS, FILE_ROBOT, AgentConfig, EncoderConfig
 from wisardq.encoding import PATTERN_BITS
 from wisardq.errors import KnowledgeError
 from wisardq.files import atomic, safe_read
@@ -197,9 +197,11 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
         raise ck.fail("format", repr(FORMAT), top["format"])
     if isinstance(top["version"], bool) or not isinstance(top["version"], int) or top["version"] != VERSION:
         raise ck.fail("version", f"{VERSION} (this wisardq reads version {VERSION})", top["version"])
-    robot = ck.str_(top["robot"], "robot", ROBOTS)
+    robot = ck.str_(top["robot"], "robot", AGENT_ROBOTS)
+    if robot == FILE_ROBOT and "robot_file" not in top:
+        raise ck.fail("robot_file", f'{{name, digest}} with robot "{FILE_ROBOT}" (the robot file of its pattern)')
     enc = ck.obj(top["encoder"], "encoder", {"kind", "threshold"})
-    kind = ck.str_(enc["kind"], "encoder.kind", ROBOTS)
+    kind = ck.str_(enc["kind"], "encoder.kind", AGENT_ROBOTS)
     threshold = ck.num(enc["threshold"], "encoder.threshold", 0)
     if not threshold > 0:
         raise ck.fail("encoder.threshold", "a number > 0", threshold)
@@ -214,7 +216,7 @@ def from_dict(data: dict[str, Any], source: str = "<knowledge>") -> SelfLearning
     aw_keys = {"config"} if own_maker else {"config", "mapping", "classes", "counts", "cap_events"}
     awd = ck.obj(top["autowisard"], "autowisard", aw_keys)
     awc = _autowisard_config(ck, awd["config"])
-    if awc.input_bits != PATTERN_BITS:
+    if awc.input_bits != PATTERN_BITS and robot != FILE_ROBOT:  # a robot file's pattern: its digest says which
         raise ck.fail("autowisard.config.input_bits", f"{PATTERN_BITS} for the {robot} encoder", awc.input_bits)
     reward_mode, intrinsic = _reward_mode(ck, top)
     q_keys = {"config", "actions", "rewards", "table", "last_spin", "steps", "learner_state"}

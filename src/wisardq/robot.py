@@ -38,7 +38,17 @@ class EV3Reading:
     touch_right: bool
 
 
-Reading = SonarReading | EV3Reading
+@dataclass(frozen=True)
+class PatternReading:
+    """A robot file's reading (issue 27; wisardq.sim.file_robot): each sensor's value (metres; a bumper
+    0.0 / 1.0) and the pattern the file's encoding makes of them - the file defines both, so the body
+    hands the agent its bits."""
+
+    values: np.ndarray
+    bits: np.ndarray
+
+
+Reading = SonarReading | EV3Reading | PatternReading
 
 
 @dataclass(frozen=True)
@@ -54,7 +64,7 @@ class Outcome:
 class Robot(Protocol):
     """Anything the self-learning loop can drive."""
 
-    kind: str  # "sonar13" or "ev3": selects the encoder (Table 1 or Table 4)
+    kind: str  # "sonar13" or "ev3": selects the encoder (Table 1 or Table 4); "file": a robot file's own
 
     def sense(self) -> Reading: ...
 

@@ -20,6 +20,9 @@ from wisardq.wnn.autowisard import AutoWiSARDConfig
 from wisardq.wnn.state_makers import StateMakerOptions, check_name
 
 ROBOTS = ("sonar13", "ev3")
+# A robot file on the general sensor model (issue 27; wisardq.sim.file_robot): its reading is its pattern.
+FILE_ROBOT = "file"
+AGENT_ROBOTS = (*ROBOTS, FILE_ROBOT)
 
 # Table 1's distance threshold t for the simulated sonars, in metres (docs/calibration.md).
 SONAR_THRESHOLD_M = 0.08
@@ -36,8 +39,8 @@ class EncoderConfig:
     threshold: float = SONAR_THRESHOLD_M
 
     def __post_init__(self) -> None:
-        if self.kind not in ROBOTS:
-            raise ValueError(f"encoder kind must be one of {', '.join(ROBOTS)}, got {self.kind!r}")
+        if self.kind not in AGENT_ROBOTS:
+            raise ValueError(f"encoder kind must be one of {', '.join(AGENT_ROBOTS)}, got {self.kind!r}")
         if isinstance(self.threshold, bool) or not isinstance(self.threshold, int | float) or not self.threshold > 0:
             raise ValueError(f"encoder threshold must be a positive number, got {self.threshold!r}")
 
@@ -66,8 +69,8 @@ class AgentConfig:
     learner_options: LearnerOptions = field(default_factory=LearnerOptions)
 
     def __post_init__(self) -> None:
-        if self.robot not in ROBOTS:
-            raise ValueError(f"robot must be one of {', '.join(ROBOTS)}, got {self.robot!r}")
+        if self.robot not in AGENT_ROBOTS:
+            raise ValueError(f"robot must be one of {', '.join(AGENT_ROBOTS)}, got {self.robot!r}")
         if self.reward not in REWARD_MODES:
             raise ValueError(f"reward must be one of {', '.join(REWARD_MODES)}, got {self.reward!r}")
         check_name(self.state_maker)
@@ -172,7 +175,18 @@ PRESETS["nav-ev3"] = AgentConfig(
 # the paper's exact rays.
 PRESET_BODIES: dict[str, dict[str, Any]] = {"nav": {"beam_deg": 15.0}}
 
-DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3"}
+# A robot file's default is nav: the preset that keeps improving (the paper's runs are 500 cycles long).
+DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3", FILE_ROBOT: "nav"}
+
+
+def for_pattern(base: AgentConfig, bits: int) -> AgentConfig:
+    """A preset's agent for a robot file's pattern of ``bits`` bits (issue 27: presets are agent settings).
+
+    The encoder is the file's own (the robot hands over its bits; ``threshold`` is kept only as the
+    record of the preset it came from) and AutoWiSARD reads ``bits`` inputs.
+    """
+    return replace(base, robot=FILE_ROBOT, encoder=EncoderConfig(FILE_ROBOT, base.encoder.threshold),
+                   autowisard=replace(base.autowisard, input_bits=bits))  # fmt: skip
 
 
 def preset_body(name: str | None) -> dict[str, Any]:

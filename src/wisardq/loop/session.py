@@ -16,19 +16,22 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.config.presets import DEFAULT_PRESET, AgentConfig, preset, preset_body
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, AgentConfig, for_pattern, preset, preset_body
 from wisardq.errors import UsageError
 from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
 from wisardq.rng import derive_seed
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.robot_file import RobotDef
+from wisardq.sim.robot_file import NOISE_STREAM, RobotDef
 from wisardq.sim.world import World, WorldError, load_world
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
-DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250}  # the paper's run lengths (§IV-B, §VI)
-DEFAULT_WORLD = {"sonar13": "env1", "ev3": "ev3-arena"}  # the paper's first room; the EV3's table arena
+DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250, FILE_ROBOT: 500}  # the paper's run lengths (§IV-B, §VI)
+# the paper's first room; the EV3's table arena; a robot file's, the first room too
+DEFAULT_WORLD = {"sonar13": "env1", "ev3": "ev3-arena", FILE_ROBOT: "env1"}
+Body = SimRobot | FileRobot  # the paper's bodies, or a robot file's on the general sensor model
 # Far beyond any run (10^15 cycles at 10^5 cycles/s is 300 years), and small enough that every
 # counter of a run stays exact: float64 curve positions below 2^53, int64 counts below 2^62.
 MAX_CYCLES = 10**15
@@ -64,7 +67,7 @@ class Trace:
 @dataclass
 class Run:
     world: World
-    robot: SimRobot
+    robot: Body
     agent: SelfLearningAgent
     preset: str
     seed: int
@@ -102,6 +105,30 @@ def make_robot(
         raise UsageError(f"robot parameters: {e}") from None
 
 
+def make_body(
+    world: World,
+    robot_kind: str,
+    seed: int,
+    robot_params: dict[str, Any] | None = None,
+    preset_name: str | None = None,
+    robot_def: RobotDef | None = None,
+) -> Body:
+    """:func:`make_robot`, or for a robot file on the general sensor model its :class:`FileRobot` (the start
+    pose from stream 3, as the paper's, and the sensor noise from :data:`NOISE_STREAM`)."""
+    if robot_def is None or robot_def.builtin_kind is not None:
+        return make_robot(world, robot_kind, seed, robot_params, preset_name, robot_def)
+    if robot_params:
+        raise UsageError(f"robot parameters {', '.join(sorted(robot_params))}: robot {robot_def.name!r} is a robot "
+                         "file on the general sensor model; change its file instead")  # fmt: skip
+    try:
+        return FileRobot(world, robot_def, seed=derive_seed(seed, SIM_STREAM),
+                         noise_seed=derive_seed(seed, NOISE_STREAM))  # fmt: skip
+    except WorldError:
+        raise
+    except ValueError as e:
+        raise UsageError(f"robot {robot_def.name!r}: {e}") from None
+
+
 def make_agent(
     robot_kind: str,
     preset_name: str | None,
@@ -116,6 +143,8 @@ def make_agent(
         cfg = config or preset(name)
     except ValueError as e:
         raise UsageError(str(e)) from None
+    if robot_kind == FILE_ROBOT and cfg.robot != FILE_ROBOT and robot_def is not None:
+        cfg = for_pattern(cfg, robot_def.pattern_bits)  # any preset's agent on the file's pattern
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:
@@ -174,7 +203,7 @@ def simulate_batch(
 class RobotRun:
     """One robot of a :class:`Session`: its body, its learner and what the run keeps of it."""
 
-    robot: SimRobot
+    robot: Body
     agent: SelfLearningAgent
     preset: str  # the preset recorded (from a knowledge file: the one it was learned with)
     seed: int
@@ -196,7 +225,9 @@ class Session:
         self.cycles, self.done = cycles, done
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
         # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
-        self.arrays = AgentArrays.stack(self.agents, self.robots) if all(a.fused for a in self.agents) else None
+        paper = [r for r in self.robots if isinstance(r, SimRobot)]
+        fused = all(a.fused for a in self.agents) and len(paper) == len(self.robots)
+        self.arrays = AgentArrays.stack(self.agents, paper) if fused else None
 
     @property
     def robot_identity(self) -> knowledge.RobotIdentity:
@@ -209,7 +240,7 @@ class Session:
         return None if self.robot_def is None else self.robot_def.name
 
     @property
-    def robots(self) -> list[SimRobot]:
+    def robots(self) -> list[Body]:
         return [r.robot for r in self.robot_runs]
 
     @property
@@ -243,7 +274,7 @@ class Session:
         agents = [a for a, _ in made]
         for a, k in zip(agents, starts, strict=True):
             knowledge.check_room_to_run(a, cycles, str(k) if k is not None else "--cycles")  # nothing can wrap
-        robots = [make_robot(world, robot_kind, s, robot_params, n, robot_def)
+        robots = [make_body(world, robot_kind, s, robot_params, n, robot_def)
                   for s, (_, n) in zip(seeds, made, strict=True)]
         before = [a.n_states for a in agents]
         for a in agents:
@@ -284,7 +315,7 @@ class Session:
     def sync(self) -> None:
         """Copy the compiled state back into the agent and robot objects (the stepwise path works on them)."""
         if self.arrays is not None:
-            self.arrays.unstack(self.agents, self.robots)
+            self.arrays.unstack(self.agents, [r for r in self.robots if isinstance(r, SimRobot)])  # all are
 
     def finish(self) -> list[Run]:
         """Each robot's :class:`Run` (a session that keeps traces: a streamed one has tallies instead)."""

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from wisardq.agent import EVENT_CODES, SelfLearningAgent
 from wisardq.loop.rollout import BatchTrace
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
 
 
-def run_stepwise(agents: list[SelfLearningAgent], robots: list[SimRobot], cycles: int) -> BatchTrace:
+def run_stepwise(agents: list[SelfLearningAgent], robots: list[SimRobot | FileRobot], cycles: int) -> BatchTrace:
     """Advance each robot ``cycles`` cycles with its agent; the records :func:`~wisardq.loop.rollout.run_batch`
     keeps."""
     out = BatchTrace.empty(len(agents), cycles)
@@ -33,7 +34,7 @@ def run_stepwise(agents: list[SelfLearningAgent], robots: list[SimRobot], cycles
     return out
 
 
-def _record(out: BatchTrace, b: int, row: int, agent: SelfLearningAgent, robot: SimRobot, event: int,
+def _record(out: BatchTrace, b: int, row: int, agent: SelfLearningAgent, robot: SimRobot | FileRobot, event: int,
             learned: bool) -> None:  # fmt: skip
     out.states[b, row] = agent.state
     out.events[b, row] = event

@@ -31,11 +31,13 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
 from wisardq import knowledge
+from wisardq.config.presets import FILE_ROBOT
 from wisardq.config.settings import check_mapping, robot_params
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, safe_read
 from wisardq.loop.session import MAX_CYCLES, RobotRun, Session, resolve_world
 from wisardq.loop.tally import MAX_HIT_POINTS, RunTally
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.robot_file import load_robot
 
@@ -94,6 +96,7 @@ def save(folder: Path, session: Session, args: RunArgs, staging: Path | None = N
         "preset": run.preset,
         "knowledge": knowledge.to_dict(agent, robot_file=session.robot_identity),
         **({"intrinsic": agent.intrinsic.to_dict()} if agent.intrinsic is not None else {}),
+        **({"sensors": robot.sensor_state()} if isinstance(robot, FileRobot) else {}),
     }
     atomic.write_text(folder / CHECKPOINT, json.dumps(doc, allow_nan=False) + "\n", staging)
     for old in folder.glob("tally-*.npz"):
@@ -143,6 +146,7 @@ class _Checkpoint(_Strict):
     preset: Annotated[str, Field(min_length=1, max_length=100)]
     knowledge: dict[str, Any]
     intrinsic: dict[str, Any] | None = None  # the intrinsic reward's odometry and place memory (rl.intrinsic)
+    sensors: dict[str, Any] | None = None  # a robot file's noise generator and last reading (sim.file_robot)
 
 
 def _schema_error(path: Path, exc: ValidationError) -> UsageError:
@@ -239,10 +243,7 @@ def load(folder: Path) -> tuple[Session, RunArgs]:
     path, doc = _document(folder)
     agent = knowledge.from_dict(doc.knowledge, f"{path}: knowledge")
     robot_def = load_robot(doc.args.robot)  # a robot file that no longer loads: RobotFileError, naming it
-    kind = robot_def.builtin_kind
-    if kind is None:
-        raise UsageError(f"{path}: args.robot: {doc.args.robot!r} needs the general sensor model, which --resume "
-                         "does not have yet")  # fmt: skip
+    kind = robot_def.builtin_kind or FILE_ROBOT
     if agent.config.robot != kind:
         raise UsageError(f"{path}: knowledge.robot: {agent.config.robot!r}, but args.robot is {doc.args.robot!r}")
     knowledge.check_robot(f"{path}: knowledge", knowledge.robot_identity(doc.knowledge, f"{path}: knowledge"),
@@ -262,11 +263,23 @@ def load(folder: Path) -> tuple[Session, RunArgs]:
     if not (0.0 <= x <= world.width and 0.0 <= y <= world.height):
         raise UsageError(f"{path}: pose: expected a point inside world {world.name} "
                          f"({world.width} x {world.height} m), got {doc.pose}")  # fmt: skip
+    robot: SimRobot | FileRobot
     try:
         setting = check_mapping(doc.args.settings, kind)  # wisardq run --set
-        robot = SimRobot(world, kind, pose=(x, y, heading), **{**robot_def.body(), **robot_params(setting, doc.preset)})
+        if kind == FILE_ROBOT:
+            robot = FileRobot(world, robot_def, pose=(x, y, heading))
+        else:
+            robot = SimRobot(world, kind, pose=(x, y, heading),
+                             **{**robot_def.body(), **robot_params(setting, doc.preset)})  # fmt: skip
     except (ValueError, TypeError) as e:
         raise UsageError(f"{path}: args.settings / pose: {e}") from None
+    if isinstance(robot, FileRobot) != (doc.sensors is not None):
+        raise UsageError(f"{path}: sensors: expected exactly for a robot file on the general sensor model")
+    if isinstance(robot, FileRobot) and doc.sensors is not None:
+        try:
+            robot.load_sensor_state(doc.sensors, f"{path}: sensors")
+        except ValueError as e:
+            raise UsageError(str(e)) from None
     tally = _tally(folder, doc, RunTally.for_run(doc.cycles, world, robot.radius_m, agent.max_score),
                    path)  # fmt: skip
     if (doc.intrinsic is None) != (agent.intrinsic is None):

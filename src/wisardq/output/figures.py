@@ -245,31 +245,36 @@ def curves(
     canvas.save(path)
 
 
-def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
-    """All 6x5 images side by side in one array, NaN in the gaps (drawn as background)."""
+def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1,
+                   shape: tuple[int, int] = (ROWS, COLS)) -> np.ndarray:  # fmt: skip
+    """All 6x5 images (or ``shape``'s: a robot file's pattern, issue 27) side by side in one array, NaN in the
+    gaps (drawn as background)."""
+    tall, wide = shape
     n = max(1, len(images))
     cols = min(cols, n)
     rows = -(-n // cols)
-    out = np.full((rows * (ROWS + gap) - gap, cols * (COLS + gap) - gap), np.nan)
+    out = np.full((rows * (tall + gap) - gap, cols * (wide + gap) - gap), np.nan)
     for k, image in enumerate(images):
         r, c = divmod(k, cols)
-        out[r * (ROWS + gap) : r * (ROWS + gap) + ROWS, c * (COLS + gap) : c * (COLS + gap) + COLS] = np.asarray(
+        out[r * (tall + gap) : r * (tall + gap) + tall, c * (wide + gap) : c * (wide + gap) + wide] = np.asarray(
             image, dtype=float
-        ).reshape(ROWS, COLS)
+        ).reshape(tall, wide)
     return out
 
 
-def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
+def patterns(path: Path, images: Sequence[np.ndarray], title: str, shape: tuple[int, int] = (ROWS, COLS)) -> None:
     """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set.
 
     Cells are shaded from light grey (never set) to black (always set); each state's grid is framed
-    and labelled with its number.
+    and labelled with its number. A robot file's pattern (issue 27) is drawn as ``shape``, a row per
+    sensor.
     """
-    cell = 16
+    tall, wide = shape
+    cell = 16 if shape[0] * shape[1] <= 64 else 6  # a rich pattern in smaller cells
     cols = min(10, max(1, len(images)))
-    mosaic = pattern_mosaic(images, cols)
-    n_rows = (mosaic.shape[0] + 1) // (ROWS + 1)
-    tile_w, tile_h = COLS * cell, ROWS * cell
+    mosaic = pattern_mosaic(images, cols, shape=shape)
+    n_rows = (mosaic.shape[0] + 1) // (tall + 1)
+    tile_w, tile_h = wide * cell, tall * cell
     gap_x, gap_y = 14, 26
     width = max(cols * (tile_w + gap_x) + 20, 420)
     canvas = Canvas(width, 50 + n_rows * (tile_h + gap_y) + 10)
@@ -279,9 +284,9 @@ def patterns(path: Path, images: Sequence[np.ndarray], title: str) -> None:
     for k, image in enumerate(images):
         r, c = divmod(k, cols)
         left, top = x0 + c * (tile_w + gap_x), 50 + gap_y + r * (tile_h + gap_y) - 10
-        values = np.asarray(image, dtype=float).reshape(ROWS, COLS)
-        for i in range(ROWS):
-            for j in range(COLS):
+        values = np.asarray(image, dtype=float).reshape(tall, wide)
+        for i in range(tall):
+            for j in range(wide):
                 rgb = tuple(int(v) for v in np.rint(light * (1.0 - values[i, j])))
                 canvas.draw.rectangle([(left + j * cell) * s, (top + i * cell) * s, (left + (j + 1) * cell) * s - 1,
                                        (top + (i + 1) * cell) * s - 1], fill=rgb)  # fmt: skip

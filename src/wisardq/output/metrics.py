@@ -20,6 +20,7 @@ from wisardq.agent import SelfLearningAgent
 from wisardq.loop.session import Run
 from wisardq.loop.tally import COVERAGE_CELL_M, MAX_CURVE_POINTS, RunTally, curve_points
 from wisardq.robot import FORWARD
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 
@@ -63,7 +64,7 @@ def compute(run: Run, *, world_name: str, elapsed_s: float | None = None) -> dic
 
 def from_tally(
     t: RunTally,
-    robot: SimRobot,
+    robot: SimRobot | FileRobot,
     agent: SelfLearningAgent,
     *,
     preset: str,

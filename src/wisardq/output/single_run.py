@@ -30,7 +30,7 @@ from tqdm import tqdm
 
 from wisardq import knowledge
 from wisardq.config import settings as S
-from wisardq.config.presets import DEFAULT_PRESET, PRESETS, AgentConfig
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
@@ -145,6 +145,7 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     label = f"{m['world']}, {m['robot']}, seed {m['seed']}"
     x = metrics.curve_points(m["cycles"])
     aw = agent.states
+    shape = pattern_shape(session.robot_def)
     no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
     pngs: list[tuple[str, Callable[[Path], None]]] = [  # FIGURES
         ("trace.png", lambda p: figures.trace(p, world, tally.path, no_hits, robot.radius_m, f"Traced path: {label}",
@@ -153,12 +154,35 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
                                               f"States vs run cycles: {label}", x)),
         ("hits.png", lambda p: figures.curves(p, [("hits", m["hits_curve"])], "cumulative hits",
                                             f"Hits vs run cycles: {label}", x)),
-        ("patterns.png", lambda p: figures.patterns(p, [aw.mental_image(s) for s in range(aw.n_classes)],
-                                                  f"The {aw.n_classes} states the robot invented ({label})")),
+        ("patterns.png", lambda p: figures.patterns(p, [pattern_grid(aw.mental_image(s), session.robot_def)
+                                                        for s in range(aw.n_classes)],
+                                                  f"The {aw.n_classes} states the robot invented ({label})",
+                                                  shape)),
     ]  # fmt: skip
     for name, draw in pngs:
         with atomic.atomic_output(folder / name, staging) as tmp:
             draw(tmp)
+
+
+def pattern_shape(robot_def: RobotDef | None) -> tuple[int, int]:
+    """The grid patterns.png draws a state in: Tables 1 and 4's 6x5, or a row per sensor of a robot file."""
+    if robot_def is None or robot_def.builtin_kind is not None:
+        return figures.ROWS, figures.COLS
+    return len(robot_def.sensors), max(s.bits for s in robot_def.sensors)
+
+
+def pattern_grid(image: np.ndarray, robot_def: RobotDef | None) -> np.ndarray:
+    """A mental image laid out in :func:`pattern_shape`: a robot file's sensor k on row k (a sensor with fewer
+    bits leaves its row's end blank)."""
+    if robot_def is None or robot_def.builtin_kind is not None:
+        return image
+    rows, cols = pattern_shape(robot_def)
+    grid = np.zeros((rows, cols))
+    at = 0
+    for k, sensor in enumerate(robot_def.sensors):
+        grid[k, : sensor.bits] = image[at : at + sensor.bits]
+        at += sensor.bits
+    return grid.ravel()
 
 
 def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
@@ -177,12 +201,8 @@ def robot_of(request: RunRequest) -> RobotDef:
 
 
 def robot_kind(robot_def: RobotDef) -> str:
-    """The body and encoder kind the run builds for the robot file."""
-    kind = robot_def.builtin_kind
-    if kind is None:
-        raise UsageError(f"robot {robot_def.name!r} ({robot_def.source}): its {robot_def.encoding} encoding needs the "
-                         "general sensor model, which wisardq run does not have yet")  # fmt: skip
-    return kind
+    """The body and encoder kind the run builds for the robot file: a paper body's, or the general model's."""
+    return robot_def.builtin_kind or FILE_ROBOT
 
 
 def given_settings(request: RunRequest, kind: str) -> S.Setting:
@@ -207,6 +227,8 @@ def resolve_settings(request: RunRequest, world: World,
     except ValueError as e:
         raise UsageError(str(e)) from None
     name, robot, source = preset_name(request, kind), kind, request.knowledge
+    if robot == FILE_ROBOT:
+        return file_settings(request, robot_def, name, given)
     if PRESETS[name].robot != robot:
         raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {robot!r}")
     if source is None:
@@ -241,13 +263,44 @@ def resolve_settings(request: RunRequest, world: World,
     return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
+def file_settings(request: RunRequest, robot_def: RobotDef, name: str,
+                  given: S.Setting) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
+    """:func:`resolve_settings` for a robot file on the general sensor model: any preset's agent on the file's
+    pattern (issue 27: presets are agent settings); its body is the file's, so ``robot.*`` keys are refused."""
+    agent_keys, robot_keys = S.split(given)
+    if robot_keys:
+        raise UsageError(f"--set {S.describe(robot_keys)}: refused: robot {robot_def.name!r} ({robot_def.source}) is "
+                         "a robot file on the general sensor model: change its file instead")  # fmt: skip
+    source = request.knowledge
+    if source is None:
+        try:
+            config = S.agent_config(for_pattern(PRESETS[name], robot_def.pattern_bits), agent_keys)
+            config.with_seed(0)
+        except ValueError as e:
+            raise UsageError(f"--set {S.describe(given)}: refused: {e}") from None
+        return name, given, config, {}
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=FILE_ROBOT, robot_file=robot_def.identity)
+    try:
+        learned = S.check_mapping(raw, FILE_ROBOT)
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: settings: {e}") from None
+    if request.preset and file_preset and request.preset != file_preset:
+        raise UsageError(f"--preset {request.preset} contradicts {source}, which was learned with preset "
+                         f"{file_preset!r}: a run from a knowledge file keeps its agent")  # fmt: skip
+    for key, value in agent_keys.items():
+        if S.current(agent.config, key) != value:
+            raise UsageError(f"--set {S.describe({key: value})} contradicts {source}: a run from a knowledge file "
+                             "keeps the agent's configuration")  # fmt: skip
+    return file_preset or name, {**learned, **given}, None, {}
+
+
 def compile_ahead_for(request: RunRequest, kind: str) -> compile_ahead.LearnAhead:
     """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
 
     Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
     that do not parse (resolve_settings reports them), starts nothing.
     """
-    if request.knowledge is not None:
+    if request.knowledge is not None or kind == FILE_ROBOT:  # a robot file's agent is sized by its pattern
         return compile_ahead.LearnAhead()
     try:
         config = S.agent_config(PRESETS[preset_name(request, kind)], given_settings(request, kind))
