@@ -171,3 +171,12 @@ def test_a_stopped_sonar13_fine_run_resumes_exactly(tmp_path):
     assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
     assert resume_folder(tmp_path / "cut").status == "finished"
     assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()
+
+
+def test_view_shows_a_robot_file(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    png = tmp_path / "fine.png"
+    assert main(["view", "--robot", "sonar13-fine", "--preset", "nav", "--cycles", "60", "--screenshot",
+                 str(png)]) == 0  # fmt: skip
+    assert png.read_bytes()[:4] == b"\x89PNG" and "cycles 60" in capsys.readouterr().out
+    assert main(["view", "--robot", "no-such-bot", "--screenshot", str(tmp_path / "x.png")]) == 2

@@ -6,9 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq.loop.session import DEFAULT_CYCLES, make_agent, make_robot
+from wisardq.loop.session import DEFAULT_CYCLES, make_agent, make_body
 from wisardq.robot import ACTIONS
 from wisardq.sim.render import Frame
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World
 
 TRAIL = 2_000  # poses kept for the drawn trail
@@ -26,10 +27,14 @@ class LiveRun:
         preset_name: str | None = None,
         knowledge_in: str | Path | None = None,
         cycles: int | None = None,
+        robot_def: RobotDef | None = None,
     ) -> None:
+        """``robot_def``: the robot file (None: the paper's built-in ``robot_kind``)."""
         self.world = world
-        self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in)
-        self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
+        self.robot_def = robot_def
+        self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in, None, robot_def)
+        # the file's body under the preset's (nav: beams), or a robot file's own on the general sensor model
+        self.robot = make_body(world, robot_kind, seed, None, self.preset, robot_def)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
         self.agent.state = -1
         self.bits = self.agent.encode(self.robot.sense())
@@ -84,5 +89,5 @@ class LiveRun:
             trail=np.array(self.trail),
             hits=np.array(self.hit_points).reshape(-1, 2),
             overlay=overlay,
-            pattern_bits=self.bits,
+            pattern_bits=self.bits if self.robot_def is None else self.robot_def.pattern_grid(self.bits),
         )

@@ -165,24 +165,13 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
 
 
 def pattern_shape(robot_def: RobotDef | None) -> tuple[int, int]:
-    """The grid patterns.png draws a state in: Tables 1 and 4's 6x5, or a row per sensor of a robot file."""
-    if robot_def is None or robot_def.builtin_kind is not None:
-        return figures.ROWS, figures.COLS
-    return len(robot_def.sensors), max(s.bits for s in robot_def.sensors)
+    """The grid patterns.png draws a state in (:attr:`~wisardq.sim.robot_file.RobotDef.pattern_shape`)."""
+    return (figures.ROWS, figures.COLS) if robot_def is None else robot_def.pattern_shape
 
 
 def pattern_grid(image: np.ndarray, robot_def: RobotDef | None) -> np.ndarray:
-    """A mental image laid out in :func:`pattern_shape`: a robot file's sensor k on row k (a sensor with fewer
-    bits leaves its row's end blank)."""
-    if robot_def is None or robot_def.builtin_kind is not None:
-        return image
-    rows, cols = pattern_shape(robot_def)
-    grid = np.zeros((rows, cols))
-    at = 0
-    for k, sensor in enumerate(robot_def.sensors):
-        grid[k, : sensor.bits] = image[at : at + sensor.bits]
-        at += sensor.bits
-    return grid.ravel()
+    """A state's mental image laid out in :func:`pattern_shape`, flat."""
+    return image if robot_def is None else robot_def.pattern_grid(image).ravel()
 
 
 def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:

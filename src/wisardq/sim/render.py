@@ -110,16 +110,18 @@ def _draw(surface: pygame.Surface, world: World, frame: Frame, tf: _Transform) -
 
 
 def _draw_pattern(surface: pygame.Surface, bits: np.ndarray) -> None:
-    """The 30 input bits as the paper's 6 x 5 array (Tables 1 and 4), row by row, top right."""
-    if bits.size != 30:
-        raise ValueError(f"pattern_bits must hold 30 bits (6 x 5), got {bits.size}")
-    grid = bits.reshape(6, 5)
-    cell = 8
-    left = surface.get_width() - BORDER_PX - 4 - 5 * cell
+    """The 30 input bits as the paper's 6 x 5 array (Tables 1 and 4), row by row, top right; a 2-D array
+    (a robot file's pattern, a row per sensor: RobotDef.pattern_grid) as it is."""
+    if bits.ndim != 2 and bits.size != 30:
+        raise ValueError(f"pattern_bits must hold 30 bits (6 x 5) or be a 2-D grid, got {bits.size}")
+    grid = bits if bits.ndim == 2 else bits.reshape(6, 5)
+    rows, cols = grid.shape
+    cell = 8 if rows * cols <= 64 else 4
+    left = surface.get_width() - BORDER_PX - 4 - cols * cell
     top = BORDER_PX + 4
-    pygame.draw.rect(surface, HIT, pygame.Rect(left - 1, top - 1, 5 * cell + 2, 6 * cell + 2), 1)
-    for i in range(6):
-        for j in range(5):
+    pygame.draw.rect(surface, HIT, pygame.Rect(left - 1, top - 1, cols * cell + 2, rows * cell + 2), 1)
+    for i in range(rows):
+        for j in range(cols):
             colour = BIT_ON if grid[i, j] else BIT_OFF
             pygame.draw.rect(surface, colour, pygame.Rect(left + j * cell, top + i * cell, cell, cell))
 
@@ -143,7 +145,7 @@ def render_rgb(
     :param trail: (N, 2+) past positions, drawn as a line.
     :param hits: (K, 2) positions of hits, drawn as crosses.
     :param overlay: text lines ``key: value`` at the top left.
-    :param pattern_bits: the 30 input bits, drawn as a 6 x 5 array at the top right.
+    :param pattern_bits: the 30 input bits, drawn as a 6 x 5 array at the top right (or a 2-D grid as it is).
     :param size_px: the longer side in pixels, or (width, height).
     """
     frame = Frame(pose, radius, rays, trail, hits, overlay, pattern_bits)

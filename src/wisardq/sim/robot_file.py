@@ -49,6 +49,7 @@ from itertools import pairwise
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import Field, Strict, ValidationError
 
 from wisardq.errors import RobotFileError
@@ -222,6 +223,26 @@ class RobotDef:
         if self.builtin_kind is not None:
             return TABLE_BITS
         return sum(s.bits for s in self.sensors)
+
+    @property
+    def pattern_shape(self) -> tuple[int, int]:
+        """The grid a pattern is drawn in: Tables 1 and 4's 6x5, or a row per sensor of the general encodings."""
+        if self.builtin_kind is not None:
+            return 6, 5
+        return len(self.sensors), max(s.bits for s in self.sensors)
+
+    def pattern_grid(self, values: np.ndarray) -> np.ndarray:
+        """A pattern (or a state's mental image) laid out in :attr:`pattern_shape`: sensor k on row k, a sensor
+        with fewer bits leaving its row's end blank (0)."""
+        rows, cols = self.pattern_shape
+        if self.builtin_kind is not None:
+            return np.asarray(values, dtype=float).reshape(rows, cols)
+        grid = np.zeros((rows, cols))
+        at = 0
+        for k, sensor in enumerate(self.sensors):
+            grid[k, : sensor.bits] = values[at : at + sensor.bits]
+            at += sensor.bits
+        return grid
 
     def definition(self) -> dict[str, Any]:
         """Everything that defines the robot's behaviour (not its source or description), as plain data."""

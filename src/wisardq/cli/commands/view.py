@@ -13,16 +13,18 @@ from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
-from wisardq.config.presets import PRESETS, ROBOTS
+from wisardq.config.presets import FILE_ROBOT, PRESETS
 from wisardq.errors import UsageError
 from wisardq.loop.session import DEFAULT_WORLD, resolve_world
+from wisardq.sim.robot_file import builtin_robots, load_robot
 
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("view", help="live pygame window of a learning run", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
     p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
-    p.add_argument("--robot", choices=ROBOTS, default="sonar13")
+    p.add_argument("--robot", default="sonar13", metavar="NAME|FILE.yaml",
+                   help=f"a built-in robot ({', '.join(builtin_robots())}) or a robot file (docs/robots.md)")
     p.add_argument("--preset", choices=sorted(PRESETS))
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
     p.add_argument("--seed", type=seed, default=0)
@@ -38,9 +40,11 @@ def run(args: argparse.Namespace) -> int:
     from wisardq.loop.live import LiveRun
     from wisardq.sim.render import Viewer, render_rgb
 
-    world = resolve_world(args.world or DEFAULT_WORLD[args.robot])
-    live = LiveRun(world, args.robot, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
-                   cycles=args.cycles)  # fmt: skip
+    robot_def = load_robot(args.robot)
+    kind = robot_def.builtin_kind or FILE_ROBOT
+    world = resolve_world(args.world or DEFAULT_WORLD[kind])
+    live = LiveRun(world, kind, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
+                   cycles=args.cycles, robot_def=robot_def)  # fmt: skip
     if args.screenshot:
         import pygame
 
@@ -56,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
         echo(f"cycles {live.done}, states {live.agent.n_states}, hits {live.hits}; frame: {args.screenshot}")
         return 0
     viewer = Viewer(world, live.step, size_px=args.size, fps=args.fps, cycles_per_frame=args.speed,
-                    title=f"wisardq view - {world.name}, {args.robot}, seed {args.seed}")  # fmt: skip
+                    title=f"wisardq view - {world.name}, {robot_def.name}, seed {args.seed}")  # fmt: skip
     cycles = viewer.run()
     echo(f"cycles {cycles}, states {live.agent.n_states}, hits {live.hits}")
     return 0
