@@ -180,3 +180,16 @@ def test_view_shows_a_robot_file(tmp_path, monkeypatch, capsys):
                  str(png)]) == 0  # fmt: skip
     assert png.read_bytes()[:4] == b"\x89PNG" and "cycles 60" in capsys.readouterr().out
     assert main(["view", "--robot", "no-such-bot", "--screenshot", str(tmp_path / "x.png")]) == 2
+
+
+def test_the_issues_minimal_robot_runs_with_no_other_key(tmp_path):
+    from fuzz.corpus import base_robot
+
+    bot = tmp_path / "my-bot.yaml"
+    bot.write_text(base_robot(), encoding="utf-8")
+    assert run(tmp_path / "default", "--robot", str(bot)) == 0  # nav, the default of a robot file
+    k = json.loads((tmp_path / "default" / "knowledge.json").read_text())
+    # 8 bits are 4 RAMs: nav's window (0.9, 1.0 -> 4 and 4) opens one RAM below its upper edge
+    assert k["preset"] == "nav" and k["autowisard"]["config"]["w_min"] == 0.75
+    assert k["autowisard"]["config"]["w_min_count"] == 3 and k["autowisard"]["config"]["w_max_count"] == 4
+    assert run(tmp_path / "paper", "--robot", str(bot), "--preset", "paper-sim") == 0

@@ -16,7 +16,8 @@ from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig
 from wisardq.rl.learners import LearnerOptions, check_learner
 from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import TABLE2_SIM, TABLE5_EV3, RewardTable
-from wisardq.wnn.autowisard import AutoWiSARDConfig
+from wisardq.wnn.autowisard import AutoWiSARDConfig, window_count
+from wisardq.wnn.mapping import n_rams
 from wisardq.wnn.state_makers import StateMakerOptions, check_name
 
 ROBOTS = ("sonar13", "ev3")
@@ -183,10 +184,17 @@ def for_pattern(base: AgentConfig, bits: int) -> AgentConfig:
     """A preset's agent for a robot file's pattern of ``bits`` bits (issue 27: presets are agent settings).
 
     The encoder is the file's own (the robot hands over its bits; ``threshold`` is kept only as the
-    record of the preset it came from) and AutoWiSARD reads ``bits`` inputs.
+    record of the preset it came from) and AutoWiSARD reads ``bits`` inputs. A pattern too short for
+    the preset's learning window, whose edges would round to one RAM count (nav's 0.9 and 1.0 of 4 RAMs
+    are both 4), keeps the upper edge and opens the window one RAM below it, so the issue's two-sonar,
+    8-bit robot runs under every preset.
     """
+    aw = base.autowisard
+    rams = n_rams(bits, aw.tuple_size)
+    lo, hi = window_count(aw.w_min, rams), window_count(aw.w_max, rams)
+    w_min = (hi - 1) / rams if 1 <= hi <= lo else aw.w_min
     return replace(base, robot=FILE_ROBOT, encoder=EncoderConfig(FILE_ROBOT, base.encoder.threshold),
-                   autowisard=replace(base.autowisard, input_bits=bits))  # fmt: skip
+                   autowisard=replace(aw, input_bits=bits, w_min=w_min))  # fmt: skip
 
 
 def preset_body(name: str | None) -> dict[str, Any]:

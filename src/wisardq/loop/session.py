@@ -144,7 +144,11 @@ def make_agent(
     except ValueError as e:
         raise UsageError(str(e)) from None
     if robot_kind == FILE_ROBOT and cfg.robot != FILE_ROBOT and robot_def is not None:
-        cfg = for_pattern(cfg, robot_def.pattern_bits)  # any preset's agent on the file's pattern
+        try:
+            cfg = for_pattern(cfg, robot_def.pattern_bits)  # any preset's agent on the file's pattern
+        except ValueError as e:
+            raise UsageError(f"preset {name!r} cannot run robot {robot_def.name!r} ({robot_def.pattern_bits} "
+                             f"pattern bits): {e}") from None  # fmt: skip
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:

@@ -263,7 +263,12 @@ def file_settings(request: RunRequest, robot_def: RobotDef, name: str,
     source = request.knowledge
     if source is None:
         try:
-            config = S.agent_config(for_pattern(PRESETS[name], robot_def.pattern_bits), agent_keys)
+            config = for_pattern(PRESETS[name], robot_def.pattern_bits)
+        except ValueError as e:
+            raise UsageError(f"preset {name!r} cannot run robot {robot_def.name!r} ({robot_def.pattern_bits} pattern "
+                             f"bits): {e}") from None  # fmt: skip
+        try:
+            config = S.agent_config(config, agent_keys)
             config.with_seed(0)
         except ValueError as e:
             raise UsageError(f"--set {S.describe(given)}: refused: {e}") from None

@@ -16,8 +16,8 @@
 
 Sensor kinds: ``sonar`` (a ray, or with ``beam_deg`` > 0 the nearest echo in a cone of that width),
 ``ultrasonic`` (the EV3's: the nearest of three rays at -beam/2, 0, +beam/2, as the EV3 model reads its
-cone) and ``touch`` (a bumper: the body arc ``angle_deg`` +- ``beam_deg`` / 2, pressed when an obstacle is
-less than ``range_m`` ahead, along the heading, of a point of it sampled every 5 degrees).
+cone) and ``touch`` (a bumper: the body arc ``angle_deg`` +- ``beam_deg`` / 2, up to 180° wide, pressed when
+an obstacle is less than ``range_m`` ahead, along the heading, of a point of it sampled every 5 degrees).
 
 Encodings: ``table1`` (paper Table 1: exactly sonar13's 13 sonars), ``table4`` (Table 4: exactly the
 EV3's ultrasonic and two bumpers) - both 30 bits, thresholded by the preset's ``encoder.threshold`` -
@@ -64,6 +64,7 @@ MAX_LEVELS = 64  # thermometer cuts per sensor
 MAX_PATTERN_BITS = 1024  # the pattern buffer of the fused rollout's general sensor model
 TABLE_BITS = 30  # Tables 1 and 4: the paper's 6x5 maps
 MAX_BEAM_DEG = 90.0  # as sim.robot: the cone kernels need cones narrower than 180°
+MAX_TOUCH_BEAM_DEG = 180.0  # a bumper's arc is sampled, not cast as a cone: up to the whole front half
 TOUCH_SAMPLE_DEG = 5.0  # a bumper's arc is sampled every 5° (as the EV3's)
 NOISE_STREAM = 5  # sub-stream of the run's seed for sensor noise (wisardq.rng.derive_seed)
 
@@ -128,7 +129,7 @@ _EXPECTED = {
     "kind": "one of " + ", ".join(SENSOR_KINDS) + " (a sensor) or " + ", ".join(ENCODINGS) + " (the encoding)",
     "angle_deg": "degrees from the heading, counter-clockwise",
     "range_m": "metres, > 0 (a bumper's reach for touch)",
-    "beam_deg": f"a beam width in degrees, in [0, {MAX_BEAM_DEG:g}]",
+    "beam_deg": f"a beam width in degrees, in [0, {MAX_BEAM_DEG:g}] (a bumper's arc: [0, {MAX_TOUCH_BEAM_DEG:g}])",
     "levels": f"an integer number of thermometer levels in [1, {MAX_LEVELS}]",
     "cuts_m": f"a list of 1 to {MAX_LEVELS} increasing distances in metres",
     "threshold_m": "a distance in metres, > 0",
@@ -364,8 +365,9 @@ def _check_body(spec: _Spec, problems: Problems) -> None:
     for i, s in enumerate(spec.sensors):
         if not s.range_m > 0:
             problems.add(("sensors", i, "range_m"), f"must be > 0, got {s.range_m} (expected {_EXPECTED['range_m']})")
-        if not 0 <= s.beam_deg <= MAX_BEAM_DEG:
-            problems.add(("sensors", i, "beam_deg"), f"must be in [0, {MAX_BEAM_DEG:g}] degrees, got {s.beam_deg}")
+        widest = MAX_TOUCH_BEAM_DEG if s.kind == "touch" else MAX_BEAM_DEG
+        if not 0 <= s.beam_deg <= widest:
+            problems.add(("sensors", i, "beam_deg"), f"must be in [0, {widest:g}] degrees, got {s.beam_deg}")
         if s.kind == "ultrasonic" and s.beam_deg == 0:
             problems.add(("sensors", i, "beam_deg"), "an ultrasonic sensor has a cone: must be > 0 (the EV3's is 20)")
     n = spec.noise
