@@ -16,6 +16,7 @@ robot's settings and counters as one structured row of :data:`ROBOT_ROW` (fields
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -37,6 +38,7 @@ from wisardq.rl.intrinsic import IntrinsicState, intrinsic_reward, odometry_step
 from wisardq.rl.rewards import next_last_spin, reward
 from wisardq.rl.schedule import epsilon_at
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.geometry import FAN_BRUTE_MAX_ITEMS
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import (
@@ -65,7 +67,7 @@ def borrowing_kernel(fn: Any) -> Any:
     return njit(cache=True, _nrt=False)(fn)  # type: ignore[call-overload]  # numba's option, not in its stubs
 
 
-KIND_CODES = {"sonar13": 0, "ev3": 1}
+KIND_CODES = {"sonar13": 0, "ev3": 1, "file": 2}  # file: a robot file's body (loop/file_rollout.py)
 
 _F, _I = np.float64, np.int64
 # One robot's settings and counters, a record per robot: the kernels read them by name (row.step_m).
@@ -524,7 +526,7 @@ class AgentArrays:
         return int(self.poses.shape[0])
 
     @classmethod
-    def stack(cls, agents: list[SelfLearningAgent], robots: list[SimRobot]) -> AgentArrays:
+    def stack(cls, agents: list[SelfLearningAgent], robots: Sequence[SimRobot | FileRobot]) -> AgentArrays:
         """Copy the state of agents and their robots into one batch (shapes must agree)."""
         if len(agents) != len(robots) or not agents:
             raise ValueError("need one robot per agent, at least one")
@@ -581,7 +583,7 @@ class AgentArrays:
         return LearnerArrays(self.rams, self.mirrors, self.counts, self.awmeta, self.mappings, self.aw_rng,
                              self.tables, self.q_rng, self.rewards)  # fmt: skip
 
-    def unstack(self, agents: list[SelfLearningAgent], robots: list[SimRobot]) -> None:
+    def unstack(self, agents: list[SelfLearningAgent], robots: Sequence[SimRobot | FileRobot]) -> None:
         """Write the batch state back into the agents and robots it came from."""
         for b, (ag, rb) in enumerate(zip(agents, robots, strict=True)):
             rb.pose_array[:] = self.poses[b]
@@ -680,7 +682,7 @@ def first_of(stacked: Any) -> Any:
     return type(stacked)(*(x[0] for x in stacked))
 
 
-def body_row(row: Any, robot: SimRobot, threshold: float) -> None:
+def body_row(row: Any, robot: SimRobot | FileRobot, threshold: float) -> None:
     """Fill the body and encoder fields of a :data:`ROBOT_ROW` (the ones :func:`body_cycle` reads)."""
     row["kind"], row["step_m"], row["spin_deg"] = KIND_CODES[robot.kind], robot.step_m, robot.spin_deg
     row["radius_m"], row["range_m"], row["reach_m"] = robot.radius_m, robot.max_range_m, robot.touch_reach_m

@@ -18,6 +18,7 @@ from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, AgentConfig, for_pattern, preset, preset_body
 from wisardq.errors import UsageError
+from wisardq.loop.file_rollout import FileSensorArrays, run_file_batch
 from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
@@ -203,6 +204,15 @@ def simulate_batch(
     return session.finish()
 
 
+def fusable(robots: list[FileRobot], agents: list[SelfLearningAgent]) -> bool:
+    """Whether the fused rollout of robot files runs these: all of one robot file, and not the bumper hit
+    rule with the intrinsic reward (whose odometry counts a bumped forward move as made; the fused
+    reward's does not), which runs cycle by cycle."""
+    if len(robots) != len(agents) or len({r.definition.digest for r in robots}) != 1:
+        return False
+    return not (robots[0].definition.hit == "bumper" and any(a.config.reward == "intrinsic" for a in agents))
+
+
 @dataclass
 class RobotRun:
     """One robot of a :class:`Session`: its body, its learner and what the run keeps of it."""
@@ -228,10 +238,13 @@ class Session:
         self.robot_def = robot_def
         self.cycles, self.done = cycles, done
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
-        # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
+        # the fused rollout for the paper's pairing (loop/rollout.py; a robot file's: loop/file_rollout.py);
+        # every other pairing runs cycle by cycle (loop/stepwise.py)
         paper = [r for r in self.robots if isinstance(r, SimRobot)]
-        fused = all(a.fused for a in self.agents) and len(paper) == len(self.robots)
-        self.arrays = AgentArrays.stack(self.agents, paper) if fused else None
+        files = [r for r in self.robots if isinstance(r, FileRobot)]
+        fused = all(a.fused for a in self.agents) and (len(paper) == len(self.robots) or fusable(files, self.agents))
+        self.arrays = AgentArrays.stack(self.agents, self.robots) if fused else None
+        self.file_sensors = FileSensorArrays.stack(files) if fused and files else None
 
     @property
     def robot_identity(self) -> knowledge.RobotIdentity:
@@ -301,7 +314,9 @@ class Session:
         """Run up to ``n`` more cycles (never past ``cycles``); returns the cycles done so far."""
         n = min(n, self.cycles - self.done)
         if n > 0:
-            if self.arrays is not None:
+            if self.arrays is not None and self.file_sensors is not None:
+                out = run_file_batch(self.world.index, self.arrays, self.file_sensors, n)
+            elif self.arrays is not None:
                 out = run_batch(self.world.index, self.arrays, n)
             else:
                 out = run_stepwise(self.agents, self.robots, n)
@@ -319,7 +334,9 @@ class Session:
     def sync(self) -> None:
         """Copy the compiled state back into the agent and robot objects (the stepwise path works on them)."""
         if self.arrays is not None:
-            self.arrays.unstack(self.agents, [r for r in self.robots if isinstance(r, SimRobot)])  # all are
+            self.arrays.unstack(self.agents, self.robots)
+        if self.file_sensors is not None:
+            self.file_sensors.unstack([r for r in self.robots if isinstance(r, FileRobot)])  # all are
 
     def finish(self) -> list[Run]:
         """Each robot's :class:`Run` (a session that keeps traces: a streamed one has tallies instead)."""

@@ -178,11 +178,12 @@ class FileRobot:
         ranges = [s.range_m for s in robot.sensors if s.kind != "touch"]
         self.max_range_m = max(ranges, default=0.0)  # metrics.json's sim section: the longest range
         self.beam_deg = max((s.beam_deg for s in robot.sensors if s.kind != "touch"), default=0.0)
+        self.touch_reach_m = max((s.range_m for s in robot.sensors if s.kind == "touch"), default=0.0)
         self.arrays = SensorArrays.of(robot)
         self.rng = SplitMix64(seed)
         self.noise_rng = SplitMix64(noise_seed)
         self._pose = np.zeros(3, dtype=np.float64)
-        self._last = np.full(len(robot.sensors), np.nan)
+        self.last_reading = np.full(len(robot.sensors), np.nan)  # what a stale sensor repeats (NaN: none yet)
         self._values = np.zeros(len(robot.sensors))
         self._bits = np.zeros(robot.pattern_bits, dtype=np.uint8)
         self.reset(pose)
@@ -212,26 +213,26 @@ class FileRobot:
         a = self.arrays
         sense_encode_kernel(self.world.index, self._pose, self.radius_m, a.kinds, a.angles_deg, a.ranges_m,
                             a.beams_deg, a.bit_sensor, a.bit_cut, a.noise, a.at_most, self.noise_rng.state,
-                            self._last, self._values, self._bits)  # fmt: skip
+                            self.last_reading, self._values, self._bits)  # fmt: skip
         return PatternReading(self._values.copy(), self._bits.copy())
 
     def sensor_state(self) -> dict[str, object]:
         """What the sensors remember between readings (a checkpoint's): the noise generator and the last reading."""
         return {"noise_rng": state_to_hex(self.noise_rng.get_state()),
-                "last": [None if math.isnan(v) else float(v) for v in self._last]}  # fmt: skip
+                "last": [None if math.isnan(v) else float(v) for v in self.last_reading]}  # fmt: skip
 
     def load_sensor_state(self, state: dict[str, object], source: str) -> None:
         """Restore :meth:`sensor_state`; ValueError naming ``source`` and the key for anything else."""
-        last = state.get("last")
-        if set(state) != {"noise_rng", "last"} or not isinstance(last, list) or len(last) != self._last.size:
-            raise ValueError(f"{source}: expected {{noise_rng, last}} with one value per sensor ({self._last.size})")
+        last, n = state.get("last"), self.last_reading.size
+        if set(state) != {"noise_rng", "last"} or not isinstance(last, list) or len(last) != n:
+            raise ValueError(f"{source}: expected {{noise_rng, last}} with one value per sensor ({n})")
         if not all(v is None or (isinstance(v, float) and math.isfinite(v)) for v in last):
             raise ValueError(f"{source}.last: expected finite numbers or null")
         rng = state["noise_rng"]
         if not isinstance(rng, str):
             raise ValueError(f"{source}.noise_rng: expected \"0x\" and 16 hex digits")
         self.noise_rng.state[0] = np.uint64(state_from_hex(rng))
-        self._last[:] = [math.nan if v is None else v for v in last]
+        self.last_reading[:] = [math.nan if v is None else v for v in last]
 
     def ray_segments(self) -> np.ndarray:
         """(K, 4) x0, y0, x1, y1 of each range sensor's centre ray, from the body surface to what it hits (drawing)."""
