@@ -449,7 +449,9 @@ def build(root: Path, seed: int = SEED, mutations: int = 60) -> list[Case]:
 
     robots = root / "robots"
     for name, text in hostile_robots().items():
-        robot_case(name, _write(robots / f"{_slug(name)}.yaml", text))
+        path = _write(robots / f"{_slug(name)}.yaml", text)
+        robot_case(name, path)
+        run_case("robot", f"{name}, run", "--robot", path)  # refused before any work: no run folder appears
     robot_base, robot_rng = base_robot(), random.Random(seed + 27)  # its own stream: the other mutations stay
     for i in range(mutations):
         text = mutate_text(robot_rng, robot_base)
