@@ -16,10 +16,14 @@ from wisardq.rl.intrinsic import REWARD_MODES, IntrinsicConfig
 from wisardq.rl.learners import LearnerOptions, check_learner
 from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import TABLE2_SIM, TABLE5_EV3, RewardTable
-from wisardq.wnn.autowisard import AutoWiSARDConfig
+from wisardq.wnn.autowisard import AutoWiSARDConfig, window_count
+from wisardq.wnn.mapping import n_rams
 from wisardq.wnn.state_makers import StateMakerOptions, check_name
 
 ROBOTS = ("sonar13", "ev3")
+# A robot file on the general sensor model (issue 27; wisardq.sim.file_robot): its reading is its pattern.
+FILE_ROBOT = "file"
+AGENT_ROBOTS = (*ROBOTS, FILE_ROBOT)
 
 # Table 1's distance threshold t for the simulated sonars, in metres (docs/calibration.md).
 SONAR_THRESHOLD_M = 0.08
@@ -36,8 +40,8 @@ class EncoderConfig:
     threshold: float = SONAR_THRESHOLD_M
 
     def __post_init__(self) -> None:
-        if self.kind not in ROBOTS:
-            raise ValueError(f"encoder kind must be one of {', '.join(ROBOTS)}, got {self.kind!r}")
+        if self.kind not in AGENT_ROBOTS:
+            raise ValueError(f"encoder kind must be one of {', '.join(AGENT_ROBOTS)}, got {self.kind!r}")
         if isinstance(self.threshold, bool) or not isinstance(self.threshold, int | float) or not self.threshold > 0:
             raise ValueError(f"encoder threshold must be a positive number, got {self.threshold!r}")
 
@@ -66,8 +70,8 @@ class AgentConfig:
     learner_options: LearnerOptions = field(default_factory=LearnerOptions)
 
     def __post_init__(self) -> None:
-        if self.robot not in ROBOTS:
-            raise ValueError(f"robot must be one of {', '.join(ROBOTS)}, got {self.robot!r}")
+        if self.robot not in AGENT_ROBOTS:
+            raise ValueError(f"robot must be one of {', '.join(AGENT_ROBOTS)}, got {self.robot!r}")
         if self.reward not in REWARD_MODES:
             raise ValueError(f"reward must be one of {', '.join(REWARD_MODES)}, got {self.reward!r}")
         check_name(self.state_maker)
@@ -172,7 +176,25 @@ PRESETS["nav-ev3"] = AgentConfig(
 # the paper's exact rays.
 PRESET_BODIES: dict[str, dict[str, Any]] = {"nav": {"beam_deg": 15.0}}
 
-DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3"}
+# A robot file's default is nav: the preset that keeps improving (the paper's runs are 500 cycles long).
+DEFAULT_PRESET = {"sonar13": "paper-sim", "ev3": "paper-ev3", FILE_ROBOT: "nav"}
+
+
+def for_pattern(base: AgentConfig, bits: int) -> AgentConfig:
+    """A preset's agent for a robot file's pattern of ``bits`` bits (issue 27: presets are agent settings).
+
+    The encoder is the file's own (the robot hands over its bits; ``threshold`` is kept only as the
+    record of the preset it came from) and AutoWiSARD reads ``bits`` inputs. A pattern too short for
+    the preset's learning window, whose edges would round to one RAM count (nav's 0.9 and 1.0 of 4 RAMs
+    are both 4), keeps the upper edge and opens the window one RAM below it, so the issue's two-sonar,
+    8-bit robot runs under every preset.
+    """
+    aw = base.autowisard
+    rams = n_rams(bits, aw.tuple_size)
+    lo, hi = window_count(aw.w_min, rams), window_count(aw.w_max, rams)
+    w_min = (hi - 1) / rams if 1 <= hi <= lo else aw.w_min
+    return replace(base, robot=FILE_ROBOT, encoder=EncoderConfig(FILE_ROBOT, base.encoder.threshold),
+                   autowisard=replace(aw, input_bits=bits, w_min=w_min))  # fmt: skip
 
 
 def preset_body(name: str | None) -> dict[str, Any]:

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import FILE_ROBOT
 from wisardq.errors import UsageError
 from wisardq.loop.session import (
     DEFAULT_CYCLES,
@@ -230,6 +231,9 @@ def evaluate_learned(
     except ValueError as e:
         raise UsageError(f"--seed: {e}") from None
     agent, kind = learned.agent, learned.agent.config.robot
+    if kind == FILE_ROBOT:  # its body is the robot file's, which the knowledge names but does not hold
+        raise UsageError(f"{source}: learned on a robot file on the general sensor model; wisardq eval judges the "
+                         "paper robots' knowledge (sonar13, ev3) for now")  # fmt: skip
     world_name = world or DEFAULT_WORLD[kind]
     w = resolve_world(world_name)
     n = cycles or DEFAULT_CYCLES[kind]

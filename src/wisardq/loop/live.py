@@ -6,9 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from wisardq.loop.session import DEFAULT_CYCLES, begin_run, load_learned, make_agent, make_robot
-from wisardq.robot import ACTIONS, EV3Reading, Reading
+from wisardq.loop.session import DEFAULT_CYCLES, begin_run, load_learned, make_agent, make_body
+from wisardq.robot import ACTIONS, EV3Reading, PatternReading, Reading
 from wisardq.sim.render import Frame
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World
 from wisardq.wnn.autowisard import AutoWiSARD
 
@@ -27,16 +28,21 @@ class LiveRun:
         preset_name: str | None = None,
         knowledge_in: str | Path | None = None,
         cycles: int | None = None,
+        robot_def: RobotDef | None = None,
     ) -> None:
+        """``robot_def``: the robot file (None: the paper's built-in ``robot_kind``)."""
         self.world = world
-        if knowledge_in is None:
-            self.agent, self.preset = make_agent(robot_kind, preset_name, seed, None)
-            self.robot = make_robot(world, robot_kind, seed, None, self.preset)  # the preset's body (nav: beams)
+        self.robot_def = robot_def
+        on_file_model = robot_def is not None and robot_def.builtin_kind is None  # the general sensor model
+        if knowledge_in is None or on_file_model:
+            self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in, None, robot_def)
+            # the file's body under the preset's (nav: beams), or a robot file's own on the general sensor model
+            self.robot = make_body(world, robot_kind, seed, None, self.preset, robot_def)
         else:  # the body the knowledge was learned with, as wisardq run --knowledge gives it
-            make_agent(robot_kind, preset_name, seed, None)  # the same refusals of a wrong --preset
-            learned = load_learned(knowledge_in, robot_kind, preset_name)
+            make_agent(robot_kind, preset_name, seed, None, None, robot_def)  # the same refusals of a wrong --preset
+            learned = load_learned(knowledge_in, robot_kind, preset_name, robot_def)
             self.agent, self.preset = learned.agent, learned.preset
-            self.robot = make_robot(world, robot_kind, seed, learned.robot_params)
+            self.robot = make_body(world, robot_kind, seed, learned.robot_params, None, robot_def)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]
         begin_run(self.agent)  # e.g. a SARSA agent from a knowledge file drops the action it had chosen
         self.reading: Reading = self.robot.sense()
@@ -71,10 +77,13 @@ class LiveRun:
 
     @property
     def readings(self) -> np.ndarray:
-        """The last reading's raw values: 13 ranges (m), or the ev3's [distance_cm, touch_left, touch_right]."""
+        """The last reading's raw values: 13 ranges (m), the ev3's [distance_cm, touch_left, touch_right], or a
+        robot file's sensor values."""
         r = self.reading
         if isinstance(r, EV3Reading):
             return np.array([r.distance_cm, float(r.touch_left), float(r.touch_right)])
+        if isinstance(r, PatternReading):  # a robot file's sensors, in its order
+            return np.asarray(r.values, dtype=np.float64)
         return np.asarray(r.ranges, dtype=np.float64)
 
     def autowisard_line(self) -> str:
@@ -113,5 +122,5 @@ class LiveRun:
             trail=np.array(self.trail),
             hits=np.array(self.hit_points).reshape(-1, 2),
             overlay=overlay,
-            pattern_bits=self.bits,
+            pattern_bits=self.bits if self.robot_def is None else self.robot_def.pattern_grid(self.bits),
         )

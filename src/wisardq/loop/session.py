@@ -17,18 +17,23 @@ import numpy as np
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config import settings as S
-from wisardq.config.presets import DEFAULT_PRESET, PRESETS, AgentConfig, preset, preset_body
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern, preset, preset_body
 from wisardq.errors import KnowledgeError, UsageError
+from wisardq.loop.file_rollout import FileSensorArrays, run_file_batch
 from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
 from wisardq.loop.stepwise import run_stepwise
 from wisardq.loop.tally import RunTally
 from wisardq.rng import derive_seed
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
+from wisardq.sim.robot_file import NOISE_STREAM, RobotDef
 from wisardq.sim.world import World, WorldError, load_world
 
 SIM_STREAM = 3  # sub-stream of the seed for the simulator (start pose), wisardq.rng.derive_seed
-DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250}  # the paper's run lengths (§IV-B, §VI)
-DEFAULT_WORLD = {"sonar13": "env1", "ev3": "ev3-arena"}  # the paper's first room; the EV3's table arena
+DEFAULT_CYCLES = {"sonar13": 500, "ev3": 250, FILE_ROBOT: 500}  # the paper's run lengths (§IV-B, §VI)
+# the paper's first room; the EV3's table arena; a robot file's, the first room too
+DEFAULT_WORLD = {"sonar13": "env1", "ev3": "ev3-arena", FILE_ROBOT: "env1"}
+Body = SimRobot | FileRobot  # the paper's bodies, or a robot file's on the general sensor model
 # Far beyond any run (10^15 cycles at 10^5 cycles/s is 300 years), and small enough that every
 # counter of a run stays exact: float64 curve positions below 2^53, int64 counts below 2^62.
 MAX_CYCLES = 10**15
@@ -66,7 +71,7 @@ class Trace:
 @dataclass
 class Run:
     world: World
-    robot: SimRobot
+    robot: Body
     agent: SelfLearningAgent
     preset: str
     seed: int
@@ -87,13 +92,15 @@ def make_robot(
     seed: int,
     robot_params: dict[str, Any] | None = None,
     preset_name: str | None = None,
+    robot_def: RobotDef | None = None,
 ) -> SimRobot:
     """The simulated robot of a run with this seed (its start pose draws from stream 3).
 
-    The body is the preset's (:func:`~wisardq.config.presets.preset_body`, e.g. nav's beam sonars) with
-    ``robot_params`` on top.
+    The body is the robot file's (``robot_def``; none: the paper's built-in one), then the preset's
+    (:func:`~wisardq.config.presets.preset_body`, e.g. nav's beam sonars), then ``robot_params`` on top.
     """
-    params = {**preset_body(preset_name), **(robot_params or {})}
+    body = robot_def.body() if robot_def is not None else {}
+    params = {**body, **preset_body(preset_name), **(robot_params or {})}
     try:
         return SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **params)
     except WorldError:
@@ -102,12 +109,37 @@ def make_robot(
         raise UsageError(f"robot parameters: {e}") from None
 
 
+def make_body(
+    world: World,
+    robot_kind: str,
+    seed: int,
+    robot_params: dict[str, Any] | None = None,
+    preset_name: str | None = None,
+    robot_def: RobotDef | None = None,
+) -> Body:
+    """:func:`make_robot`, or for a robot file on the general sensor model its :class:`FileRobot` (the start
+    pose from stream 3, as the paper's, and the sensor noise from :data:`NOISE_STREAM`)."""
+    if robot_def is None or robot_def.builtin_kind is not None:
+        return make_robot(world, robot_kind, seed, robot_params, preset_name, robot_def)
+    if robot_params:
+        raise UsageError(f"robot parameters {', '.join(sorted(robot_params))}: robot {robot_def.name!r} is a robot "
+                         "file on the general sensor model; change its file instead")  # fmt: skip
+    try:
+        return FileRobot(world, robot_def, seed=derive_seed(seed, SIM_STREAM),
+                         noise_seed=derive_seed(seed, NOISE_STREAM))  # fmt: skip
+    except WorldError:
+        raise
+    except ValueError as e:
+        raise UsageError(f"robot {robot_def.name!r}: {e}") from None
+
+
 def make_agent(
     robot_kind: str,
     preset_name: str | None,
     seed: int,
     knowledge_in: str | Path | None,
     config: AgentConfig | None = None,
+    robot_def: RobotDef | None = None,
 ) -> tuple[SelfLearningAgent, str]:
     """A fresh agent from a preset (or an explicit config), or one that continues from a knowledge file."""
     name = preset_name or DEFAULT_PRESET[robot_kind]
@@ -115,10 +147,17 @@ def make_agent(
         cfg = config or preset(name)
     except ValueError as e:
         raise UsageError(str(e)) from None
+    if robot_kind == FILE_ROBOT and cfg.robot != FILE_ROBOT and robot_def is not None:
+        try:
+            cfg = for_pattern(cfg, robot_def.pattern_bits)  # any preset's agent on the file's pattern
+        except ValueError as e:
+            raise UsageError(f"preset {name!r} cannot run robot {robot_def.name!r} ({robot_def.pattern_bits} "
+                             f"pattern bits): {e}") from None  # fmt: skip
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:
-        return knowledge.load(knowledge_in, robot=robot_kind), name
+        identity = robot_def.identity if robot_def is not None else None
+        return knowledge.load(knowledge_in, robot=robot_kind, robot_file=identity), name
     return SelfLearningAgent(cfg.with_seed(seed)), name
 
 
@@ -132,14 +171,17 @@ class Learned:
     robot_params: dict[str, Any]  # SimRobot keywords: the preset's body (nav's beams) with the robot.* settings
 
 
-def load_learned(source: str | Path, robot_kind: str | None = None, fallback_preset: str | None = None) -> Learned:
+def load_learned(source: str | Path, robot_kind: str | None = None, fallback_preset: str | None = None,
+                 robot_def: RobotDef | None = None) -> Learned:  # fmt: skip
     """Load a knowledge file (for ``robot_kind``, else for its own robot) with its preset and settings.
 
     The body is the one ``wisardq run --knowledge`` gives the robot: the recorded preset's (or
     ``fallback_preset``'s for a file that records none), with the file's ``robot.*`` settings on top.
+    ``robot_def``: the robot file it must have been learned on (its name and digest; None: a built-in).
     Raises KnowledgeError naming the file and the key.
     """
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot_kind)
+    identity = robot_def.identity if robot_def is not None else None
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot_kind, robot_file=identity)
     robot_kind = agent.config.robot
     try:
         setting = S.check_mapping(raw, robot_kind)
@@ -204,11 +246,20 @@ def simulate_batch(
     return session.finish()
 
 
+def fusable(robots: list[FileRobot], agents: list[SelfLearningAgent]) -> bool:
+    """Whether the fused rollout of robot files runs these: all of one robot file, and not the bumper hit
+    rule with the intrinsic reward (whose odometry counts a bumped forward move as made; the fused
+    reward's does not), which runs cycle by cycle."""
+    if len(robots) != len(agents) or len({r.definition.digest for r in robots}) != 1:
+        return False
+    return not (robots[0].definition.hit == "bumper" and any(a.config.reward == "intrinsic" for a in agents))
+
+
 @dataclass
 class RobotRun:
     """One robot of a :class:`Session`: its body, its learner and what the run keeps of it."""
 
-    robot: SimRobot
+    robot: Body
     agent: SelfLearningAgent
     preset: str  # the preset recorded (from a knowledge file: the one it was learned with)
     seed: int
@@ -220,17 +271,35 @@ class RobotRun:
 class Session:
     """Runs in progress: B robots advanced chunk by chunk, which a checkpoint can save and resume."""
 
-    def __init__(self, world: World, robot_runs: list[RobotRun], cycles: int, done: int = 0) -> None:
+    def __init__(self, world: World, robot_runs: list[RobotRun], cycles: int, done: int = 0,
+                 robot_def: RobotDef | None = None) -> None:  # fmt: skip
         """One :class:`RobotRun` per robot; a robot's ``trace`` holds every cycle, its ``tally`` only what
-        metrics.json and the figures need, in memory that does not grow with ``cycles``."""
+        metrics.json and the figures need, in memory that does not grow with ``cycles``. ``robot_def`` is
+        the robot file they were built from (None: the paper's built-in robot of their kind)."""
         self.world, self.robot_runs = world, robot_runs
+        self.robot_def = robot_def
         self.cycles, self.done = cycles, done
         self.on_chunk: Callable[[BatchTrace, int, int], None] | None = None  # (chunk, done before it, n)
-        # the fused rollout for the paper's pairing; every other pairing runs cycle by cycle (loop/stepwise.py)
-        self.arrays = AgentArrays.stack(self.agents, self.robots) if all(a.fused for a in self.agents) else None
+        # the fused rollout for the paper's pairing (loop/rollout.py; a robot file's: loop/file_rollout.py);
+        # every other pairing runs cycle by cycle (loop/stepwise.py)
+        paper = [r for r in self.robots if isinstance(r, SimRobot)]
+        files = [r for r in self.robots if isinstance(r, FileRobot)]
+        fused = all(a.fused for a in self.agents) and (len(paper) == len(self.robots) or fusable(files, self.agents))
+        self.arrays = AgentArrays.stack(self.agents, self.robots) if fused else None
+        self.file_sensors = FileSensorArrays.stack(files) if fused and files else None
 
     @property
-    def robots(self) -> list[SimRobot]:
+    def robot_identity(self) -> knowledge.RobotIdentity:
+        """(name, digest) of the robot file, which knowledge.json records; None for a paper robot."""
+        return None if self.robot_def is None else self.robot_def.identity
+
+    @property
+    def robot_name(self) -> str | None:
+        """The robot file's name (metrics.json's ``robot``); None: the robots' kind."""
+        return None if self.robot_def is None else self.robot_def.name
+
+    @property
+    def robots(self) -> list[Body]:
         return [r.robot for r in self.robot_runs]
 
     @property
@@ -250,18 +319,22 @@ class Session:
         config: AgentConfig | None = None,
         robot_params: dict[str, Any] | None = None,
         streamed: bool = False,
+        robot_def: RobotDef | None = None,
     ) -> Session:
-        """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace."""
+        """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace.
+        ``robot_def`` is the robot file the robots are built from (None: the paper's built-in ``robot_kind``)."""
         if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
             raise UsageError(f"cycles must be an integer in [1, {MAX_CYCLES:.0e}], got {cycles!r}")
         if not seeds:
             raise UsageError("at least one seed is needed")
         starts = knowledge_in or [None] * len(seeds)
-        made = [make_agent(robot_kind, preset_name, s, k, config) for s, k in zip(seeds, starts, strict=True)]
+        made = [make_agent(robot_kind, preset_name, s, k, config, robot_def)
+                for s, k in zip(seeds, starts, strict=True)]
         agents = [a for a, _ in made]
         for a, k in zip(agents, starts, strict=True):
             knowledge.check_room_to_run(a, cycles, str(k) if k is not None else "--cycles")  # nothing can wrap
-        robots = [make_robot(world, robot_kind, s, robot_params, n) for s, (_, n) in zip(seeds, made, strict=True)]
+        robots = [make_body(world, robot_kind, s, robot_params, n, robot_def)
+                  for s, (_, n) in zip(seeds, made, strict=True)]
         before = [a.n_states for a in agents]
         for a in agents:
             begin_run(a)
@@ -270,7 +343,7 @@ class Session:
                      RunTally.for_run(cycles, world, r.radius_m, a.max_score) if streamed else None)
             for r, (a, n), s, b in zip(robots, made, seeds, before, strict=True)
         ]  # fmt: skip
-        return cls(world, runs, cycles)
+        return cls(world, runs, cycles, robot_def=robot_def)
 
     @property
     def finished(self) -> bool:
@@ -280,7 +353,9 @@ class Session:
         """Run up to ``n`` more cycles (never past ``cycles``); returns the cycles done so far."""
         n = min(n, self.cycles - self.done)
         if n > 0:
-            if self.arrays is not None:
+            if self.arrays is not None and self.file_sensors is not None:
+                out = run_file_batch(self.world.index, self.arrays, self.file_sensors, n)
+            elif self.arrays is not None:
                 out = run_batch(self.world.index, self.arrays, n)
             else:
                 out = run_stepwise(self.agents, self.robots, n)
@@ -299,6 +374,8 @@ class Session:
         """Copy the compiled state back into the agent and robot objects (the stepwise path works on them)."""
         if self.arrays is not None:
             self.arrays.unstack(self.agents, self.robots)
+        if self.file_sensors is not None:
+            self.file_sensors.unstack([r for r in self.robots if isinstance(r, FileRobot)])  # all are
 
     def finish(self) -> list[Run]:
         """Each robot's :class:`Run` (a session that keeps traces: a streamed one has tallies instead)."""

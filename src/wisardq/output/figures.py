@@ -392,17 +392,20 @@ def hits_figure(x: Sequence[int] | np.ndarray, cumulative: Sequence[int] | np.nd
     return canvas, ends, rates
 
 
-def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1) -> np.ndarray:
-    """All 6x5 images side by side in one array, NaN in the gaps (drawn as background)."""
+def pattern_mosaic(images: Sequence[np.ndarray], cols: int = 10, gap: int = 1,
+                   shape: tuple[int, int] = (ROWS, COLS)) -> np.ndarray:  # fmt: skip
+    """All 6x5 images (or ``shape``'s: a robot file's pattern, issue 27) side by side in one array, NaN in the
+    gaps (drawn as background)."""
+    tall, wide = shape
     n = max(1, len(images))
     cols = min(cols, n)
     rows = -(-n // cols)
-    out = np.full((rows * (ROWS + gap) - gap, cols * (COLS + gap) - gap), np.nan)
+    out = np.full((rows * (tall + gap) - gap, cols * (wide + gap) - gap), np.nan)
     for k, image in enumerate(images):
         r, c = divmod(k, cols)
-        out[r * (ROWS + gap) : r * (ROWS + gap) + ROWS, c * (COLS + gap) : c * (COLS + gap) + COLS] = np.asarray(
+        out[r * (tall + gap) : r * (tall + gap) + tall, c * (wide + gap) : c * (wide + gap) + wide] = np.asarray(
             image, dtype=float
-        ).reshape(ROWS, COLS)
+        ).reshape(tall, wide)
     return out
 
 
@@ -415,51 +418,56 @@ def cell_labels(kind: str = "sonar13") -> list[str]:
     return [{"L": "L touch", "R": "R touch", "X": "US<30", "Y": "US>=30", "0": "0"}[ch] for row in TABLE4 for ch in row]
 
 
-def patterns(path: Path, images: Sequence[np.ndarray], title: str, kind: str = "sonar13") -> list[str]:
+def patterns(path: Path, images: Sequence[np.ndarray], title: str, kind: str = "sonar13",
+             shape: tuple[int, int] = (ROWS, COLS)) -> list[str]:  # fmt: skip
     """The 6x5 mental image of every invented state (Figure 9): 1 = the class saw that cell set.
 
     Cells are shaded from light grey (never set) to black (always set); each state's grid is framed
     and labelled with its number. A key above them names each cell's sensor (:func:`cell_labels` of the
-    robot ``kind``: Table 1 or Table 4); it returns those labels (:func:`patterns_figure` draws it).
+    robot ``kind``: Table 1 or Table 4); it returns those labels (:func:`patterns_figure` draws it). A robot
+    file's pattern (issue 27) is drawn as ``shape``, a row per sensor, without the key.
     """
-    canvas, labels = patterns_figure(images, title, kind)
+    canvas, labels = patterns_figure(images, title, kind, shape)
     canvas.save(path)
     return labels
 
 
-def patterns_figure(images: Sequence[np.ndarray], title: str, kind: str = "sonar13") -> tuple[Canvas, list[str]]:
-    """The figure of :func:`patterns`, not saved, and the key's labels."""
-    cell = 16
+def patterns_figure(images: Sequence[np.ndarray], title: str, kind: str = "sonar13",
+                    shape: tuple[int, int] = (ROWS, COLS)) -> tuple[Canvas, list[str]]:  # fmt: skip
+    """The figure of :func:`patterns`, not saved, and the key's labels (none for a robot file's pattern)."""
+    tall, wide = shape
+    cell = 16 if tall * wide <= 64 else 6  # a rich pattern in smaller cells
+    keyed = shape == (ROWS, COLS) and kind in ("sonar13", "ev3")  # Table 1 or 4: each cell has a name
     cols = min(10, max(1, len(images)))
-    mosaic = pattern_mosaic(images, cols)
-    n_rows = (mosaic.shape[0] + 1) // (ROWS + 1)
-    tile_w, tile_h = COLS * cell, ROWS * cell
+    mosaic = pattern_mosaic(images, cols, shape=shape)
+    n_rows = (mosaic.shape[0] + 1) // (tall + 1)
+    tile_w, tile_h = wide * cell, tall * cell
     gap_x, gap_y = 14, 26
     key_cell_w, key_cell_h = 52, 17
-    key_h = ROWS * key_cell_h + 34
+    key_h = ROWS * key_cell_h + 34 if keyed else 0
     # wide enough for the title too, which names what ran (a run of few states is a narrow mosaic)
-    width = max(cols * (tile_w + gap_x) + 20, 420, COLS * key_cell_w + 40,
+    width = max(cols * (tile_w + gap_x) + 20, 420, COLS * key_cell_w + 40 if keyed else 0,
                 math.ceil(font(12).getlength(title) / SUPERSAMPLE) + 40)
     canvas = Canvas(width, 50 + key_h + n_rows * (tile_h + gap_y) + 10)
     s = canvas.s
-    labels = cell_labels(kind)
-    key_left, key_top = (width - COLS * key_cell_w) / 2, 44
-    canvas.text((width / 2, key_top), "which cell is which sensor (t: the encoder's threshold)", size=9)
-    for i in range(ROWS):
-        for j in range(COLS):
-            x0, y0 = key_left + j * key_cell_w, key_top + 10 + i * key_cell_h
-            canvas.draw.rectangle([x0 * s, y0 * s, (x0 + key_cell_w) * s, (y0 + key_cell_h) * s], outline="#999999",
-                                  fill="#f4f4f4", width=s)  # fmt: skip
-            canvas.text((x0 + key_cell_w / 2, y0 + key_cell_h / 2), labels[i * COLS + j], size=9)
-    key_bottom = key_h
+    labels = cell_labels(kind) if keyed else []
+    if keyed:
+        key_left, key_top = (width - COLS * key_cell_w) / 2, 44
+        canvas.text((width / 2, key_top), "which cell is which sensor (t: the encoder's threshold)", size=9)
+        for i in range(ROWS):
+            for j in range(COLS):
+                x0, y0 = key_left + j * key_cell_w, key_top + 10 + i * key_cell_h
+                canvas.draw.rectangle([x0 * s, y0 * s, (x0 + key_cell_w) * s, (y0 + key_cell_h) * s],
+                                      outline="#999999", fill="#f4f4f4", width=s)  # fmt: skip
+                canvas.text((x0 + key_cell_w / 2, y0 + key_cell_h / 2), labels[i * COLS + j], size=9)
     x0 = (width - (cols * (tile_w + gap_x) - gap_x)) / 2
     light = np.array([0xE8, 0xE8, 0xE8], dtype=float)
     for k, image in enumerate(images):
         r, c = divmod(k, cols)
-        left, top = x0 + c * (tile_w + gap_x), 50 + key_bottom + gap_y + r * (tile_h + gap_y) - 10
-        values = np.asarray(image, dtype=float).reshape(ROWS, COLS)
-        for i in range(ROWS):
-            for j in range(COLS):
+        left, top = x0 + c * (tile_w + gap_x), 50 + key_h + gap_y + r * (tile_h + gap_y) - 10
+        values = np.asarray(image, dtype=float).reshape(tall, wide)
+        for i in range(tall):
+            for j in range(wide):
                 rgb = tuple(int(v) for v in np.rint(light * (1.0 - values[i, j])))
                 canvas.draw.rectangle([(left + j * cell) * s, (top + i * cell) * s, (left + (j + 1) * cell) * s - 1,
                                        (top + (i + 1) * cell) * s - 1], fill=rgb)  # fmt: skip

@@ -20,6 +20,7 @@ from wisardq.agent import SelfLearningAgent
 from wisardq.loop.session import Run
 from wisardq.loop.tally import COVERAGE_CELL_M, MAX_CURVE_POINTS, RunTally, curve_points
 from wisardq.robot import FORWARD
+from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot import SimRobot
 from wisardq.wnn.autowisard_kernels import EVENT_NAMES
 
@@ -63,7 +64,7 @@ def compute(run: Run, *, world_name: str, elapsed_s: float | None = None) -> dic
 
 def from_tally(
     t: RunTally,
-    robot: SimRobot,
+    robot: SimRobot | FileRobot,
     agent: SelfLearningAgent,
     *,
     preset: str,
@@ -71,6 +72,7 @@ def from_tally(
     states_before: int,
     world_name: str,
     elapsed_s: float | None = None,
+    robot_name: str | None = None,
 ) -> dict[str, Any]:
     """metrics.json of a run from its tally (the run may have been any length: nothing here grows with it)."""
     cycles = t.cycles
@@ -78,7 +80,7 @@ def from_tally(
     states = int(agent.n_states)
     m: dict[str, Any] = {
         "world": world_name,
-        "robot": robot.kind,
+        "robot": robot_name or robot.kind,  # a robot file's name (issue 27); the paper's are their kinds
         "preset": preset,
         "pairing": agent.config.pairing,  # what ran, named (issue 26): "autowisard + q" is the paper's
         "reward": agent.config.reward,

@@ -293,7 +293,8 @@ class Recorder:
 
 def record_live(live: LiveRun, spec: RecordSpec, title: str) -> int:
     """Drive a step-by-step run (``wisardq view``) to its end, recording it into ``spec.path``; the frames written."""
-    recorder = Recorder(spec, live.world, live.robot, live.agent.config.encoder.threshold, live.cycles, title)
+    robot = paper_body(live.robot, "--record")
+    recorder = Recorder(spec, live.world, robot, live.agent.config.encoder.threshold, live.cycles, title)
     with recorder:
         recorder.add_path(live.robot.pose_array[None, :])
         while live.step() is not None:
@@ -584,3 +585,11 @@ class McapSink:
             self.writer.finish()
         finally:
             self.fh.close()
+
+
+def paper_body(robot: object, option: str) -> SimRobot:
+    """``robot`` as a paper body (sonar13 or ev3): a frame and a trace rebuild its readings from the poses, which a
+    noisy robot file on the general sensor model (issue 27) does not allow yet; exit 2 naming ``option``."""
+    if not isinstance(robot, SimRobot):
+        raise UsageError(f"{option}: a robot file on the general sensor model is not recorded yet; run it without")
+    return robot

@@ -30,7 +30,7 @@ from tqdm import tqdm
 
 from wisardq import knowledge
 from wisardq.config import settings as S
-from wisardq.config.presets import DEFAULT_PRESET, PRESETS, AgentConfig
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
@@ -39,7 +39,7 @@ from wisardq.loop import compile_ahead
 from wisardq.loop.session import DEFAULT_CYCLES, DEFAULT_WORLD, Session, resolve_world
 from wisardq.output import checkpoint, figures, metrics, trace_stream
 from wisardq.output.checkpoint import RunArgs
-from wisardq.output.record import Recorder, RecordSpec
+from wisardq.output.record import Recorder, RecordSpec, paper_body
 from wisardq.output.runfolder import (
     Place,
     as_written,
@@ -54,6 +54,7 @@ from wisardq.output.runfolder import (
     replacing_folder,
 )
 from wisardq.output.trace_stream import TraceWriter
+from wisardq.sim.robot_file import RobotDef, load_robot
 from wisardq.sim.world import World
 
 CHUNK = 5_000  # cycles per compiled call between progress-bar updates
@@ -67,7 +68,7 @@ class RunRequest:
     """What one run is: the options of ``wisardq run`` (a ``None`` is that option left out)."""
 
     world: str | None = None  # a built-in world's name or a YAML path (None: env1 for sonar13, ev3-arena for ev3)
-    robot: str = "sonar13"
+    robot: str = "sonar13"  # a built-in robot's name (wisardq robots) or a robot file (docs/robots.md)
     preset: str | None = None  # None: the robot's paper preset (or a knowledge file's own)
     cycles: int | None = None  # None: 500 for sonar13, 250 for ev3
     seed: int = 0
@@ -162,11 +163,13 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
     world, run = session.world, session.robot_runs[0]
     robot, agent, tally = run.robot, run.agent, run.tally
     assert tally is not None  # a streamed session
-    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}))
+    knowledge.save(folder / KNOWLEDGE, agent, staging, preset=run.preset, settings=m.get("settings", {}),
+                   robot_file=session.robot_identity)  # fmt: skip
     atomic.write_text(folder / "metrics.json", json.dumps(m, indent=1) + "\n", staging)
     label = figure_label(m)
     x = metrics.curve_points(m["cycles"])
     aw = agent.states
+    shape = pattern_shape(session.robot_def)
     no_hits = np.zeros(tally.path.shape[0] - 1, dtype=bool)  # the marks are hit_at: the path may be a sample
     pngs: list[tuple[str, Callable[[Path], object]]] = [  # FIGURES
         ("trace.png", lambda p: figures.trace(p, world, tally.path, no_hits, robot.radius_m, f"Traced path: {label}",
@@ -174,9 +177,10 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
         ("states.png", lambda p: figures.curves(p, [("states", m["states_curve"])], "states",
                                               f"States vs run cycles: {label}", x)),
         ("hits.png", lambda p: figures.hits(p, x, m["hits_curve"], f"Hits vs run cycles: {label}")),
-        ("patterns.png", lambda p: figures.patterns(p, [aw.mental_image(s) for s in range(aw.n_classes)],
+        ("patterns.png", lambda p: figures.patterns(p, [pattern_grid(aw.mental_image(s), session.robot_def)
+                                                        for s in range(aw.n_classes)],
                                                   f"The {aw.n_classes} states the robot invented ({label})",
-                                                  robot.kind)),
+                                                  robot.kind, shape)),
     ]  # fmt: skip
     for name, draw in pngs:
         with atomic.atomic_output(folder / name, staging) as tmp:
@@ -186,6 +190,16 @@ def write_run_folder(folder: Path, session: Session, m: dict[str, Any], staging:
 def figure_label(m: dict[str, Any]) -> str:
     """What ran, as the run's figure titles name it: world, robot, preset, pairing, reward and seed (issue 26)."""
     return f"{m['world']}, {m['robot']}, {m['preset']}, {m['pairing']}, {m['reward']} reward, seed {m['seed']}"
+
+
+def pattern_shape(robot_def: RobotDef | None) -> tuple[int, int]:
+    """The grid patterns.png draws a state in (:attr:`~wisardq.sim.robot_file.RobotDef.pattern_shape`)."""
+    return (figures.ROWS, figures.COLS) if robot_def is None else robot_def.pattern_shape
+
+
+def pattern_grid(image: np.ndarray, robot_def: RobotDef | None) -> np.ndarray:
+    """A state's mental image laid out in :func:`pattern_shape`, flat."""
+    return image if robot_def is None else robot_def.pattern_grid(image).ravel()
 
 
 def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
@@ -198,26 +212,40 @@ def with_settings(m: dict[str, Any], setting: S.Setting) -> dict[str, Any]:
     return out
 
 
-def given_settings(request: RunRequest) -> S.Setting:
+def robot_of(request: RunRequest) -> RobotDef:
+    """The run's robot file (a built-in by name, or a YAML path); RobotFileError (exit 2) naming file, line and key."""
+    return load_robot(request.robot)
+
+
+def robot_kind(robot_def: RobotDef) -> str:
+    """The body and encoder kind the run builds for the robot file: a paper body's, or the general model's."""
+    return robot_def.builtin_kind or FILE_ROBOT
+
+
+def given_settings(request: RunRequest, kind: str) -> S.Setting:
     """The run's ``settings`` and ``reward`` as one setting (ValueError naming a wrong key or value)."""
-    return S.parse_assignments(S.with_reward(list(request.settings), request.reward), request.robot)
+    return S.parse_assignments(S.with_reward(list(request.settings), request.reward), kind)
 
 
-def preset_name(request: RunRequest) -> str:
+def preset_name(request: RunRequest, kind: str) -> str:
     """The preset the run names, or its robot's paper preset."""
-    return str(request.preset or DEFAULT_PRESET[request.robot])
+    return str(request.preset or DEFAULT_PRESET[kind])
 
 
-def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:
+def resolve_settings(request: RunRequest, world: World,
+                     robot_def: RobotDef) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
     """(preset recorded, settings recorded, agent config or None from knowledge, robot parameters) of a run.
 
     Raises UsageError (or KnowledgeError) naming the key and what was expected, before any work.
     """
+    kind = robot_kind(robot_def)
     try:
-        given = given_settings(request)
+        given = given_settings(request, kind)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    name, robot, source = preset_name(request), request.robot, request.knowledge
+    name, robot, source = preset_name(request, kind), kind, request.knowledge
+    if robot == FILE_ROBOT:
+        return file_settings(request, robot_def, name, given)
     if PRESETS[name].robot != robot:
         raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {robot!r}")
     if source is None:
@@ -225,7 +253,7 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
         if problem is not None:
             raise UsageError(f"--set {S.describe(given)}: refused: {problem}")
         return name, given, S.agent_config(PRESETS[name], given), S.robot_params(given)
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot)
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot, robot_file=robot_def.identity)
     try:
         learned = S.check_mapping(raw, robot)
     except ValueError as e:
@@ -254,27 +282,65 @@ def resolve_settings(request: RunRequest, world: World) -> tuple[str, S.Setting,
     return label, setting, None, S.robot_params(setting, base)  # the body of the preset it was learned with
 
 
-def run_folder_for(request: RunRequest, world: World, resolved: tuple[str, S.Setting, AgentConfig | None, Any]) -> Path:
+def run_folder_for(request: RunRequest, world: World, resolved: tuple[str, S.Setting, AgentConfig | None, Any],
+                   robot_def: RobotDef) -> Path:  # fmt: skip
     """The default run folder: it names the world, the robot, the preset and (when not the paper's) the reward
     and the pairing. A run from knowledge names those it was learned with: the file's preset and settings."""
     label, setting, config, _ = resolved
+    kind = robot_kind(robot_def)
     if config is None:  # from a knowledge file: its agent is its preset with its recorded settings
-        base = label if label in PRESETS and PRESETS[label].robot == request.robot else DEFAULT_PRESET[request.robot]
-        config = S.agent_config(PRESETS[base], S.split(setting)[0])
-    return default_run_folder(world.name, request.robot, request.seed, label, config.reward,
+        fits = label in PRESETS and (PRESETS[label].robot == kind or kind == FILE_ROBOT)  # any preset drives a file
+        config = S.agent_config(PRESETS[label if fits else DEFAULT_PRESET[kind]], S.split(setting)[0])
+    return default_run_folder(world.name, robot_def.name, request.seed, label, config.reward,
                               (config.state_maker, config.learner))  # fmt: skip
 
 
-def compile_ahead_for(request: RunRequest) -> compile_ahead.LearnAhead:
+def file_settings(request: RunRequest, robot_def: RobotDef, name: str,
+                  given: S.Setting) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
+    """:func:`resolve_settings` for a robot file on the general sensor model: any preset's agent on the file's
+    pattern (issue 27: presets are agent settings); its body is the file's, so ``robot.*`` keys are refused."""
+    agent_keys, robot_keys = S.split(given)
+    if robot_keys:
+        raise UsageError(f"--set {S.describe(robot_keys)}: refused: robot {robot_def.name!r} ({robot_def.source}) is "
+                         "a robot file on the general sensor model: change its file instead")  # fmt: skip
+    source = request.knowledge
+    if source is None:
+        try:
+            config = for_pattern(PRESETS[name], robot_def.pattern_bits)
+        except ValueError as e:
+            raise UsageError(f"preset {name!r} cannot run robot {robot_def.name!r} ({robot_def.pattern_bits} pattern "
+                             f"bits): {e}") from None  # fmt: skip
+        try:
+            config = S.agent_config(config, agent_keys)
+            config.with_seed(0)
+        except ValueError as e:
+            raise UsageError(f"--set {S.describe(given)}: refused: {e}") from None
+        return name, given, config, {}
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=FILE_ROBOT, robot_file=robot_def.identity)
+    try:
+        learned = S.check_mapping(raw, FILE_ROBOT)
+    except ValueError as e:
+        raise KnowledgeError(f"{source}: settings: {e}") from None
+    if request.preset and file_preset and request.preset != file_preset:
+        raise UsageError(f"--preset {request.preset} contradicts {source}, which was learned with preset "
+                         f"{file_preset!r}: a run from a knowledge file keeps its agent")  # fmt: skip
+    for key, value in agent_keys.items():
+        if S.current(agent.config, key) != value:
+            raise UsageError(f"--set {S.describe({key: value})} contradicts {source}: a run from a knowledge file "
+                             "keeps the agent's configuration")  # fmt: skip
+    return file_preset or name, {**learned, **given}, None, {}
+
+
+def compile_ahead_for(request: RunRequest, kind: str) -> compile_ahead.LearnAhead:
     """Start compiling the run's learn step in a second process (loop/compile_ahead.py, on a cold cache).
 
     Before the world is loaded, so the two overlap. A run from a knowledge file, or with settings
     that do not parse (resolve_settings reports them), starts nothing.
     """
-    if request.knowledge is not None:
+    if request.knowledge is not None or kind == FILE_ROBOT:  # a robot file's agent is sized by its pattern
         return compile_ahead.LearnAhead()
     try:
-        config = S.agent_config(PRESETS[preset_name(request)], given_settings(request))
+        config = S.agent_config(PRESETS[preset_name(request, kind)], given_settings(request, kind))
     except (ValueError, KeyError):
         return compile_ahead.LearnAhead()
     return compile_ahead.start_for(config)
@@ -299,43 +365,50 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None, cold: ColdS
     cold = cold or WarmStart()
     if request.record is not None:
         request.record.check(request.overwrite)
-    ahead = compile_ahead_for(request)
-    world_name = request.world or DEFAULT_WORLD[request.robot]
+    robot_def = robot_of(request)
+    kind = robot_kind(robot_def)
+    if kind == FILE_ROBOT and (request.trace or request.record is not None):
+        # the trace and the recordings keep readings rebuilt from the poses; a noisy robot file's are not
+        raise UsageError(f"--{'trace' if request.trace else 'record'}: robot {robot_def.name!r} is a robot file on "
+                         "the general sensor model, whose readings are not recorded yet; run it without")  # fmt: skip
+    ahead = compile_ahead_for(request, kind)
+    world_name = request.world or DEFAULT_WORLD[kind]
     world = resolve_world(world_name)
-    cycles = request.cycles or DEFAULT_CYCLES[request.robot]
+    cycles = request.cycles or DEFAULT_CYCLES[kind]
     if request.record is not None:
         request.record.check(request.overwrite, cycles)
-    resolved = resolve_settings(request, world)
-    out = Path(request.out) if request.out else run_folder_for(request, world, resolved)
+    resolved = resolve_settings(request, world, robot_def)
+    out = Path(request.out) if request.out else run_folder_for(request, world, resolved, robot_def)
     check_target(out, request.overwrite)  # fail before the work, not after
-    if compile_ahead.cold_start(None if request.knowledge else agent_config_of(request, resolved), request.robot):
+    if compile_ahead.cold_start(None if request.knowledge else agent_config_of(request, resolved, kind), kind):
         cold.begin()
     try:
         with held(out, request.overwrite):  # one writer per folder, from here to the final rename
-            return start(request, world_name, world, cycles, out, ahead, resolved, stop or NeverStop(), cold)
+            return start(request, robot_def, world_name, world, cycles, out, ahead, resolved, stop or NeverStop(),
+                         cold)  # fmt: skip
     finally:
         cold.end()
 
 
-def agent_config_of(request: RunRequest, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]
-                    ) -> AgentConfig | None:  # fmt: skip
+def agent_config_of(request: RunRequest, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]],
+                    kind: str) -> AgentConfig | None:  # fmt: skip
     """The agent configuration a fresh run learns with (None when it cannot be told yet)."""
     if resolved[2] is not None:
         return resolved[2]
     try:
-        return S.agent_config(PRESETS[preset_name(request)], given_settings(request))
+        return S.agent_config(PRESETS[preset_name(request, kind)], given_settings(request, kind))
     except (ValueError, KeyError):
         return None
 
 
-def start(request: RunRequest, world_name: str, world: World, cycles: int, out: Path, ahead: compile_ahead.LearnAhead,
-          resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]], stop: StopFlag,
-          cold: ColdStart | None = None) -> RunResult:  # fmt: skip
+def start(request: RunRequest, robot_def: RobotDef, world_name: str, world: World, cycles: int, out: Path,
+          ahead: compile_ahead.LearnAhead, resolved: tuple[str, S.Setting, AgentConfig | None, dict[str, Any]],
+          stop: StopFlag, cold: ColdStart | None = None) -> RunResult:  # fmt: skip
     """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
     label, setting, config, robot_params = resolved
-    session = Session.start(world, request.robot, cycles, [request.seed], preset_name=request.preset,
+    session = Session.start(world, robot_kind(robot_def), cycles, [request.seed], preset_name=request.preset,
                             knowledge_in=[request.knowledge], config=config, robot_params=robot_params,
-                            streamed=True)  # fmt: skip
+                            streamed=True, robot_def=robot_def)  # fmt: skip
     ahead.finish(session.world.index, session.arrays)
     session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
     source = None if request.knowledge is None else str(request.knowledge)
@@ -344,13 +417,14 @@ def start(request: RunRequest, world_name: str, world: World, cycles: int, out: 
                     trace=bool(request.trace))  # fmt: skip
     if request.trace:
         trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles,
-                                trace_stream.READING_WIDTH[request.robot])
+                                trace_stream.READING_WIDTH[robot_kind(robot_def)])
     figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
     recorder = None
     if request.record is not None:
         run = session.robot_runs[0]
-        recorder = Recorder(request.record, session.world, run.robot, run.agent.config.encoder.threshold, cycles,
-                            f"{world_name}, {request.robot}, {label}, seed {request.seed}")  # fmt: skip
+        recorder = Recorder(request.record, session.world, paper_body(run.robot, "--record"),
+                            run.agent.config.encoder.threshold, cycles,
+                            f"{world_name}, {robot_def.name}, {label}, seed {request.seed}")  # fmt: skip
     place = Place.fresh(out, request.overwrite)
 
     def first_checkpoint_then_drive() -> RunResult:
@@ -433,7 +507,8 @@ def advance_recorded(session: Session, place: Place, saved: RunArgs, progress: b
         assert run.tally is not None  # a streamed session
         m = with_settings(metrics.from_tally(run.tally, run.robot, run.agent, preset=run.preset, seed=run.seed,
                                              states_before=run.states_before, world_name=saved.world,
-                                             elapsed_s=elapsed), saved.settings)  # fmt: skip
+                                             elapsed_s=elapsed, robot_name=session.robot_name),
+                          saved.settings)  # fmt: skip
         finish(session, place, m)
     return RunResult("stopped-at-end" if stop.requested else "finished", place.out, session.done, session.cycles, m)
 
@@ -460,7 +535,7 @@ def trace_writer(session: Session, place: Place, saved: RunArgs) -> TraceWriter 
     """The trace's writer (``--trace``): into the temporary folder, or beside the checkpoints (resumed there)."""
     if not saved.trace:
         return None
-    sense = session.robots[0].sense_at  # the readings at the chunk's poses: what the run sensed there
+    sense = paper_body(session.robots[0], "--trace").sense_at  # the readings at the chunk's poses: what it sensed
     if place.tmp is not None:
         writer = TraceWriter(place.tmp, None, sense=sense)
     else:
@@ -537,7 +612,7 @@ def rescue_knowledge(session: Session, place: Place, saved: RunArgs) -> Path | N
             else:
                 session.sync()
                 knowledge.save(target, session.agents[0], preset=session.robot_runs[0].preset,
-                               settings=saved.settings)  # fmt: skip
+                               settings=saved.settings, robot_file=session.robot_identity)  # fmt: skip
             return target
         except FileExistsError:
             continue

@@ -19,9 +19,10 @@ from typing import Any
 from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
 from wisardq.cli.recording import CompileNotice, add_record_arguments, record_spec
-from wisardq.config.presets import PRESETS, ROBOTS
+from wisardq.config.presets import FILE_ROBOT, PRESETS
 from wisardq.errors import UsageError
 from wisardq.loop.session import DEFAULT_WORLD, resolve_world
+from wisardq.sim.robot_file import builtin_robots, load_robot
 
 SCREENSHOT_KINDS = (".png", ".jpg", ".jpeg", ".bmp", ".tga")  # what pygame.image.save writes
 
@@ -30,7 +31,8 @@ def add_parser(sub: Any) -> None:
     p = sub.add_parser("view", help="live pygame window of a learning run", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
     p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
-    p.add_argument("--robot", choices=ROBOTS, default="sonar13")
+    p.add_argument("--robot", default="sonar13", metavar="NAME|FILE.yaml",
+                   help=f"a built-in robot ({', '.join(builtin_robots())}) or a robot file (docs/robots.md)")
     p.add_argument("--preset", choices=sorted(PRESETS))
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
     p.add_argument("--seed", type=seed, default=0)
@@ -74,20 +76,22 @@ def run(args: argparse.Namespace) -> int:
         spec.check()
     if not args.screenshot and spec is None:
         no_window("view")
-    world = resolve_world(args.world or DEFAULT_WORLD[args.robot])
+    robot_def = load_robot(args.robot)
+    kind = robot_def.builtin_kind or FILE_ROBOT
+    world = resolve_world(args.world or DEFAULT_WORLD[kind])
     notice = CompileNotice("view")
-    if compile_ahead.stepwise_cold(args.robot):
+    if compile_ahead.stepwise_cold(kind):
         notice.begin()
     try:
-        live = LiveRun(world, args.robot, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
-                       cycles=args.cycles)  # fmt: skip
+        live = LiveRun(world, kind, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
+                       cycles=args.cycles, robot_def=robot_def)  # fmt: skip
         if spec is None and not args.screenshot:
             notice.end()
-            return window(args, world, live)
+            return window(args, world, live, robot_def.name)
         if spec is not None:
             from wisardq.output.record import record_live
 
-            title = f"{world.name}, {args.robot}, {live.preset}, seed {args.seed}"
+            title = f"{world.name}, {robot_def.name}, {live.preset}, seed {args.seed}"
             frames = record_live(live, spec, title)
         else:
             while live.step() is not None:
@@ -116,11 +120,11 @@ def screenshot(args: argparse.Namespace, world: Any, live: Any) -> None:
         raise UsageError(f"--screenshot {args.screenshot}: {e}") from None
 
 
-def window(args: argparse.Namespace, world: Any, live: Any) -> int:
+def window(args: argparse.Namespace, world: Any, live: Any, robot_name: str) -> int:
     from wisardq.sim.render import Viewer
 
     viewer = Viewer(world, live.step, size_px=args.size, fps=args.fps, cycles_per_frame=args.speed,
-                    title=f"wisardq view - {world.name}, {args.robot}, seed {args.seed}")  # fmt: skip
+                    title=f"wisardq view - {world.name}, {robot_name}, seed {args.seed}")  # fmt: skip
     cycles = viewer.run()
     echo(f"cycles {cycles}, states {live.agent.n_states}, hits {live.hits}")
     return 0
