@@ -32,7 +32,7 @@ def test_the_tutorial_runs_top_to_bottom_and_leaves_what_it_says(tmp_path, monke
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.output_type == "error"]
     assert not errors
     runs = tmp_path / "tutorial-runs"
-    for folder in ("first", "rooms", "ev3"):
+    for folder in ("first", "rooms", "my-bot", "ev3"):
         assert json.loads((runs / folder / "metrics.json").read_text())["cycles"] > 0, folder
     assert load_world(runs / "rooms-7.yaml").name == "gen-rooms-7"
     assert (runs / "view.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -41,5 +41,7 @@ def test_the_tutorial_runs_top_to_bottom_and_leaves_what_it_says(tmp_path, monke
     assert "states invented by AutoWiSARD" in text and "autowisard+q  leader+sarsa" in text
     evaluated = [line for line in text.splitlines() if line.startswith(("rooms-7.yaml:", "rooms-8.yaml:"))]
     assert len(evaluated) == 2 and all("unseen readings" in line for line in evaluated)
+    mine = json.loads((runs / "my-bot" / "metrics.json").read_text())
+    assert mine["robot"] == "my-bot" and mine["states"] > 0 and "my-bot:" in text  # the robot file ran
     table = [line.split() for line in text.splitlines() if line.split()[:1] in (["11"], ["12"], ["13"])]
     assert len(table) == 3 and all(len(row) == 3 and row[1].isdigit() and row[2].isdigit() for row in table)
