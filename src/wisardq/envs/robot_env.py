@@ -22,6 +22,7 @@ from wisardq.loop.rollout import body_row, robot_rows
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot
+from wisardq.sim.robot_file import load_robot
 from wisardq.sim.world import FREE_POSE_TRIES, World, WorldError, load_world
 
 from .kernels import sense_one, step_one
@@ -75,6 +76,19 @@ def preset_task(kind: str, name: str) -> tuple[dict[str, Any], RewardTable, floa
     return preset_body(name), cfg.rewards, float(cfg.encoder.threshold)
 
 
+def paper_file_body(kind: str, robot: str | Path) -> dict[str, Any]:
+    """The SimRobot keywords of a robot file with this env's paper body and encoder (Table 1 or 4); a file of
+    the other kind, or on the general sensor model, is refused naming the env that runs it (issue 27)."""
+    robot_def = load_robot(robot)
+    other = robot_def.builtin_kind
+    if other != kind:
+        where = (f"wisardq/{'EV3Robot' if other == 'ev3' else 'SonarRobot'}-v0" if other is not None
+                 else "gymnasium.make('wisardq/RobotFile-v0', robot=...)")  # fmt: skip
+        raise ValueError(f"robot {robot_def.name!r} ({robot_def.source}) is not a {kind} body with its encoder: "
+                         f"run it with {where}")  # fmt: skip
+    return robot_def.body()
+
+
 class RobotConfig:
     """What an environment and its vector version share: world, body, encoder, reward table.
 
@@ -91,14 +105,18 @@ class RobotConfig:
         random_start: bool,
         robot_params: dict[str, Any],
         preset_name: str | None = None,
+        robot: str | Path | None = None,
     ) -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}")
         if rewards is not None and not isinstance(rewards, RewardTable):
             rewards = RewardTable.from_mapping(rewards)
+        explicit = {k: v for k, v in robot_params.items() if v is not None}
+        file_body = paper_file_body(kind, robot) if robot is not None else {}
+        robot_params = {**file_body, **explicit}  # wisardq run's order: the file's body, the preset's, the arguments
         if preset_name is not None:  # the preset's body, rewards and threshold; explicit arguments win
             body, preset_rewards, preset_threshold = preset_task(kind, preset_name)
-            robot_params = {**body, **{k: v for k, v in robot_params.items() if v is not None}}
+            robot_params = {**file_body, **body, **explicit}
             rewards = rewards if rewards is not None else preset_rewards
             threshold = threshold if threshold is not None else preset_threshold
         self.kind = kind
@@ -162,6 +180,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         random_start: bool = False,
         render_mode: str | None = None,
         preset: str | None = None,
+        robot: str | Path | None = None,
         step_m: float | None = None,
         spin_deg: float | None = None,
         radius_m: float | None = None,
@@ -174,7 +193,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         params = body_params(self.KIND, step_m, spin_deg, radius_m, max_range_m, touch_reach_m, beam_deg)
         self.cfg = RobotConfig(
             self.KIND, world if world is not None else self.DEFAULT_WORLD, observation, threshold, rewards,
-            random_start, params, preset,
+            random_start, params, preset, robot,
         )  # fmt: skip
         self.world = self.cfg.world
         self.render_mode = render_mode
