@@ -86,3 +86,17 @@ def test_paper_envs_take_their_own_robot_files_and_refuse_others_by_name(tmp_pat
     bad.write_text(MINIMAL.replace("radius_m", "radius"))
     with pytest.raises(RobotFileError, match=r"bad\.yaml:2: radius"):  # the file, the line and the key
         gym.make(FILE_ID, robot=str(bad))
+
+
+def test_wisardq_gym_takes_a_robot_file(capsys, tmp_path):
+    from wisardq.cli import main
+
+    path = tmp_path / "my-bot.yaml"
+    path.write_text(MINIMAL)
+    assert main(["gym", FILE_ID, "--robot", str(path), "--steps", "600", "--window", "200", "--eval-episodes", "1",
+                 "--set", "w_min=0.5", "--set", "w_max=1.0", "--json"]) == 0  # 8 bits: 4 RAMs, a window that fits
+    out = capsys.readouterr().out
+    assert '"robot":' in out and "my-bot.yaml" in out and '"hit_rate"' in out
+    assert main(["gym", SONAR_ID, "--robot", "sonar13-fine", "--steps", "10"]) == 2
+    assert "wisardq/RobotFile-v0" in capsys.readouterr().err
+    assert main(["gym", FILE_ID, "--robot", str(path), "--env-arg", f"robot={path}", "--steps", "10"]) == 2

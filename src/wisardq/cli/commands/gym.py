@@ -12,6 +12,7 @@ Examples::
     wisardq gym wisardq/SonarRobot-v0 --episodes 20 --set resolution=4
     wisardq gym FrozenLake-v1 --set state_maker=leader --set learner=sarsa   # another pairing
     wisardq gym wisardq/SonarRobot-v0 --reward intrinsic --set intrinsic.block=10   # the robot's own reward
+    wisardq gym wisardq/RobotFile-v0 --robot sonar13-fine --steps 20000           # a robot file, one life
 
 ``--reward intrinsic`` learns from the robot agent's intrinsic reward (body signals, odometry from
 the poses, the state maker's novelty) instead of the environment's; it needs an environment whose
@@ -80,6 +81,9 @@ def add_parser(sub: Any) -> None:
         metavar="KEY=VALUE",
         help="keyword for gymnasium.make (JSON value), e.g. --env-arg is_slippery=false",
     )
+    p.add_argument("--robot", metavar="NAME|FILE.yaml",
+                   help="a robot file (docs/robots.md) for wisardq/RobotFile-v0, or one of the paper env's own kind "
+                   "(the same as --env-arg robot=...)")  # fmt: skip
     p.add_argument("--plot", metavar="PNG", help="write the learning curves (training returns) to this file")
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.set_defaults(func=run)
@@ -251,6 +255,10 @@ def run(args: argparse.Namespace) -> int:
     if args.reward is not None:
         cfg = replace(cfg, reward=args.reward)
     env_args = _pairs(args.env_arg, "--env-arg")
+    if args.robot is not None:
+        if "robot" in env_args:
+            raise UsageError(f"--robot {args.robot} and --env-arg robot=...: give the robot once")
+        env_args["robot"] = args.robot
     if args.plot:
         from wisardq.output.plots import check_figure_file
 
