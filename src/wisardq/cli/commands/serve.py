@@ -23,6 +23,8 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from wisardq.bridge import (
     DEFAULT_HELLO_TIMEOUT_S,
@@ -41,6 +43,11 @@ from wisardq.cli.argtypes import int_in, seconds, seed
 from wisardq.config.presets import ROBOTS
 from wisardq.errors import UsageError
 
+if TYPE_CHECKING:  # the simulator is imported only when a server starts
+    from wisardq.sim.robot import SimRobot
+    from wisardq.sim.robot_file import RobotDef
+    from wisardq.sim.world import World
+
 DEFAULT_PORT = 8765
 
 
@@ -51,7 +58,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--robot", choices=ROBOTS, default="ev3", help="robot to serve (default ev3)")
+    p.add_argument("--robot", default="ev3", metavar="NAME|FILE.yaml",
+                   help="robot to serve: sonar13, ev3 (default) or a robot file of either body and encoder "
+                   "(docs/robots.md)")  # fmt: skip
     p.add_argument("--world", help="built-in world name or YAML path (default: ev3-arena for ev3, env1 for sonar13)")
     p.add_argument("--seed", type=seed, default=0, help="seed of the start pose, as for wisardq run (default 0)")
     p.add_argument(
@@ -104,9 +113,16 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def robot_factory(world: World, kind: str, robot_def: RobotDef) -> Callable[[int], SimRobot]:
+    """The robot `wisardq run --robot FILE --seed S` drives in ``world`` (its start pose from the seed), by seed."""
+    from wisardq.loop.session import make_robot
+
+    return lambda seed: make_robot(world, kind, seed, None, None, robot_def)
+
+
 def run(args: argparse.Namespace) -> int:
-    from wisardq.loop.session import DEFAULT_WORLD, make_robot, resolve_world
-    from wisardq.sim.robot import SimRobot
+    from wisardq.loop.session import DEFAULT_WORLD, resolve_world
+    from wisardq.sim.robot_file import load_robot
 
     token = args.token if args.token is not None else (os.environ.get(TOKEN_ENV) or None)
     try:
@@ -114,12 +130,13 @@ def run(args: argparse.Namespace) -> int:
     except BindError as e:
         raise UsageError(f"refusing to start: {e}") from None
 
-    world = resolve_world(args.world or DEFAULT_WORLD[args.robot])
-    kind = args.robot
-
-    def factory(seed: int) -> SimRobot:
-        return make_robot(world, kind, seed)  # the robot of `wisardq run` with this seed
-
+    robot_def = load_robot(args.robot)
+    kind = robot_def.builtin_kind
+    if kind is None:
+        raise UsageError(f"--robot {args.robot}: a robot file on the general sensor model; the bridge's protocol "
+                         f"carries the paper robots' readings ({' or '.join(ROBOTS)} bodies and encoders)")  # fmt: skip
+    world = resolve_world(args.world or DEFAULT_WORLD[kind])
+    factory = robot_factory(world, kind, robot_def)
     try:
         robot = factory(args.seed)
     except ValueError as e:
