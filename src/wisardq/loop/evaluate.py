@@ -5,7 +5,7 @@ From Python (after ``wisardq run --preset nav --cycles 5000 --out runs/nav5000``
     from wisardq.loop.evaluate import evaluate
 
     ev = evaluate("runs/nav5000/knowledge.json", cycles=500, random_starts=10, seed=0)
-    print(ev.hit_rate, ev.forward_share, ev.coverage, ev.unseen_share)
+    ev.hit_rate, ev.forward_share, ev.coverage, ev.unseen_share  # the four measures below
     ev.to_dict()  # what ``wisardq eval --json`` prints
 
 The robot starts from the world's start pose (when the world has one) and from ``random_starts``

@@ -355,7 +355,7 @@ def run_to_folder(request: RunRequest, stop: StopFlag | None = None, cold: ColdS
 
         result = run_to_folder(RunRequest(world="env1", cycles=3000, seed=4, settings=("qlearning.epsilon=0",),
                                           out="runs/greedy", checkpoint_every=1000))
-        print(result.status, result.metrics["hits"])  # finished, and metrics.json as a dict
+        result.status, result.metrics["hits"]  # "finished", and metrics.json as a dict
 
     Bad input raises :class:`~wisardq.errors.UsageError` (or ``KnowledgeError``, ``WorldError``)
     before any work; a full disk raises :class:`~wisardq.errors.DiskError` naming what was kept.

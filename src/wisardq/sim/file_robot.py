@@ -28,11 +28,11 @@ from numba import njit
 from wisardq.rng import SplitMix64, next_float, state_from_hex, state_to_hex
 from wisardq.robot import FORWARD, SPIN_LEFT, SPIN_RIGHT, Outcome, PatternReading
 from wisardq.sim.cone import cast_cones
-from wisardq.sim.geometry import cast_ray, normalize_deg
+from wisardq.sim.geometry import cast_ray
 from wisardq.sim.grid import GridIndex
 from wisardq.sim.robot import NO_FAN, move_kernel
 from wisardq.sim.robot_file import TOUCH_SAMPLE_DEG, RobotDef
-from wisardq.sim.world import World, free_pose, load_world
+from wisardq.sim.world import World, load_world, start_pose
 
 KIND = "file"  # the body kind of every robot file that is not a paper robot
 SONAR, ULTRASONIC, TOUCH = 0, 1, 2
@@ -190,15 +190,7 @@ class FileRobot:
 
     def reset(self, pose: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
         """Place the robot at ``pose``, else the world's start, else a fresh random free pose."""
-        if pose is None:
-            pose = self.world.start
-            if pose is not None and not self.world.is_free(pose[0], pose[1], self.radius_m):
-                raise ValueError(f"the start pose of world {self.world.name} does not fit radius {self.radius_m}")
-        elif not self.world.is_free(float(pose[0]), float(pose[1]), self.radius_m):
-            raise ValueError(f"pose {tuple(pose)} is not free for a robot of radius {self.radius_m} m")
-        if pose is None:
-            pose = free_pose(self.world, self.radius_m, self.rng)
-        self._pose[:] = (float(pose[0]), float(pose[1]), float(normalize_deg.py_func(float(pose[2]))))
+        self._pose[:] = start_pose(self.world, self.radius_m, pose, self.rng)
         return self.pose
 
     @property

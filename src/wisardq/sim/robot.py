@@ -55,7 +55,7 @@ from wisardq.sim.params import (
     SONAR13_SPIN_DEG,
     SONAR13_STEP_M,
 )
-from wisardq.sim.world import World, free_pose, load_world
+from wisardq.sim.world import World, load_world, start_pose
 
 __all__ = [
     "EV3_RADIUS_M",
@@ -439,17 +439,7 @@ class SimRobot:
 
     def reset(self, pose: tuple[float, float, float] | None = None) -> tuple[float, float, float]:
         """Place the robot at ``pose``, else the world's start, else a fresh random free pose."""
-        if pose is None:
-            pose = self.world.start
-            if pose is not None and not self.world.is_free(pose[0], pose[1], self.radius_m):
-                raise ValueError(f"the start pose of world {self.world.name} does not fit radius {self.radius_m}")
-        elif not self.world.is_free(float(pose[0]), float(pose[1]), self.radius_m):
-            raise ValueError(f"pose {tuple(pose)} is not free for a robot of radius {self.radius_m} m")
-        if pose is None:
-            pose = free_pose(self.world, self.radius_m, self.rng)
-        self._pose[0] = float(pose[0])
-        self._pose[1] = float(pose[1])
-        self._pose[2] = float(normalize_deg.py_func(float(pose[2])))  # a one-off: not worth a compile
+        self._pose[:] = start_pose(self.world, self.radius_m, pose, self.rng)
         return self.pose
 
     @property

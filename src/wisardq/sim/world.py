@@ -451,6 +451,21 @@ def world_from_bytes(raw: bytes, path: Path, *, radius_m: float = START_CHECK_RA
     return world_from_dict(data, source=source, default_name=path.stem, radius_m=radius_m, lines=lines, path=path)
 
 
+def start_pose(world: World, radius: float, pose: tuple[float, float, float] | None,
+               rng: SplitMix64) -> tuple[float, float, float]:  # fmt: skip
+    """Where a robot disc of ``radius`` starts: ``pose`` if free, else the world's start if free, else
+    :func:`free_pose` from ``rng``; the heading normalised to [0, 360). ValueError for a pose that does not fit."""
+    if pose is None:
+        pose = world.start
+        if pose is not None and not world.is_free(pose[0], pose[1], radius):
+            raise ValueError(f"the start pose of world {world.name} does not fit radius {radius}")
+    elif not world.is_free(float(pose[0]), float(pose[1]), radius):
+        raise ValueError(f"pose {tuple(pose)} is not free for a robot of radius {radius} m")
+    if pose is None:
+        pose = free_pose(world, radius, rng)
+    return float(pose[0]), float(pose[1]), float(normalize_deg.py_func(float(pose[2])))  # a one-off: no compile
+
+
 def free_pose(world: World, radius: float, rng: SplitMix64) -> tuple[float, float, float]:
     """A random free pose (x, y, heading_deg) for a robot disc of ``radius``.
 
