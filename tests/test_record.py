@@ -278,7 +278,13 @@ def test_an_existing_recording_is_kept_unless_overwrite(tmp_path, capsys):
     argv = ["run", "--cycles", "20", "--out", str(tmp_path / "run"), "--record", str(gif), "--quiet"]
     assert main(argv) == 2 and gif.read_bytes() == b"mine"
     assert "--overwrite" in capsys.readouterr().err
-    assert main([*argv, "--overwrite"]) == 0 and gif.read_bytes()[:6] == b"GIF89a"
+    # a file wisardq did not write is kept even with --overwrite (issue 23); one it wrote is replaced
+    assert main([*argv, "--overwrite"]) == 2 and gif.read_bytes() == b"mine"
+    assert "not written by wisardq" in capsys.readouterr().err
+    gif.unlink()
+    assert main(argv) == 0 and gif.read_bytes()[:6] == b"GIF89a"
+    assert main(argv) == 2  # kept without --overwrite
+    assert main([*argv, "--overwrite"]) == 0 and gif.read_bytes()[:6] == b"GIF89a"  # replaced: wisardq wrote it
 
 
 def test_the_recording_libraries_are_declared():

@@ -36,7 +36,7 @@ import numpy as np
 from wisardq import __version__
 from wisardq.encoding import COLS, ROWS, encode_ev3, encode_sonar13
 from wisardq.errors import UsageError
-from wisardq.files import atomic
+from wisardq.files import atomic, manifest, target_lock
 from wisardq.robot import ACTIONS
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
@@ -104,10 +104,13 @@ class RecordSpec:
         parent = self.path.parent if str(self.path.parent) else Path(".")
         if not parent.is_dir():
             raise UsageError(f"--record {self.path}: no such folder {parent}")
+        target_lock.refuse_link(self.path, f"--record {self.path}")  # never write through a link (issue 23)
         if self.path.is_dir():
             raise UsageError(f"--record {self.path}: is a folder, expected a file name")
         if self.path.exists() and not overwrite:
             raise UsageError(f"--record {self.path}: the file exists (remove it, choose another name, or --overwrite)")
+        # --overwrite replaces only a recording wisardq wrote there (listed in the folder's manifest)
+        manifest.check_claim(parent, [self.path.name], overwrite=overwrite, what=f"--record {self.path}")
         if cycles is not None:
             check_frames(self.stride or auto_stride(cycles), cycles)
 
@@ -170,6 +173,7 @@ class Recorder:
         self.frames = 0
         self.hits = 0  # hits so far (what on_chunk has seen)
         self._stack = ExitStack()
+        manifest.record(spec.path.parent, [spec.path.name])  # recorded before it is written, as every output
         self._tmp = self._stack.enter_context(atomic.atomic_output(spec.path))
         self.sink: Sink
         if spec.kind == ".gif":
