@@ -48,7 +48,7 @@ from wisardq.rl.qlearning import QConfig
 from wisardq.rl.rewards import NO_SPIN, REWARD_KEYS, RewardTable
 from wisardq.rng import state_from_hex, state_to_hex
 from wisardq.robot import ACTIONS
-from wisardq.wnn.autowisard import SCORES, AutoWiSARD, AutoWiSARDConfig
+from wisardq.wnn.autowisard import AT_CAP_RULES, SCORES, AutoWiSARD, AutoWiSARDConfig
 from wisardq.wnn.state_makers import AUTOWISARD_MAKERS, STATE_MAKERS, StateMakerOptions, restore_state_maker
 
 FORMAT = "wisardq-knowledge"
@@ -423,14 +423,18 @@ def check_robot(path: str | Path, learned: RobotIdentity, learned_kind: str, run
 
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
     keys = {"input_bits", "tuple_size", "w_min", "w_max", "theta", "partial", "max_classes", "seed",
-            "rams", "w_min_count", "w_max_count", "score"}  # fmt: skip
-    c = ck.obj(d, "autowisard.config", keys, optional=frozenset({"score"}))  # absent = the paper's "fired"
+            "rams", "w_min_count", "w_max_count", "score", "at_cap"}  # fmt: skip
+    # absent: the paper's "fired" score and "train" at the cap
+    c = ck.obj(d, "autowisard.config", keys, optional=frozenset({"score", "at_cap"}))
     theta = c["theta"]
     if not isinstance(c["partial"], bool):
         raise ck.fail("autowisard.config.partial", "true or false", c["partial"])
     score = c.get("score", "fired")
     if score not in SCORES:
         raise ck.fail("autowisard.config.score", " or ".join(f'"{s}"' for s in SCORES), score)
+    at_cap = c.get("at_cap", "train")
+    if at_cap not in AT_CAP_RULES:
+        raise ck.fail("autowisard.config.at_cap", " or ".join(f'"{s}"' for s in AT_CAP_RULES), at_cap)
     fields: dict[str, Any] = {
         "input_bits": ck.int_(c["input_bits"], "autowisard.config.input_bits", 1, 1 << 20),
         "tuple_size": ck.int_(c["tuple_size"], "autowisard.config.tuple_size", 1, 16),
@@ -441,6 +445,7 @@ def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
         "max_classes": ck.int_(c["max_classes"], "autowisard.config.max_classes", 1, 1 << 16),
         "seed": ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
         "score": score,
+        "at_cap": at_cap,
     }
     try:
         cfg = AutoWiSARDConfig(**fields)

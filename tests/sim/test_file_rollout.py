@@ -33,8 +33,12 @@ def bumper_bot() -> RobotDef:
     })  # fmt: skip
 
 
-def pair(robot: RobotDef, base: str, seeds: list[int], world: str, reward: str = "table"):
+def pair(robot: RobotDef, base: str, seeds: list[int], world: str, reward: str = "table", **aw):
     cfg = dataclasses.replace(for_pattern(preset(base), robot.pattern_bits), reward=reward)
+    if aw:  # AutoWiSARD settings on top, the Q table sized to the class cap
+        cfg = dataclasses.replace(cfg, autowisard=dataclasses.replace(cfg.autowisard, **aw),
+                                  qlearning=dataclasses.replace(cfg.qlearning, max_states=aw.get("max_classes",
+                                                                cfg.qlearning.max_states)))  # fmt: skip
     w = resolve_world(world)
     agents = [SelfLearningAgent(cfg.with_seed(s)) for s in seeds]
     robots = [make_body(w, "file", s, None, base, robot) for s in seeds]
@@ -64,6 +68,22 @@ def test_the_fused_file_rollout_equals_the_stepwise_path(name, base, world, rewa
     for a, b, x, y in zip(fa, sa, fr, sr, strict=True):
         assert knowledge.to_dict(a) == knowledge.to_dict(b)
         assert x.pose == y.pose and x.sensor_state() == y.sensor_state()
+
+
+@pytest.mark.parametrize("at_cap", ["train", "recognize"])
+def test_the_class_cap_rule_runs_fused_as_stepwise(at_cap):
+    robot, seeds = load_robot("sonar13-fine"), [1, 2]
+    aw = {"tuple_size": 8, "w_min": 0.77, "w_max": 0.9, "max_classes": 24, "at_cap": at_cap}
+    w, fa, fr = pair(robot, "nav", seeds, "env1", **aw)
+    _, sa, sr = pair(robot, "nav", seeds, "env1", **aw)
+    fused = run_file_batch(w.index, (arrays := AgentArrays.stack(fa, fr)), FileSensorArrays.stack(fr), 1500)
+    arrays.unstack(fa, fr)
+    step = run_stepwise(sa, sr, 1500)
+    for field in RECORDS:
+        assert np.array_equal(getattr(fused, field), getattr(step, field)), field
+    assert all(a.autowisard.cap_events > 0 for a in fa)  # the cap was reached, so the rule ran
+    for a, b in zip(fa, sa, strict=True):
+        assert knowledge.to_dict(a) == knowledge.to_dict(b)
 
 
 def test_a_batch_of_one_equals_a_batch_of_three():

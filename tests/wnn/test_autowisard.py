@@ -54,6 +54,26 @@ def test_class_cap_is_never_exceeded(cap, seed):
         assert aw.cap_events > 0
 
 
+def test_at_the_cap_recognize_writes_nothing_where_train_widens_the_best_class():
+    x = random_patterns(1, 5)[0]
+    z = 1 - x  # no RAM fires for z: a "create", which the cap of one class turns into the at_cap rule
+    trained, kept = AutoWiSARD(max_classes=1, seed=3), AutoWiSARD(max_classes=1, seed=3, at_cap="recognize")
+    for aw in (trained, kept):
+        aw.learn(x)
+    before = kept.rams.copy()
+    assert kept.learn(z) == (0, "recognized")
+    assert np.array_equal(kept.rams, before) and kept.class_count(0) == 1 and kept.cap_events == 1
+    assert trained.learn(z) == (0, "trained")
+    assert trained.class_count(0) == 2 and trained.cap_events == 1
+    assert kept.classify(z) == 0 and kept.recall(z) == (0, True)  # still new to every class: eval counts it unseen
+    assert kept.config.to_dict()["at_cap"] == "recognize" and "at_cap" not in trained.config.to_dict()
+
+
+def test_an_unknown_at_cap_rule_is_refused_by_name():
+    with pytest.raises(ValueError, match="at_cap must be one of 'train', 'recognize', got 'drop'"):
+        AutoWiSARD(at_cap="drop")
+
+
 def test_trained_class_is_lifted_exactly_to_w_max_by_partial_learning():
     aw = AutoWiSARD(tuple_size=3, w_min=0.2, w_max=0.9, partial=True, seed=11)  # N=10, W_min=2, W_max=9
     x = random_patterns(1, 4)[0]

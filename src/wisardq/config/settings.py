@@ -25,7 +25,7 @@ from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.rl.learners import LEARNERS
 from wisardq.sim.robot import SimRobot
 from wisardq.sim.world import World
-from wisardq.wnn.autowisard import SCORES
+from wisardq.wnn.autowisard import AT_CAP_RULES, SCORES
 from wisardq.wnn.state_makers import STATE_MAKERS
 
 
@@ -66,6 +66,7 @@ PARAMS: dict[str, Param] = {
         Param("autowisard.theta", float, nullable=True),
         Param("autowisard.partial", bool),
         Param("autowisard.score", str, choices=SCORES),
+        Param("autowisard.at_cap", str, choices=AT_CAP_RULES),
         Param("autowisard.max_classes", int),  # qlearning.max_states follows it
         Param("qlearning.alpha", float),
         Param("qlearning.gamma", float),

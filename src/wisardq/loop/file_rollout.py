@@ -133,7 +133,7 @@ def file_rollout_kernel(
     if row.state < 0:
         sense(index, pose, row, sensors, bits)
         e_first = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)[1]
-        remember(bits, e_first, last_bits)
+        remember(bits, e_first, awmeta, row, last_bits)
     else:
         e_first = -1
     if record:
@@ -152,7 +152,7 @@ def file_rollout_kernel(
             s1, e = s, AW.RECOGNIZED
         else:
             s1, e = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)
-            remember(bits, e, last_bits)
+            remember(bits, e, awmeta, row, last_bits)
         r = reward_for(reward_mode, r, intrinsic, a, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)
         Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         if record:

@@ -78,7 +78,7 @@ ROBOT_ROW = np.dtype(
         ("beam_deg", _F),
         ("threshold", _F),  # the encoder's (Table 1: metres; Table 4: centimetres)
         # AutoWiSARD (Figure 6), as AutoWiSARDConfig resolves it
-        ("theta", _F), ("w_min", _I), ("w_max", _I), ("partial", _I), ("relative", _I),
+        ("theta", _F), ("w_min", _I), ("w_max", _I), ("partial", _I), ("relative", _I), ("cap_recognize", _I),
         # Q-learning (Table 3) and its exploration schedule
         ("alpha", _F), ("gamma", _F), ("epsilon", _F), ("epsilon_end", _F), ("epsilon_cycles", _I),
         # what the run changes: Q-table rows in use, the last spin (Tables 2/5), the state, actions taken
@@ -353,7 +353,7 @@ def learn_state(
     lr = learners
     s, e = AW.learn_tagged(
         score_tag, train_tag, lr.rams, lr.mirror, lr.counts, lr.awmeta, lr.mapping, row.w_min, row.w_max, row.theta,
-        row.partial != 0, row.relative != 0, bits, lr.aw_rng, addr, scratch,
+        row.partial != 0, row.relative != 0, row.cap_recognize != 0, bits, lr.aw_rng, addr, scratch,
     )  # fmt: skip
     if s + 1 > row.n_states:
         row.n_states = s + 1
@@ -394,9 +394,13 @@ def no_pattern_recognized() -> np.ndarray:
 
 
 @njit(cache=True, inline="always")
-def remember(bits: np.ndarray, e: int, last_bits: np.ndarray) -> None:
-    """Keep the pattern of a learn step that recognized it; forget the last one after any other step."""
-    if e == AW.RECOGNIZED:
+def remember(bits: np.ndarray, e: int, awmeta: np.ndarray, row: Any, last_bits: np.ndarray) -> None:
+    """Keep the pattern of a learn step that recognized it; forget the last one after any other step.
+
+    A recognition at the class cap (``at_cap="recognize"``: its score is below W_max) counts a cap event
+    each time it runs, so it is not skipped (:func:`recognized_again`) and not kept.
+    """
+    if e == AW.RECOGNIZED and awmeta[AW.META_LAST_SCORE] >= row.w_max:
         for j in range(bits.shape[0]):  # a loop: a slice assignment made a cold start compile far more
             last_bits[j] = bits[j]
     else:
@@ -436,7 +440,7 @@ def rollout_kernel(
     if row.state < 0:
         first_reading(sensor_model, index, pose, row, fan, sensor_buf, bits)
         e_first = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)[1]
-        remember(bits, e_first, last_bits)
+        remember(bits, e_first, awmeta, row, last_bits)
     else:
         e_first = -1
     if record:
@@ -455,7 +459,7 @@ def rollout_kernel(
             s1, e = s, AW.RECOGNIZED
         else:
             s1, e = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)
-            remember(bits, e, last_bits)
+            remember(bits, e, awmeta, row, last_bits)
         r = reward_for(reward_mode, r, intrinsic, a, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)
         Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         if record:
@@ -544,6 +548,7 @@ class AgentArrays:
             awc, q = ag.autowisard.config, ag.config.qlearning  # awc: what the AutoWiSARD runs (cluswisard's own)
             row["theta"], row["w_min"], row["w_max"] = awc.theta_value, awc.w_min_count, awc.w_max_count
             row["partial"], row["relative"] = awc.partial, awc.score == "relative"
+            row["cap_recognize"] = awc.at_cap == "recognize"
             row["alpha"], row["gamma"], row["epsilon"] = q.alpha, q.gamma, q.epsilon
             row["epsilon_end"], row["epsilon_cycles"] = q.epsilon_end_value, q.epsilon_cycles
             row["n_states"], row["steps"] = ag.q.n_states, ag.q.steps

@@ -21,6 +21,8 @@ from wisardq.wnn.mapping import addresses, as_bit_matrix, as_bits, check_shape, 
 AUTOWISARD_STREAM = 1
 # How a class answers a pattern (AutoWiSARDConfig.score).
 SCORES = ("fired", "relative")
+# What "create" becomes once the class cap is reached (AutoWiSARDConfig.at_cap; docs/autowisard.md #5).
+AT_CAP_RULES = ("train", "recognize")
 
 
 def window_count(fraction: float, rams: int) -> int:
@@ -43,6 +45,9 @@ class AutoWiSARDConfig:
     :param score: how a class answers a pattern: ``"fired"`` (the paper: RAMs whose addressed cell
         is set) or ``"relative"`` (ClusWiSARD's normalised score sum(v) / max(v) of the addressed
         counters, in RAM units; docs/autowisard.md #7). Used for the best class, the window and classify.
+    :param at_cap: what a "create" becomes once ``max_classes`` classes exist: ``"train"`` the best class
+        (the default, as every preset before nav-fine) or ``"recognize"`` it, writing nothing, so a full
+        network keeps its classes as they are instead of widening the nearest (docs/autowisard.md #5).
     """
 
     input_bits: int = 30
@@ -54,6 +59,7 @@ class AutoWiSARDConfig:
     max_classes: int = 128
     seed: int = 0
     score: str = "fired"
+    at_cap: str = "train"
 
     def __post_init__(self) -> None:
         check_shape(self.input_bits, self.tuple_size)
@@ -78,6 +84,8 @@ class AutoWiSARDConfig:
             raise ValueError(f"max_classes must be a positive integer, got {self.max_classes!r}")
         if self.score not in SCORES:
             raise ValueError(f"score must be one of {', '.join(map(repr, SCORES))}, got {self.score!r}")
+        if self.at_cap not in AT_CAP_RULES:
+            raise ValueError(f"at_cap must be one of {', '.join(map(repr, AT_CAP_RULES))}, got {self.at_cap!r}")
 
     @property
     def rams(self) -> int:
@@ -99,6 +107,8 @@ class AutoWiSARDConfig:
         d: dict[str, object] = asdict(self)
         if self.score == "fired":
             del d["score"]  # the paper's rule: knowledge files stay readable by the brick controllers
+        if self.at_cap == "train":
+            del d["at_cap"]  # likewise
         d["rams"] = self.rams
         d["w_min_count"] = self.w_min_count
         d["w_max_count"] = self.w_max_count
@@ -122,6 +132,7 @@ class AutoWiSARD:
     :param max_classes: class cap K_max (memory is preallocated for it).
     :param seed: seed for the mapping and partial-training choices (sub-stream 1 of it).
     :param score: ``"fired"`` (the paper) or ``"relative"`` (ClusWiSARD's normalised score).
+    :param at_cap: ``"train"`` (default) or ``"recognize"``: what "create" becomes at the class cap.
     """
 
     def __init__(
@@ -136,6 +147,7 @@ class AutoWiSARD:
         max_classes: int = AutoWiSARDConfig.max_classes,
         seed: int = 0,
         score: str = AutoWiSARDConfig.score,
+        at_cap: str = AutoWiSARDConfig.at_cap,
     ) -> None:
         self.config = AutoWiSARDConfig(
             input_bits=input_bits,
@@ -147,6 +159,7 @@ class AutoWiSARD:
             max_classes=max_classes,
             seed=seed,
             score=score,
+            at_cap=at_cap,
         )
         self.rng = SplitMix64(derive_seed(seed, AUTOWISARD_STREAM))
         self.mapping = make_mapping(input_bits, tuple_size, self.rng)
@@ -170,6 +183,7 @@ class AutoWiSARD:
             max_classes=config.max_classes,
             seed=config.seed,
             score=config.score,
+            at_cap=config.at_cap,
         )
 
     @property
@@ -183,13 +197,13 @@ class AutoWiSARD:
 
     @property
     def cap_events(self) -> int:
-        """How often the class cap turned a "create" into a "train"."""
+        """How often the class cap turned a "create" into a "train" (or, with ``at_cap="recognize"``, a "recognize")."""
         return int(self.meta[K.META_CAP_EVENTS])
 
-    def _rule(self) -> tuple[int, int, float, bool, bool]:
-        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score."""
+    def _rule(self) -> tuple[int, int, float, bool, bool, bool]:
+        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score, recognize at the cap."""
         c = self.config
-        return c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative
+        return c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative, c.at_cap == "recognize"
 
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
         """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""

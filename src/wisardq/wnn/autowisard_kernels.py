@@ -352,6 +352,7 @@ def learn(
     theta: float,
     partial: bool,
     relative: bool,
+    cap_recognize: bool,
     bits: np.ndarray,
     rng: np.ndarray,
     addr: np.ndarray,
@@ -359,7 +360,7 @@ def learn(
 ) -> tuple[int, int]:
     """One online AutoWiSARD step, score and training chosen at run time (:func:`learn_tagged`)."""
     return learn_tagged(SCORE_ANY, TRAIN_ANY, rams, NO_MIRROR, counts, meta, mapping, w_min, w_max, theta, partial,
-                        relative, bits, rng, addr, scratch)  # fmt: skip
+                        relative, cap_recognize, bits, rng, addr, scratch)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -376,6 +377,7 @@ def learn_tagged(
     theta: float,
     partial: bool,
     relative: bool,
+    cap_recognize: bool,
     bits: np.ndarray,
     rng: np.ndarray,
     addr: np.ndarray,
@@ -388,7 +390,8 @@ def learn_tagged(
     * W_min < r_best < W_max           -> train the best class if r_best >= need(count), else create;
     * W_max <= r_best                  -> recognized, nothing is written.
 
-    When the class cap is reached, "create" becomes "train the best" and is counted in meta[1].
+    When the class cap is reached, "create" becomes "train the best" (``cap_recognize``: "recognize the
+    best", nothing written; autowisard.md #5) and is counted in meta[1].
     ``score`` and ``train`` are SCORE_* and TRAIN_* tags; with the *_ANY tags ``relative`` and
     ``partial`` choose, else the tags do (and must agree with the flags). ``mirror`` is the fired
     mirror (:func:`new_mirror`) that SCORE_MIRRORED reads and keeps; the other scores ignore it.
@@ -413,6 +416,8 @@ def learn_tagged(
             return c, CREATED
         if meta[META_CAP_EVENTS] < COUNT_MAX:
             meta[META_CAP_EVENTS] += 1
+        if cap_recognize:
+            return b, RECOGNIZED
     train_for(train, rams, counts, b, addr, w_max, partial, rng, scratch)
     mirror_for(score, mirror, rams, addr, b)
     return b, TRAINED
@@ -478,6 +483,7 @@ def learn_many(
     theta: float,
     partial: bool,
     relative: bool,
+    cap_recognize: bool,
     patterns: np.ndarray,
     rng: np.ndarray,
     states_out: np.ndarray,
@@ -488,7 +494,8 @@ def learn_many(
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
         s, e = learn(
-            rams, counts, meta, mapping, w_min, w_max, theta, partial, relative, patterns[p], rng, addr, scratch
+            rams, counts, meta, mapping, w_min, w_max, theta, partial, relative, cap_recognize, patterns[p], rng, addr,
+            scratch,
         )
         states_out[p] = s
         events_out[p] = e

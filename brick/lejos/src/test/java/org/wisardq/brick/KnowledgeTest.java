@@ -230,6 +230,9 @@ class KnowledgeTest {
         // wisardq's optional relative score (docs/autowisard.md #7) is not implemented here: refuse it
         refused("relative score", k -> Vectors.obj(at(k, "autowisard", "config")).put("score", "relative"),
                 "autowisard.config:", "unknown: score");
+        // nor its recognize-at-the-cap rule (docs/autowisard.md #5)
+        refused("recognize at the cap", k -> Vectors.obj(at(k, "autowisard", "config")).put("at_cap", "recognize"),
+                "autowisard.config:", "unknown: at_cap");
         refused("unknown reward", k -> Vectors.obj(at(k, "qlearning", "rewards")).put("bump", 1.0), "qlearning.rewards:", "bump");
     }
 
