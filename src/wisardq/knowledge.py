@@ -494,16 +494,30 @@ def load_with_origin(
     path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None
 ) -> tuple[SelfLearningAgent, str | None, dict[str, Any]]:
     """:func:`load`, and the preset and settings the file records (:func:`origin`)."""
+    agent, preset, settings, _ = load_with_identity(path, robot, robot_file)
+    return agent, preset, settings
+
+
+def load_with_identity(
+    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None
+) -> tuple[SelfLearningAgent, str | None, dict[str, Any], RobotIdentity]:
+    """:func:`load_with_origin`, and the robot file the knowledge records it learned on (:func:`robot_identity`)."""
     data = read(path)
     agent = from_dict(data, str(path))
+    learned = robot_identity(data, str(path))
     if robot is not None:
-        learned = robot_identity(data, str(path))
-        if learned is not None or robot_file is not None:  # a robot file on either side: told apart by name
-            check_robot(path, learned, agent.config.robot, robot_file, robot)
-        if agent.config.robot != robot:
-            raise KnowledgeError(f"{path}: robot: expected {robot!r} (the robot of this run), got "
-                                 f"{agent.config.robot!r}")  # fmt: skip
-    return (agent, *origin(data, str(path)))
+        check_learned_on(path, learned, agent.config.robot, robot_file, robot)
+    return (agent, *origin(data, str(path)), learned)
+
+
+def check_learned_on(path: str | Path, learned: RobotIdentity, learned_kind: str, run: RobotIdentity,
+                     run_kind: str) -> None:  # fmt: skip
+    """Refuse knowledge learned on another robot (:func:`check_robot`) or another robot kind than the run's."""
+    if learned is not None or run is not None:  # a robot file on either side: told apart by name
+        check_robot(path, learned, learned_kind, run, run_kind)
+    if learned_kind != run_kind:
+        raise KnowledgeError(f"{path}: robot: expected {run_kind!r} (the robot of this run), got "
+                             f"{learned_kind!r}")  # fmt: skip
 
 
 def brick_refusal(path: str | Path) -> str | None:

@@ -22,6 +22,12 @@ the state it matches best: AutoWiSARD's best class, the nearest leader or centre
 stored pattern. With no state at all (knowledge that learned nothing) it moves forward, the action
 of a fresh state's all-zero Q-row.
 
+**Robot files.** Knowledge learned on a robot file (``wisardq run --robot NAME|FILE.yaml``) records its
+name and digest (:func:`learned_robot`): a built-in robot file is found by that name, a user's is given
+(``robot=``, ``--robot FILE.yaml``), and another robot is refused. One on the general sensor model is
+judged as its :class:`~wisardq.sim.file_robot.FileRobot`, its sensor noise drawn from the seed's stream
+:data:`EVAL_NOISE_STREAM` (:func:`eval_body`); each start senses afresh (no stale reading carries over).
+
 **Measures** (over every start together):
 
 * ``hit_rate``: blocked forward moves per cycle, as in metrics.json;
@@ -41,25 +47,29 @@ from typing import Any
 
 import numpy as np
 
+from wisardq import knowledge as kn
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import FILE_ROBOT
-from wisardq.errors import UsageError
+from wisardq.errors import KnowledgeError, UsageError
 from wisardq.loop.session import (
     DEFAULT_CYCLES,
     DEFAULT_WORLD,
     MAX_CYCLES,
+    Body,
     Learned,
     load_learned,
-    make_robot,
+    make_body,
     resolve_world,
 )
 from wisardq.loop.tally import COVERAGE_CELL_M
 from wisardq.rng import SplitMix64, check_seed, derive_seed
 from wisardq.robot import FORWARD
-from wisardq.sim.robot import SimRobot
+from wisardq.sim.file_robot import FileRobot
+from wisardq.sim.robot_file import ROBOTS_DIR, RobotDef, builtin_robots, load_robot
 from wisardq.sim.world import World, coverage_cells, free_pose
 
 EVAL_STREAM = 5  # sub-stream of the seed for the random start poses (wisardq.rng.derive_seed)
+EVAL_NOISE_STREAM = 6  # sub-stream of the seed for a robot file's sensor noise (its own, not the start poses')
 DEFAULT_RANDOM_STARTS = 10
 MAX_STARTS = 100_000
 
@@ -163,7 +173,7 @@ def start_poses(world: World, radius_m: float, random_starts: int, seed: int) ->
     return out
 
 
-def run_frozen(agent: SelfLearningAgent, robot: SimRobot, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
+def run_frozen(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
     """``cycles`` frozen greedy cycles from the robot's pose: (hits, forward moves, unseen readings, coverage).
 
     Only read-only calls reach the agent (``encode``, the state maker's ``recall``, the learner's
@@ -199,16 +209,66 @@ def evaluate(
     cycles: int | None = None,
     random_starts: int = DEFAULT_RANDOM_STARTS,
     seed: int = 0,
+    robot: str | Path | None = None,
 ) -> Evaluation:
     """Run the knowledge's policy greedily, learning frozen, from each start (module docstring).
 
     ``world`` is a built-in world's name or a YAML path (default: the robot's paper world, env1 or
-    ev3-arena); ``cycles`` per start (default 500 for sonar13, 250 for ev3); the robot and its body
-    are the knowledge's (its preset's body with its ``robot.*`` settings, as ``wisardq run
-    --knowledge`` gives them). Bad input raises UsageError (or KnowledgeError, WorldError) naming it.
+    ev3-arena; env1 for a robot file on the general sensor model); ``cycles`` per start (default 500
+    for sonar13 and a robot file, 250 for ev3); the robot and its body are the knowledge's (its
+    preset's body with its ``robot.*`` settings, as ``wisardq run --knowledge`` gives them).
+
+    ``robot``: the robot file the knowledge learned on (a built-in name or a YAML path, as ``wisardq run
+    --robot``). Knowledge of a built-in robot file (e.g. ``sonar13-fine``) finds it by the name it
+    records; a user's robot file must be given, and one whose name or digest differs from the
+    recorded one is refused. Bad input raises UsageError (or KnowledgeError, WorldError,
+    RobotFileError) naming it.
     """
+    robot_def = None if robot is None else load_robot(robot)
     return evaluate_learned(load_learned(knowledge), str(knowledge), world=world, cycles=cycles,
-                            random_starts=random_starts, seed=seed)  # fmt: skip
+                            random_starts=random_starts, seed=seed, robot_def=robot_def)  # fmt: skip
+
+
+def learned_robot(learned: Learned, source: str, given: RobotDef | None = None) -> RobotDef | None:
+    """The robot file the knowledge was learned on: ``given`` (checked by name, digest and kind against what
+    the file records, as ``wisardq run --knowledge K --robot R`` checks it), else the built-in robot file of
+    the recorded name; None for the paper robots' knowledge that records none.
+
+    Raises KnowledgeError for another robot, UsageError for a user's robot file that is not given.
+    """
+    recorded, kind = learned.robot_file, learned.agent.config.robot
+    if given is not None:
+        try:
+            kn.check_learned_on(source, recorded, kind, given.identity, given.builtin_kind or FILE_ROBOT)
+        except KnowledgeError as e:  # named as given: a built-in by its name, a user's robot file by its path
+            shown = given.name if Path(given.source).parent == ROBOTS_DIR else given.source
+            raise KnowledgeError(f"{e} (--robot {shown})") from None
+        return given
+    if recorded is None:
+        return None
+    name = recorded[0]
+    if name not in builtin_robots():
+        raise UsageError(f"{source}: learned on robot {name!r}, a robot file that is not built in: pass --robot FILE "
+                         "(the robot file it learned on) to wisardq eval")  # fmt: skip
+    builtin = load_robot(name)
+    try:
+        kn.check_learned_on(source, recorded, kind, builtin.identity, builtin.builtin_kind or FILE_ROBOT)
+    except KnowledgeError as e:  # the same name, another definition: the user's own file of that name
+        raise KnowledgeError(f"{e} (the built-in {name!r}); pass --robot FILE with the robot file it learned "
+                             "on") from None  # fmt: skip
+    return builtin
+
+
+def eval_body(world: World, learned: Learned, robot_def: RobotDef | None, seed: int) -> Body:
+    """The body the knowledge is judged in: the paper robot of its kind, or its robot file's, as ``wisardq run
+    --knowledge`` builds it. A robot file's sensor noise draws from :data:`EVAL_NOISE_STREAM` of the seed."""
+    kind = learned.agent.config.robot
+    if kind != FILE_ROBOT:
+        return make_body(world, kind, seed, learned.robot_params, None, robot_def)
+    body = make_body(world, kind, seed, None, None, robot_def)  # the file is the whole body: no robot.* keys
+    if isinstance(body, FileRobot):
+        body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+    return body
 
 
 def evaluate_learned(
@@ -219,9 +279,11 @@ def evaluate_learned(
     cycles: int | None = None,
     random_starts: int = DEFAULT_RANDOM_STARTS,
     seed: int = 0,
+    robot_def: RobotDef | None = None,
 ) -> Evaluation:
     """:func:`evaluate` of a loaded knowledge file (:func:`~wisardq.loop.session.load_learned`; its agent is
-    left exactly as it was), ``source`` naming it in the result."""
+    left exactly as it was), ``source`` naming it in the result; ``robot_def`` the robot file it learned on
+    (:func:`learned_robot`)."""
     if not _whole(random_starts, 0, MAX_STARTS):
         raise UsageError(f"--random-starts: expected an integer in [0, {MAX_STARTS}], got {random_starts!r}")
     if cycles is not None and not _whole(cycles, 1, MAX_CYCLES):
@@ -231,13 +293,11 @@ def evaluate_learned(
     except ValueError as e:
         raise UsageError(f"--seed: {e}") from None
     agent, kind = learned.agent, learned.agent.config.robot
-    if kind == FILE_ROBOT:  # its body is the robot file's, which the knowledge names but does not hold
-        raise UsageError(f"{source}: learned on a robot file on the general sensor model; wisardq eval judges the "
-                         "paper robots' knowledge (sonar13, ev3) for now")  # fmt: skip
+    robot_def = learned_robot(learned, source, robot_def)  # the body a robot file's knowledge names but does not hold
     world_name = world or DEFAULT_WORLD[kind]
     w = resolve_world(world_name)
     n = cycles or DEFAULT_CYCLES[kind]
-    robot = make_robot(w, kind, seed, learned.robot_params)
+    robot = eval_body(w, learned, robot_def, seed)
     poses = start_poses(w, robot.radius_m, random_starts, seed)
     if not poses:
         raise UsageError(f"world {world_name} has no start pose: give --random-starts M (at least 1) to start from "
@@ -249,11 +309,14 @@ def evaluate_learned(
             robot.reset(pose)
         except ValueError as e:  # the world's start does not fit this body
             raise UsageError(f"{world_name}: {e}") from None
+        if isinstance(robot, FileRobot):
+            robot.last_reading[:] = np.nan  # each start senses afresh: a stale sensor has nothing to repeat yet
         begun = robot.pose
         hits, forward, unseen, cov = run_frozen(agent, robot, n, free)
         starts.append(StartResult(begun, where, hits, forward, unseen, cov))
     cfg = agent.config
-    return Evaluation(source, world_name, kind, learned.preset, cfg.pairing, cfg.reward, agent.n_states,
+    name = kind if robot_def is None else robot_def.name  # metrics.json's robot: a robot file's own name
+    return Evaluation(source, world_name, name, learned.preset, cfg.pairing, cfg.reward, agent.n_states,
                       seed, n, starts)  # fmt: skip
 
 

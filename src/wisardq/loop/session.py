@@ -169,6 +169,7 @@ class Learned:
     preset: str  # the preset the file records (else the fallback's, else the robot's paper preset)
     settings: S.Setting  # the file's settings, checked against the settings table
     robot_params: dict[str, Any]  # SimRobot keywords: the preset's body (nav's beams) with the robot.* settings
+    robot_file: knowledge.RobotIdentity = None  # (name, digest) of the robot file it learned on; None: a paper robot
 
 
 def load_learned(source: str | Path, robot_kind: str | None = None, fallback_preset: str | None = None,
@@ -181,7 +182,7 @@ def load_learned(source: str | Path, robot_kind: str | None = None, fallback_pre
     Raises KnowledgeError naming the file and the key.
     """
     identity = robot_def.identity if robot_def is not None else None
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot_kind, robot_file=identity)
+    agent, file_preset, raw, learned_on = knowledge.load_with_identity(source, robot=robot_kind, robot_file=identity)
     robot_kind = agent.config.robot
     try:
         setting = S.check_mapping(raw, robot_kind)
@@ -189,7 +190,7 @@ def load_learned(source: str | Path, robot_kind: str | None = None, fallback_pre
         raise KnowledgeError(f"{source}: settings: {e}") from None
     label = file_preset or fallback_preset or DEFAULT_PRESET[robot_kind]
     base = label if label in PRESETS and PRESETS[label].robot == robot_kind else DEFAULT_PRESET[robot_kind]
-    return Learned(agent, label, setting, S.robot_params(setting, base))
+    return Learned(agent, label, setting, S.robot_params(setting, base), learned_on)
 
 
 def begin_run(agent: SelfLearningAgent) -> None:

@@ -7,6 +7,11 @@ trained, no Q-value changes, and the knowledge file is not written. A reading th
 would have made a new state for is counted as unseen; the robot then acts on the state it
 matches best (forward when the knowledge holds no state at all).
 
+Knowledge learned on a robot file (wisardq run --robot NAME|FILE.yaml) is judged on that robot
+file's body, its sensor noise seeded from --seed: a built-in robot file is found by the name the
+knowledge records; a user's robot file is given with --robot FILE.yaml, and one that is not the
+robot the knowledge learned on (another name or digest) is refused.
+
 Prints the hit rate, the forward share, the coverage (the mean share of the world's free 0.25 m
 cells each start visited) and the unseen share; --json prints them with every start's own
 (wisardq.loop.evaluate, docs/eval.md).
@@ -21,14 +26,24 @@ from typing import Any
 from wisardq.cli import echo
 from wisardq.cli.argtypes import int_in, positive_int, seed
 from wisardq.loop.evaluate import DEFAULT_RANDOM_STARTS, MAX_STARTS, Evaluation, evaluate
+from wisardq.sim.robot_file import builtin_robots
 
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("eval", help="run learned knowledge greedily with learning frozen and report how it does",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
     p.add_argument("--knowledge", metavar="FILE", required=True, help="the knowledge file to judge (wisardq run's)")
-    p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13, ev3-arena for ev3)")
-    p.add_argument("--cycles", type=positive_int, help="cycles from each start (default 500 for sonar13, 250 for ev3)")
+    p.add_argument("--robot", metavar="NAME|FILE.yaml",
+                   help="the robot file the knowledge learned on, as wisardq run --robot took it: a built-in robot "
+                   f"({', '.join(builtin_robots())}) or a robot file (docs/robots.md); needed for a user's robot "
+                   "file (default: the knowledge's own robot)")  # fmt: skip
+    p.add_argument("--world", help="built-in world name or YAML path (default: env1 for sonar13 and robot files, "
+                   "ev3-arena for ev3)")  # fmt: skip
+    p.add_argument(
+        "--cycles",
+        type=positive_int,
+        help="cycles from each start (default 500 for sonar13 and robot files, 250 for ev3)",
+    )
     p.add_argument(
         "--random-starts",
         type=int_in(0, MAX_STARTS, "a number of starts"),
@@ -63,6 +78,6 @@ def summary(ev: Evaluation) -> str:
 
 def run(args: argparse.Namespace) -> int:
     ev = evaluate(args.knowledge, world=args.world, cycles=args.cycles, random_starts=args.random_starts,
-                  seed=args.seed)  # fmt: skip
+                  seed=args.seed, robot=args.robot)  # fmt: skip
     echo(json.dumps(ev.to_dict(), indent=1) if args.json else summary(ev))
     return 0
