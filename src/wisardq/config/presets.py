@@ -170,6 +170,25 @@ PRESETS["nav-ev3"] = AgentConfig(
     intrinsic=EV3_INTRINSIC,
 )
 
+# nav-fine (issue 25): nav's Q-learning and rewards for rich, noisy patterns - robot files whose sensors
+# are thermometer-coded, e.g. sonar13-fine's 104 bits (docs/rich-sensors.md). Chosen on NAV_CALIBRATION_SEEDS
+# 100-103 and the calibration worlds (env1, env2, generated 900-901), never on a reported seed or world:
+# - 8-bit tuples: 13 RAMs of 256 cells for 104 bits, so a class of a few patterns fills few cells;
+# - window W_min = 11, W_max = 12 of 13 RAMs: one RAM off is the same state, two a new one, and nothing
+#   trains: training widened classes until "wall ahead" joined "free ahead" (forward share 0.63, one run
+#   0.001, where this window kept 0.87);
+# - 4,096 classes, and at the cap the nearest class is recognized, not widened (at_cap="recognize":
+#   training at the cap took forward share from 0.87 to 0.20).
+PRESETS["nav-fine"] = AgentConfig(
+    robot=FILE_ROBOT,
+    encoder=EncoderConfig(FILE_ROBOT, SONAR_THRESHOLD_M),
+    autowisard=AutoWiSARDConfig(
+        input_bits=104, tuple_size=8, w_min=0.85, w_max=0.9, max_classes=4096, at_cap="recognize"
+    ),
+    qlearning=replace(PRESETS["nav"].qlearning, max_states=4096),
+    rewards=NAV_REWARDS,
+)
+
 # The simulated body a preset implies, as SimRobot keywords; ``robot.*`` settings override them.
 # nav's sonars are 15° cones (sim/robot.py, sonar13_kernel; sim/cone.py): real sonars have a beam, and
 # exact rays leave wedges in which a thin wall's tip reads "free" (issue 13). The paper presets keep
@@ -195,6 +214,18 @@ def for_pattern(base: AgentConfig, bits: int) -> AgentConfig:
     w_min = (hi - 1) / rams if 1 <= hi <= lo else aw.w_min
     return replace(base, robot=FILE_ROBOT, encoder=EncoderConfig(FILE_ROBOT, base.encoder.threshold),
                    autowisard=replace(aw, input_bits=bits, w_min=w_min))  # fmt: skip
+
+
+def robot_mismatch(name: str, robot_kind: str) -> str | None:
+    """Why preset ``name`` cannot run a robot of ``robot_kind`` (None: it can). A paper robot's preset runs any
+    robot file too (:func:`for_pattern`); a robot file's preset (nav-fine) runs no paper robot."""
+    want = PRESETS[name].robot
+    if want == robot_kind or robot_kind == FILE_ROBOT:
+        return None
+    if want == FILE_ROBOT:
+        return (f"preset {name!r} is for robot files on the general sensor model (e.g. --robot sonar13-fine), "
+                f"not for the paper's {robot_kind!r}")  # fmt: skip
+    return f"preset {name!r} is for robot {want!r}, not {robot_kind!r}"
 
 
 def preset_body(name: str | None) -> dict[str, Any]:

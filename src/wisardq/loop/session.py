@@ -17,7 +17,16 @@ import numpy as np
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
 from wisardq.config import settings as S
-from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern, preset, preset_body
+from wisardq.config.presets import (
+    DEFAULT_PRESET,
+    FILE_ROBOT,
+    PRESETS,
+    AgentConfig,
+    for_pattern,
+    preset,
+    preset_body,
+    robot_mismatch,
+)
 from wisardq.errors import KnowledgeError, UsageError
 from wisardq.loop.file_rollout import FileSensorArrays, run_file_batch
 from wisardq.loop.rollout import CYCLE_FIELDS, ROW_FIELDS, AgentArrays, BatchTrace, record_arrays, run_batch
@@ -147,12 +156,15 @@ def make_agent(
         cfg = config or preset(name)
     except ValueError as e:
         raise UsageError(str(e)) from None
-    if robot_kind == FILE_ROBOT and cfg.robot != FILE_ROBOT and robot_def is not None:
+    if robot_kind == FILE_ROBOT and robot_def is not None and (cfg.robot != FILE_ROBOT
+                                                               or cfg.autowisard.input_bits != robot_def.pattern_bits):
         try:
             cfg = for_pattern(cfg, robot_def.pattern_bits)  # any preset's agent on the file's pattern
         except ValueError as e:
             raise UsageError(f"preset {name!r} cannot run robot {robot_def.name!r} ({robot_def.pattern_bits} "
                              f"pattern bits): {e}") from None  # fmt: skip
+    if config is None and (why := robot_mismatch(name, robot_kind)):
+        raise UsageError(why)
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:

@@ -30,7 +30,7 @@ from tqdm import tqdm
 
 from wisardq import knowledge
 from wisardq.config import settings as S
-from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, AgentConfig, for_pattern, robot_mismatch
 from wisardq.errors import UsageError
 from wisardq.files import atomic, manifest, target_lock
 from wisardq.files.disk import DiskError, describe, is_disk_error
@@ -246,8 +246,8 @@ def resolve_settings(request: RunRequest, world: World,
     name, robot, source = preset_name(request, kind), kind, request.knowledge
     if robot == FILE_ROBOT:
         return file_settings(request, robot_def, name, given)
-    if PRESETS[name].robot != robot:
-        raise UsageError(f"preset {name!r} is for robot {PRESETS[name].robot!r}, not {robot!r}")
+    if why := robot_mismatch(name, robot):
+        raise UsageError(why)
     if source is None:
         problem = S.check_setting(robot, name, world, given)
         if problem is not None:

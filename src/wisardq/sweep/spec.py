@@ -48,7 +48,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Field, Tag, ValidationError, field_validator
 
-from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS
+from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS, robot_mismatch
 from wisardq.config.settings import (  # the parameter table (shared with ``run --set``)
     PARAMS,
     SECTIONS,
@@ -486,8 +486,8 @@ def _header(r: Problems, doc: _Document) -> tuple[str, str, int]:
     preset = doc.preset if doc.preset is not None else DEFAULT_PRESET.get(robot, "paper-sim")
     if preset not in PRESETS:
         r.add(("preset",), f"unknown preset {shown(preset)}; expected one of {', '.join(PRESETS)}")
-    elif robot in ROBOTS and PRESETS[preset].robot != robot:
-        r.add(("preset",), f"preset {preset!r} is for robot {PRESETS[preset].robot!r}, not {robot!r}")
+    elif robot in ROBOTS and (why := robot_mismatch(preset, robot)):
+        r.add(("preset",), why)
     cycles = doc.cycles if doc.cycles is not None else DEFAULT_CYCLES.get(robot, 500)
     if not 1 <= cycles <= MAX_CYCLES:
         r.add(("cycles",), f"expected {_EXPECTED['cycles']}, got {cycles!r}")

@@ -201,7 +201,7 @@ class AutoWiSARD:
         return int(self.meta[K.META_CAP_EVENTS])
 
     def _rule(self) -> tuple[int, int, float, bool, bool, bool]:
-        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score, recognize at the cap."""
+        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score, at_cap."""
         c = self.config
         return c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative, c.at_cap == "recognize"
 

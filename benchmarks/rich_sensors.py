@@ -1,0 +1,316 @@
+"""Where AutoWiSARD earns its place (issue 25): five state makers on the 13 sonars thermometer-coded at
+several levels and noises, on held-out seeds and worlds, with a greedy evaluation and transfer.
+
+Each robot is sonar13-fine's file (13 sonars, 1.5 m, sonar13's body) with ``levels`` cuts per sonar and
+``sigma_rel`` range noise. Each state maker runs the ``nav-fine`` preset's agent (its Q-learning,
+rewards and exploration) with the maker's settings from :data:`MAKERS`, chosen on the calibration seeds and
+worlds only (docs/rich-sensors.md says which). Per run, in-process:
+
+* learn ``--cycles`` cycles from nothing in the run's world; the first and last ``--window`` cycles'
+  hits and forward share, states, model bytes, learning cycles/s;
+* greedy evaluation (learning frozen, epsilon 0, ``--starts`` random starts of ``--eval-cycles`` cycles,
+  :func:`wisardq.loop.evaluate.run_frozen`, as ``wisardq eval``) of the final knowledge in its world
+  and in an unseen world;
+* transfer: the final knowledge carried into the unseen world, learning on, hits in its first
+  ``--transfer-cycles`` cycles (the same seed's carry of every maker, so the differences pair).
+
+Held out: seeds :data:`~wisardq.experiments.seeds.NAV_REPORT_SEEDS` (3000-3019), worlds env1, env2 and
+generated worlds :data:`~wisardq.experiments.seeds.NAV_WORLD_SEEDS` 0-9; seed i learns in world i mod W
+and is judged unseen in world (i + 1) mod W. Nothing was tuned on them.
+
+    python benchmarks/rich_sensors.py --out docs/rich-sensors --into docs/rich-sensors.md --jobs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import shlex
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from wisardq.config import settings as S
+from wisardq.config.presets import for_pattern, preset
+from wisardq.experiments.common import mean_ci
+from wisardq.experiments.navigation import GENERATED_KINDS
+from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
+from wisardq.loop.evaluate import EVAL_NOISE_STREAM, coverage_cells, run_frozen, start_poses
+from wisardq.loop.session import RobotRun, Session, Trace, begin_run, make_body, resolve_world
+from wisardq.output import docsection
+from wisardq.rng import SplitMix64, derive_seed
+from wisardq.robot import FORWARD
+from wisardq.sim.file_robot import FileRobot
+from wisardq.sim.robot_file import RobotDef, robot_from_dict, robot_path
+from wisardq.sim.world import World
+from wisardq.sim.worldgen import generated_world
+
+PRESET = "nav-fine"
+SECTION = "rich-sensors"
+# The candidate settings of each maker on top of nav-fine (``--calibrate`` runs them all on CALIBRATION_RUNS;
+# the report runs each maker's best, MAKERS). Window fractions are of 13 RAMs (8-bit tuples of 104 bits):
+# 0.77 -> 10, 0.85 -> 11, 0.9 -> 12, 1.0 -> 13.
+CANDIDATES: dict[str, dict[str, tuple[str, ...]]] = {
+    "autowisard": {
+        "nav-fine (11/12, recognize at the cap)": (),
+        "11/12, train at the cap": ("autowisard.at_cap=train",),
+        "10/12 (trains), recognize at the cap": ("autowisard.w_min=0.77",),
+        "10/12, theta 13, recognize at the cap": ("autowisard.w_min=0.77", "autowisard.theta=13"),
+        "10/11, recognize at the cap": ("autowisard.w_min=0.77", "autowisard.w_max=0.85"),
+        "11/12, cap 8,192": ("autowisard.max_classes=8192",),
+        "4-bit tuples, 23/24 of 26": ("autowisard.tuple_size=4", "autowisard.w_min=0.89", "autowisard.w_max=0.93"),
+    },
+    "exact": {"cap 16,384": ("state_maker=exact", "autowisard.max_classes=16384"),
+              "cap 4,096": ("state_maker=exact",)},
+    "leader": {f"radius {r}": ("state_maker=leader", f"state_options.radius={r}") for r in (1, 2, 3, 4)},
+    "kmeans": {"k = 4,096": ("state_maker=kmeans",),
+               "k = 1,024": ("state_maker=kmeans", "autowisard.max_classes=1024")},
+    "cluswisard": {
+        "nav-fine's window (11/12)": ("state_maker=cluswisard",),
+        "10/12 (trains), theta 20": ("state_maker=cluswisard", "autowisard.w_min=0.77"),
+    },
+}
+# Calibration: (world, seed) pairs from NAV_CALIBRATION_SEEDS and NAV_CALIBRATION_WORLD_SEEDS, none reported.
+CALIBRATION_RUNS = [("env1", 100), ("env2", 100), ("env1", 101), ("env2", 101),
+                    ("gen:900", 102), ("gen:901", 102), ("gen:900", 103), ("gen:901", 103)]  # fmt: skip
+# Each maker's setting in the report: the candidate with the fewest last-window hits over CALIBRATION_RUNS
+# among those with no run below 50 % forward (docs/rich-sensors/calibration.json has every candidate).
+MAKERS: dict[str, tuple[str, ...]] = {
+    "autowisard": CANDIDATES["autowisard"]["nav-fine (11/12, recognize at the cap)"],
+    "exact": CANDIDATES["exact"]["cap 16,384"],
+    "leader": CANDIDATES["leader"]["radius 2"],
+    "kmeans": CANDIDATES["kmeans"]["k = 4,096"],
+    "cluswisard": CANDIDATES["cluswisard"]["nav-fine's window (11/12)"],
+}
+
+
+def robot_variant(levels: int, sigma_rel: float) -> RobotDef:
+    """sonar13-fine's file with ``levels`` thermometer cuts per sonar and ``sigma_rel`` range noise."""
+    d = yaml.safe_load(robot_path("sonar13-fine").read_text())
+    d["robot"] = f"sonar13-l{levels}-n{round(sigma_rel * 100)}"
+    d["encoding"] = {"kind": "thermometer", "levels": levels}
+    d["noise"] = {"sigma_rel": sigma_rel} if sigma_rel > 0 else {}
+    return robot_from_dict(d, source=f"<{d['robot']}>")
+
+
+def world_named(spec: str) -> World:
+    """A built-in world, or ``gen:S``: generated world S of kind GENERATED_KINDS[S % 4] (as the kinds in turn of
+    wisardq.experiments.navigation.generated_worlds over NAV_WORLD_SEEDS and NAV_CALIBRATION_WORLD_SEEDS)."""
+    if spec.startswith("gen:"):
+        seed = int(spec[4:])
+        return generated_world(seed, GENERATED_KINDS[seed % len(GENERATED_KINDS)])
+    return resolve_world(spec)
+
+
+def report_worlds(n_generated: int) -> list[str]:
+    return ["env1", "env2", *(f"gen:{s}" for s in list(NAV_WORLD_SEEDS)[:n_generated])]
+
+
+def windows(trace: Trace, n: int) -> dict[str, float]:
+    moved = (trace.actions == FORWARD) & ~trace.hits
+    return {"hits_first": int(trace.hits[:n].sum()), "hits_last": int(trace.hits[-n:].sum()),
+            "forward_first": float(moved[:n].mean()), "forward_last": float(moved[-n:].mean())}  # fmt: skip
+
+
+def greedy(run: RobotRun, world: World, robot: RobotDef, seed: int, starts: int, cycles: int) -> dict[str, float]:
+    """``wisardq eval``'s measures of the agent in ``world``: random starts only, learning frozen."""
+    body = make_body(world, "file", seed, None, None, robot)
+    assert isinstance(body, FileRobot)
+    body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+    free = coverage_cells(world, radius=body.radius_m)
+    hits = forward = 0
+    for pose, _ in start_poses(dataclasses.replace(world, start=None), body.radius_m, starts, seed):
+        body.reset(pose)
+        h, f, _, _ = run_frozen(run.agent, body, cycles, free)
+        hits, forward = hits + h, forward + f
+    total = starts * cycles
+    return {"hit_rate": hits / total, "forward_share": forward / total}
+
+
+def one(job: dict[str, Any]) -> dict[str, Any]:
+    """One run: learn in ``home``; unless it is a calibration run, judge it greedily and carry it to ``away``."""
+    robot = robot_variant(job["levels"], job["noise"])
+    home = world_named(job["home"])
+    cfg = S.agent_config(for_pattern(preset(PRESET), robot.pattern_bits),
+                         S.parse_assignments(list(job["settings"]), "file"))  # fmt: skip
+    seed = job["seed"]
+    session = Session.start(home, "file", job["cycles"], [seed], preset_name=PRESET, config=cfg, robot_def=robot)
+    t = time.perf_counter()
+    while not session.finished:
+        session.advance(5_000)
+    learn_s = time.perf_counter() - t
+    (run,) = session.finish()
+    agent = run.agent
+    row = {k: job[k] for k in ("levels", "noise", "maker", "label", "seed")}
+    row.update(world=job["home"], **windows(run.trace, job["window"]), states=agent.n_states,
+               cap_events=agent.states.cap_events,
+               model_bytes=int(agent.states.memory_bytes() + agent.q.q_values().nbytes),
+               cycles_per_s=job["cycles"] / learn_s)  # fmt: skip
+    if job["away"] is None:
+        return row
+    away = world_named(job["away"])
+    row["unseen"] = job["away"]
+    row["greedy_home"] = greedy(run, home, robot, seed, job["starts"], job["eval_cycles"])
+    row["greedy_unseen"] = greedy(run, away, robot, seed, job["starts"], job["eval_cycles"])
+    # transfer: the learned agent goes on learning in the unseen world
+    body = make_body(away, "file", seed, None, PRESET, robot)
+    begin_run(agent)
+    carried = RobotRun(body, agent, PRESET, seed, agent.n_states, Trace.empty(job["transfer_cycles"]))
+    moved = Session(away, [carried], job["transfer_cycles"], robot_def=robot)
+    moved.advance(job["transfer_cycles"])
+    (after,) = moved.finish()
+    row["transfer_hits"] = int(after.trace.hits.sum())
+    return row
+
+
+def paired_interval(a: list[float], b: list[float]) -> tuple[float, float, float]:
+    """Mean of the paired differences a - b and its 95 % bootstrap interval (the reports' mean_ci)."""
+    e = mean_ci(np.asarray(a, dtype=float) - np.asarray(b, dtype=float))
+    return e.value, e.lo, e.hi
+
+
+def render(raw: dict[str, Any]) -> str:
+    rows, n = raw["rows"], raw["window"]
+    lines = [f"Means over {len(raw['seeds'])} held-out seeds ({raw['seeds'][0]}-{raw['seeds'][-1]}), "
+             f"{raw['cycles']:,} cycles, worlds {', '.join(raw['worlds'])}; raw: "
+             "[rich-sensors/rich-sensors.json](rich-sensors/rich-sensors.json).", ""]  # fmt: skip
+    for levels, noise in sorted({(r["levels"], r["noise"]) for r in rows}):
+        cell = [r for r in rows if r["levels"] == levels and r["noise"] == noise]
+        lines += [f"**{13 * levels} bits ({levels} levels), noise {noise:.0%}**", "",
+                  f"| maker | hits first / last {n:,} | forward first / last | runs < 50 % forward | states | "
+                  "model KB | cycles/s | greedy home: hits / fwd | greedy unseen: hits / fwd | transfer hits |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+        for maker in raw["makers"]:
+            rs = [r for r in cell if r["maker"] == maker]
+            if not rs:
+                continue
+
+            def m(key: str, rs: list[dict[str, Any]] = rs) -> float:
+                return float(np.mean([r[key] for r in rs]))
+
+            def g(side: str, key: str, rs: list[dict[str, Any]] = rs) -> float:
+                return float(np.mean([r[side][key] for r in rs]))
+
+            low = sum(r["forward_last"] < 0.5 for r in rs)
+            lines.append(
+                f"| {maker} | {m('hits_first'):.1f} / {m('hits_last'):.1f} | {m('forward_first'):.3f} / "
+                f"{m('forward_last'):.3f} | {low} of {len(rs)} | {m('states'):,.0f} | {m('model_bytes') / 1024:,.0f} | "
+                f"{m('cycles_per_s'):,.0f} | "
+                f"{g('greedy_home', 'hit_rate'):.2%} / {g('greedy_home', 'forward_share'):.1%} | "
+                f"{g('greedy_unseen', 'hit_rate'):.2%} / {g('greedy_unseen', 'forward_share'):.1%} | "
+                f"{m('transfer_hits'):.1f} |"
+            )  # fmt: skip
+        aw = sorted((r for r in cell if r["maker"] == "autowisard"), key=lambda r: r["seed"])
+        for other in ("exact", "leader"):
+            ot = sorted((r for r in cell if r["maker"] == other), key=lambda r: r["seed"])
+            if aw and len(ot) == len(aw):
+                mean, lo, hi = paired_interval([r["transfer_hits"] for r in aw], [r["transfer_hits"] for r in ot])
+                lines.append(f"\nTransfer, autowisard − {other}, hits in the first {raw['transfer_cycles']:,} cycles "
+                             f"in the unseen world: {mean:+.1f} (95 % paired interval {lo:+.1f} to {hi:+.1f}).")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def summarise(rows: list[dict[str, Any]]) -> dict[str, float]:
+    n = len(rows)
+    return {"runs": n, "hits_last": sum(r["hits_last"] for r in rows) / n,
+            "forward_last": sum(r["forward_last"] for r in rows) / n,
+            "min_forward_last": min(r["forward_last"] for r in rows),
+            "states": sum(r["states"] for r in rows) / n,
+            "cap_events": sum(r["cap_events"] for r in rows) / n}  # fmt: skip
+
+
+def best_candidate(summaries: dict[str, dict[str, float]]) -> str:
+    """The fewest last-window hits among the candidates with no run below 50 % forward (else all of them)."""
+    fit = {k: v for k, v in summaries.items() if v["min_forward_last"] >= 0.5} or summaries
+    return min(fit, key=lambda k: fit[k]["hits_last"])
+
+
+def render_calibration(raw: dict[str, Any]) -> str:
+    lines = [f"Calibration: {raw['cycles']:,} cycles on {len(raw['runs'])} (world, seed) pairs "
+             f"({', '.join(f'{w}/{s}' for w, s in raw['runs'])}); means over them. Raw: "
+             "[rich-sensors/calibration.json](rich-sensors/calibration.json).", "",
+             f"| maker | setting | hits, last {raw['window']:,} | forward, last | lowest forward | states | "
+             "cap events | chosen |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for maker, cands in raw["summaries"].items():
+        for label, v in cands.items():
+            chosen = "**yes**" if raw["chosen"][maker] == label else ""
+            lines.append(f"| {maker} | {label} | {v['hits_last']:.1f} | {v['forward_last']:.3f} | "
+                         f"{v['min_forward_last']:.3f} | {v['states']:,.0f} | {v['cap_events']:,.0f} | "
+                         f"{chosen} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--calibrate", action="store_true", help="run every candidate setting on CALIBRATION_RUNS")
+    ap.add_argument("--levels", default="4,8,16", help="thermometer levels per sonar, comma-separated")
+    ap.add_argument("--noise", default="0,0.03", help="range noise (sigma_rel), comma-separated")
+    ap.add_argument("--makers", default=",".join(MAKERS), help="state makers, comma-separated")
+    ap.add_argument("--seeds", type=int, default=20, help="first N held-out seeds (NAV_REPORT_SEEDS)")
+    ap.add_argument("--generated", type=int, default=10, help="generated held-out worlds (NAV_WORLD_SEEDS)")
+    ap.add_argument("--cycles", type=int, default=20_000)
+    ap.add_argument("--window", type=int, default=2_000)
+    ap.add_argument("--starts", type=int, default=4)
+    ap.add_argument("--eval-cycles", type=int, default=2_000)
+    ap.add_argument("--transfer-cycles", type=int, default=1_000)
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--out", type=Path, help="write rich-sensors.json (or calibration.json) into this folder")
+    ap.add_argument("--from-json", type=Path, metavar="DIR", help="render DIR's JSON instead of running")
+    ap.add_argument("--into", type=Path, nargs="*", default=[], help="rewrite the generated section of these files")
+    args = ap.parse_args(argv)
+    command = "python benchmarks/rich_sensors.py " + shlex.join(argv if argv is not None else sys.argv[1:])
+    name = "calibration.json" if args.calibrate else "rich-sensors.json"
+    makers = args.makers.split(",")
+    if unknown := sorted(set(makers) - set(MAKERS)):
+        ap.error(f"--makers: unknown {', '.join(unknown)}; expected some of {', '.join(MAKERS)}")
+    common = {"cycles": args.cycles, "window": args.window, "starts": args.starts, "eval_cycles": args.eval_cycles,
+              "transfer_cycles": args.transfer_cycles}  # fmt: skip
+    if args.from_json:
+        raw = json.loads((args.from_json / name).read_text())
+    elif args.calibrate:  # sonar13-fine itself: 8 levels, 3 % noise
+        jobs = [{**common, "levels": 8, "noise": 0.03, "maker": mk, "label": label, "settings": st, "seed": seed,
+                 "home": world, "away": None}
+                for mk in makers for label, st in CANDIDATES[mk].items()
+                for world, seed in CALIBRATION_RUNS]  # fmt: skip
+        rows = run_jobs(jobs, args.jobs)
+        summaries = {mk: {label: summarise([r for r in rows if r["maker"] == mk and r["label"] == label])
+                          for label in CANDIDATES[mk]} for mk in makers}  # fmt: skip
+        raw = {"command": command.strip(), "preset": PRESET, "robot": "sonar13-fine", "runs": CALIBRATION_RUNS,
+               **common, "summaries": summaries, "chosen": {mk: best_candidate(summaries[mk]) for mk in makers},
+               "rows": rows}  # fmt: skip
+    else:
+        seeds = list(NAV_REPORT_SEEDS)[: args.seeds]
+        worlds = report_worlds(args.generated)
+        label = {mk: next(k for k, v in CANDIDATES[mk].items() if v == MAKERS[mk]) for mk in makers}
+        jobs = [{**common, "levels": int(lv), "noise": float(nz), "maker": mk, "label": label[mk],
+                 "settings": MAKERS[mk], "seed": s, "home": worlds[i % len(worlds)],
+                 "away": worlds[(i + 1) % len(worlds)]}
+                for lv in args.levels.split(",") for nz in args.noise.split(",") for i, s in enumerate(seeds)
+                for mk in makers]  # fmt: skip
+        raw = {"command": command.strip(), "preset": PRESET, "makers": makers,
+               "maker_settings": {mk: list(MAKERS[mk]) for mk in makers}, "seeds": seeds, "worlds": worlds,
+               **common, "rows": run_jobs(jobs, args.jobs)}  # fmt: skip
+    if args.out and not args.from_json:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / name).write_text(json.dumps(raw, indent=1) + "\n")
+    table = render_calibration(raw) if args.calibrate else render(raw)
+    print(table)
+    docsection.write_into(args.into, "rich-sensors-calibration" if args.calibrate else SECTION, table,
+                          raw["command"])  # fmt: skip
+    return 0
+
+
+def run_jobs(jobs: list[dict[str, Any]], n: int) -> list[dict[str, Any]]:
+    with ProcessPoolExecutor(n) as pool:
+        return list(pool.map(one, jobs))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
