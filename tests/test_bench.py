@@ -1,5 +1,6 @@
 """Smoke tests of the benchmarks: tiny budgets, the JSON keys are there and positive. No timing asserts."""
 
+import functools
 import json
 import subprocess
 import sys
@@ -21,6 +22,16 @@ KEYS = (
     "cold_start_s",
     "warm_start_s",
 )
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _one_poly_world_per_size():
+    """Build each poly world once for this module: ``poly_world(10_000)`` goes through the world file's checks
+    (about 10 s under load) and the size test, ``bench --json`` and the table test all ask for it. The world is
+    frozen and the benchmark only reads it, so sharing it changes nothing a test sees."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(bench, "poly_world", functools.cache(bench.poly_world))
+        yield
 
 
 def test_smoke_peer_world_matches_the_peer_task():
