@@ -41,7 +41,7 @@ from wisardq.config.presets import for_pattern, preset
 from wisardq.experiments.common import mean_ci
 from wisardq.experiments.navigation import GENERATED_KINDS
 from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
-from wisardq.loop.evaluate import EVAL_NOISE_STREAM, coverage_cells, run_frozen, start_poses
+from wisardq.loop.evaluate import EVAL_NOISE_STREAM, coverage_cells, run_frozen, run_learning, start_poses
 from wisardq.loop.session import RobotRun, Session, Trace, begin_run, make_body, resolve_world
 from wisardq.output import docsection
 from wisardq.rng import SplitMix64, derive_seed
@@ -54,17 +54,23 @@ from wisardq.sim.worldgen import generated_world
 PRESET = "nav-fine"
 SECTION = "rich-sensors"
 # The candidate settings of each maker on top of nav-fine (``--calibrate`` runs them all on CALIBRATION_RUNS;
-# the report runs each maker's best, MAKERS). Window fractions are of 13 RAMs (8-bit tuples of 104 bits):
-# 0.77 -> 10, 0.85 -> 11, 0.9 -> 12, 1.0 -> 13.
+# the report runs each maker's best, MAKERS). Window edges are fractions of the RAMs, given here as counts.
+T8 = ("autowisard.tuple_size=8",)  # 13 RAMs of 104 bits: 0.77 -> 10, 0.85 -> 11, 0.9 -> 12, 1.0 -> 13
 CANDIDATES: dict[str, dict[str, tuple[str, ...]]] = {
     "autowisard": {
-        "nav-fine (11/12, recognize at the cap)": (),
-        "11/12, train at the cap": ("autowisard.at_cap=train",),
-        "10/12 (trains), recognize at the cap": ("autowisard.w_min=0.77",),
-        "10/12, theta 13, recognize at the cap": ("autowisard.w_min=0.77", "autowisard.theta=13"),
-        "10/11, recognize at the cap": ("autowisard.w_min=0.77", "autowisard.w_max=0.85"),
-        "11/12, cap 8,192": ("autowisard.max_classes=8192",),
+        "nav-fine: 1-bit tuples, 102/103 of 104": (),
+        "2-bit tuples, 50/51 of 52": ("autowisard.tuple_size=2", "autowisard.w_min=0.97", "autowisard.w_max=0.98"),
+        "4-bit tuples, 24/25 of 26": ("autowisard.tuple_size=4", "autowisard.w_min=0.93", "autowisard.w_max=0.97"),
         "4-bit tuples, 23/24 of 26": ("autowisard.tuple_size=4", "autowisard.w_min=0.89", "autowisard.w_max=0.93"),
+        "8-bit tuples, 11/12 of 13": (*T8, "autowisard.w_min=0.85", "autowisard.w_max=0.9"),
+        "8-bit, 11/12, train at the cap": (*T8, "autowisard.w_min=0.85", "autowisard.w_max=0.9",
+                                           "autowisard.at_cap=train"),
+        "8-bit, 11/12, cap 8,192": (*T8, "autowisard.w_min=0.85", "autowisard.w_max=0.9",
+                                    "autowisard.max_classes=8192"),
+        "8-bit, 10/12 (trains)": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.9"),
+        "8-bit, 10/12 (trains), theta 13": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.9",
+                                            "autowisard.theta=13"),
+        "8-bit, 10/11": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.85"),
     },
     "exact": {"cap 16,384": ("state_maker=exact", "autowisard.max_classes=16384"),
               "cap 4,096": ("state_maker=exact",)},
@@ -72,8 +78,9 @@ CANDIDATES: dict[str, dict[str, tuple[str, ...]]] = {
     "kmeans": {"k = 4,096": ("state_maker=kmeans",),
                "k = 1,024": ("state_maker=kmeans", "autowisard.max_classes=1024")},
     "cluswisard": {
-        "nav-fine's window (11/12)": ("state_maker=cluswisard",),
-        "10/12 (trains), theta 20": ("state_maker=cluswisard", "autowisard.w_min=0.77"),
+        "nav-fine's AutoWiSARD": ("state_maker=cluswisard",),
+        "8-bit, 10/12 (trains), theta 20": ("state_maker=cluswisard", *T8, "autowisard.w_min=0.77",
+                                            "autowisard.w_max=0.9"),
     },
 }
 # Calibration: (world, seed) pairs from NAV_CALIBRATION_SEEDS and NAV_CALIBRATION_WORLD_SEEDS, none reported.
@@ -82,11 +89,11 @@ CALIBRATION_RUNS = [("env1", 100), ("env2", 100), ("env1", 101), ("env2", 101),
 # Each maker's setting in the report: the candidate with the fewest last-window hits over CALIBRATION_RUNS
 # among those with no run below 50 % forward (docs/rich-sensors/calibration.json has every candidate).
 MAKERS: dict[str, tuple[str, ...]] = {
-    "autowisard": CANDIDATES["autowisard"]["nav-fine (11/12, recognize at the cap)"],
-    "exact": CANDIDATES["exact"]["cap 16,384"],
-    "leader": CANDIDATES["leader"]["radius 2"],
+    "autowisard": CANDIDATES["autowisard"]["nav-fine: 1-bit tuples, 102/103 of 104"],
+    "exact": CANDIDATES["exact"]["cap 4,096"],
+    "leader": CANDIDATES["leader"]["radius 1"],
     "kmeans": CANDIDATES["kmeans"]["k = 4,096"],
-    "cluswisard": CANDIDATES["cluswisard"]["nav-fine's window (11/12)"],
+    "cluswisard": CANDIDATES["cluswisard"]["nav-fine's AutoWiSARD"],
 }
 
 
@@ -118,29 +125,43 @@ def windows(trace: Trace, n: int) -> dict[str, float]:
             "forward_first": float(moved[:n].mean()), "forward_last": float(moved[-n:].mean())}  # fmt: skip
 
 
-def greedy(run: RobotRun, world: World, robot: RobotDef, seed: int, starts: int, cycles: int) -> dict[str, float]:
-    """``wisardq eval``'s measures of the agent in ``world``: random starts only, learning frozen."""
-    body = make_body(world, "file", seed, None, None, robot)
-    assert isinstance(body, FileRobot)
-    body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+def body_in(world: World, robot: RobotDef | None, seed: int, preset_name: str) -> Any:
+    """The run's body: the robot file's, or (``robot`` None) the paper's sonar13 with the preset's body."""
+    return make_body(world, "sonar13" if robot is None else "file", seed, None, preset_name, robot)
+
+
+def greedy(agent: Any, world: World, robot: RobotDef | None, seed: int, preset_name: str, starts: int,
+           cycles: int) -> dict[str, float]:  # fmt: skip
+    """``wisardq eval``'s measures of the agent in ``world`` from random starts only, learning frozen and learning
+    on (``--learning on``: epsilon 0, each start from the final knowledge)."""
+    body = body_in(world, robot, seed, preset_name)
     free = coverage_cells(world, radius=body.radius_m)
-    hits = forward = 0
-    for pose, _ in start_poses(dataclasses.replace(world, start=None), body.radius_m, starts, seed):
-        body.reset(pose)
-        h, f, _, _ = run_frozen(run.agent, body, cycles, free)
-        hits, forward = hits + h, forward + f
-    total = starts * cycles
-    return {"hit_rate": hits / total, "forward_share": forward / total}
+    out: dict[str, float] = {}
+    for mode, run_mode in (("frozen", run_frozen), ("on", run_learning)):
+        if isinstance(body, FileRobot):
+            body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+        hits = forward = 0
+        for pose, _ in start_poses(dataclasses.replace(world, start=None), body.radius_m, starts, seed):
+            body.reset(pose)
+            if isinstance(body, FileRobot):
+                body.last_reading[:] = np.nan
+            h, f, _, _ = run_mode(agent, body, cycles, free)
+            hits, forward = hits + h, forward + f
+        out[f"hit_rate_{mode}"], out[f"forward_share_{mode}"] = hits / (starts * cycles), forward / (starts * cycles)
+    return out
 
 
 def one(job: dict[str, Any]) -> dict[str, Any]:
-    """One run: learn in ``home``; unless it is a calibration run, judge it greedily and carry it to ``away``."""
-    robot = robot_variant(job["levels"], job["noise"])
-    home = world_named(job["home"])
-    cfg = S.agent_config(for_pattern(preset(PRESET), robot.pattern_bits),
-                         S.parse_assignments(list(job["settings"]), "file"))  # fmt: skip
-    seed = job["seed"]
-    session = Session.start(home, "file", job["cycles"], [seed], preset_name=PRESET, config=cfg, robot_def=robot)
+    """One run: learn in ``home``; unless it is a calibration run, judge it greedily and carry it to ``away``.
+    ``levels`` 0 is the paper's sonar13 (Table 1) under ``nav``, the greedy target's other robot."""
+    paper = job["levels"] == 0
+    robot = None if paper else robot_variant(job["levels"], job["noise"])
+    name = "nav" if paper else PRESET
+    base = preset(name) if robot is None else for_pattern(preset(name), robot.pattern_bits)
+    cfg = S.agent_config(base, S.parse_assignments(list(job["settings"]), "sonar13" if paper else "file"))
+    home, seed = world_named(job["home"]), job["seed"]
+    kind = "sonar13" if paper else "file"
+    session = Session.start(home, kind, job["cycles"], [seed], preset_name=name, config=cfg, robot_def=robot)
     t = time.perf_counter()
     while not session.finished:
         session.advance(5_000)
@@ -156,12 +177,12 @@ def one(job: dict[str, Any]) -> dict[str, Any]:
         return row
     away = world_named(job["away"])
     row["unseen"] = job["away"]
-    row["greedy_home"] = greedy(run, home, robot, seed, job["starts"], job["eval_cycles"])
-    row["greedy_unseen"] = greedy(run, away, robot, seed, job["starts"], job["eval_cycles"])
+    row["greedy_home"] = greedy(agent, home, robot, seed, name, job["starts"], job["eval_cycles"])
+    row["greedy_unseen"] = greedy(agent, away, robot, seed, name, job["starts"], job["eval_cycles"])
     # transfer: the learned agent goes on learning in the unseen world
-    body = make_body(away, "file", seed, None, PRESET, robot)
     begin_run(agent)
-    carried = RobotRun(body, agent, PRESET, seed, agent.n_states, Trace.empty(job["transfer_cycles"]))
+    carried = RobotRun(body_in(away, robot, seed, name), agent, name, seed, agent.n_states,
+                       Trace.empty(job["transfer_cycles"]))  # fmt: skip
     moved = Session(away, [carried], job["transfer_cycles"], robot_def=robot)
     moved.advance(job["transfer_cycles"])
     (after,) = moved.finish()
@@ -177,14 +198,18 @@ def paired_interval(a: list[float], b: list[float]) -> tuple[float, float, float
 
 def render(raw: dict[str, Any]) -> str:
     rows, n = raw["rows"], raw["window"]
+    name = raw.get("name", SECTION)
     lines = [f"Means over {len(raw['seeds'])} held-out seeds ({raw['seeds'][0]}-{raw['seeds'][-1]}), "
              f"{raw['cycles']:,} cycles, worlds {', '.join(raw['worlds'])}; raw: "
-             "[rich-sensors/rich-sensors.json](rich-sensors/rich-sensors.json).", ""]  # fmt: skip
+             f"[rich-sensors/{name}.json](rich-sensors/{name}.json).", ""]  # fmt: skip
     for levels, noise in sorted({(r["levels"], r["noise"]) for r in rows}):
         cell = [r for r in rows if r["levels"] == levels and r["noise"] == noise]
-        lines += [f"**{13 * levels} bits ({levels} levels), noise {noise:.0%}**", "",
+        title = "sonar13 (Table 1, 30 bits) under `nav`" if levels == 0 else \
+            f"{13 * levels} bits ({levels} levels), noise {noise:.0%}, under `{PRESET}`"  # fmt: skip
+        lines += [f"**{title}**", "",
                   f"| maker | hits first / last {n:,} | forward first / last | runs < 50 % forward | states | "
-                  "model KB | cycles/s | greedy home: hits / fwd | greedy unseen: hits / fwd | transfer hits |",
+                  "model KB | cycles/s | greedy, frozen, home / unseen: hits, fwd | greedy, learning on, home / "
+                  "unseen: hits, fwd | transfer hits |",
                   "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
         for maker in raw["makers"]:
             rs = [r for r in cell if r["maker"] == maker]
@@ -197,16 +222,20 @@ def render(raw: dict[str, Any]) -> str:
             def g(side: str, key: str, rs: list[dict[str, Any]] = rs) -> float:
                 return float(np.mean([r[side][key] for r in rs]))
 
+            def greedy_cell(mode: str, rs: list[dict[str, Any]] = rs) -> str:
+                if "greedy_home" not in rs[0]:
+                    return "-"
+                return " / ".join(f"{g(side, 'hit_rate_' + mode):.2%}, {g(side, 'forward_share_' + mode):.1%}"
+                                  for side in ("greedy_home", "greedy_unseen"))  # fmt: skip
+
             low = sum(r["forward_last"] < 0.5 for r in rs)
             lines.append(
                 f"| {maker} | {m('hits_first'):.1f} / {m('hits_last'):.1f} | {m('forward_first'):.3f} / "
                 f"{m('forward_last'):.3f} | {low} of {len(rs)} | {m('states'):,.0f} | {m('model_bytes') / 1024:,.0f} | "
-                f"{m('cycles_per_s'):,.0f} | "
-                f"{g('greedy_home', 'hit_rate'):.2%} / {g('greedy_home', 'forward_share'):.1%} | "
-                f"{g('greedy_unseen', 'hit_rate'):.2%} / {g('greedy_unseen', 'forward_share'):.1%} | "
-                f"{m('transfer_hits'):.1f} |"
+                f"{m('cycles_per_s'):,.0f} | {greedy_cell('frozen')} | {greedy_cell('on')} | "
+                + (f"{m('transfer_hits'):.1f} |" if "transfer_hits" in rs[0] else "- |")
             )  # fmt: skip
-        aw = sorted((r for r in cell if r["maker"] == "autowisard"), key=lambda r: r["seed"])
+        aw = sorted((r for r in cell if r["maker"] == "autowisard" and "transfer_hits" in r), key=lambda r: r["seed"])
         for other in ("exact", "leader"):
             ot = sorted((r for r in cell if r["maker"] == other), key=lambda r: r["seed"])
             if aw and len(ot) == len(aw):
@@ -260,13 +289,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--starts", type=int, default=4)
     ap.add_argument("--eval-cycles", type=int, default=2_000)
     ap.add_argument("--transfer-cycles", type=int, default=1_000)
+    ap.add_argument("--no-greedy", action="store_true", help="learning figures only (no greedy evaluation or transfer)")
+    ap.add_argument("--name", default=SECTION, help="the raw JSON's file name and the doc section (%(default)s)")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, help="write rich-sensors.json (or calibration.json) into this folder")
     ap.add_argument("--from-json", type=Path, metavar="DIR", help="render DIR's JSON instead of running")
     ap.add_argument("--into", type=Path, nargs="*", default=[], help="rewrite the generated section of these files")
     args = ap.parse_args(argv)
     command = "python benchmarks/rich_sensors.py " + shlex.join(argv if argv is not None else sys.argv[1:])
-    name = "calibration.json" if args.calibrate else "rich-sensors.json"
+    name = "calibration.json" if args.calibrate else f"{args.name}.json"
     makers = args.makers.split(",")
     if unknown := sorted(set(makers) - set(MAKERS)):
         ap.error(f"--makers: unknown {', '.join(unknown)}; expected some of {', '.join(MAKERS)}")
@@ -289,12 +320,15 @@ def main(argv: list[str] | None = None) -> int:
         seeds = list(NAV_REPORT_SEEDS)[: args.seeds]
         worlds = report_worlds(args.generated)
         label = {mk: next(k for k, v in CANDIDATES[mk].items() if v == MAKERS[mk]) for mk in makers}
-        jobs = [{**common, "levels": int(lv), "noise": float(nz), "maker": mk, "label": label[mk],
-                 "settings": MAKERS[mk], "seed": s, "home": worlds[i % len(worlds)],
-                 "away": worlds[(i + 1) % len(worlds)]}
-                for lv in args.levels.split(",") for nz in args.noise.split(",") for i, s in enumerate(seeds)
-                for mk in makers]  # fmt: skip
-        raw = {"command": command.strip(), "preset": PRESET, "makers": makers,
+        # levels 0: the paper's sonar13 under nav, AutoWiSARD only (one noise: none)
+        cells = sorted({(int(lv), 0.0 if int(lv) == 0 else float(nz))
+                        for lv in args.levels.split(",") for nz in args.noise.split(",")})  # fmt: skip
+        jobs = [{**common, "levels": lv, "noise": nz, "maker": mk, "label": label[mk], "settings": MAKERS[mk],
+                 "seed": s, "home": worlds[i % len(worlds)],
+                 "away": None if args.no_greedy else worlds[(i + 1) % len(worlds)]}
+                for lv, nz in cells for i, s in enumerate(seeds) for mk in makers
+                if lv != 0 or mk == "autowisard"]  # fmt: skip
+        raw = {"command": command.strip(), "name": args.name, "preset": PRESET, "makers": makers,
                "maker_settings": {mk: list(MAKERS[mk]) for mk in makers}, "seeds": seeds, "worlds": worlds,
                **common, "rows": run_jobs(jobs, args.jobs)}  # fmt: skip
     if args.out and not args.from_json:
@@ -302,8 +336,8 @@ def main(argv: list[str] | None = None) -> int:
         (args.out / name).write_text(json.dumps(raw, indent=1) + "\n")
     table = render_calibration(raw) if args.calibrate else render(raw)
     print(table)
-    docsection.write_into(args.into, "rich-sensors-calibration" if args.calibrate else SECTION, table,
-                          raw["command"])  # fmt: skip
+    docsection.write_into(args.into, "rich-sensors-calibration" if args.calibrate else raw.get("name", SECTION),
+                          table, raw["command"])  # fmt: skip
     return 0
 
 

@@ -21,7 +21,7 @@ from wisardq.output.single_run import RunRequest, run_to_folder
 
 KEYS = {"hit_rate", "forward_share", "coverage", "unseen_share", "cycles", "starts", "total_cycles", "hits",
         "forward_moves", "unseen", "knowledge", "world", "robot", "preset", "pairing", "reward", "states", "seed",
-        "policy", "per_start"}  # fmt: skip
+        "policy", "learning", "per_start"}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -128,6 +128,7 @@ WORLD_WITHOUT_START = "size: [3.0, 2.0]\ncircles:\n  - {center: [1.5, 1.0], radi
         (["--knowledge", "{learned}", "--cycles", "0"], "--cycles: expected a positive integer, got 0"),
         (["--knowledge", "{learned}", "--random-starts", "-1"], "--random-starts: expected a number of starts in"),
         (["--knowledge", "{learned}", "--seed", "x"], "--seed: expected an integer seed"),
+        (["--knowledge", "{learned}", "--learning", "later"], "--learning: invalid choice: 'later'"),
         ([], "the following arguments are required: --knowledge"),
     ],
 )
@@ -162,3 +163,20 @@ def test_a_greedy_run_asked_of_run_is_pointed_to_eval(nav, tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and f"wisardq eval --knowledge {nav['learned']}" in err, err
     assert not (tmp_path / "r").exists()
+
+
+def test_learning_on_breaks_the_loops_a_frozen_policy_repeats_and_leaves_the_file_and_agent_as_they_were(nav):
+    # issue 25: frozen, a blocked forward leaves the reading as it was and the greedy policy repeats it;
+    # learning on, the hit lowers that forward's value. The same starts, the same knowledge.
+    path = nav["learned"]
+    before = path.read_bytes()
+    learned = load_learned(path)
+    held = knowledge.to_dict(learned.agent)
+    frozen = evaluate_learned(learned, str(path), world="env2", cycles=1500, random_starts=6, seed=4)
+    on = evaluate_learned(learned, str(path), world="env2", cycles=1500, random_starts=6, seed=4, learning="on")
+    assert [s.pose for s in on.starts] == [s.pose for s in frozen.starts]
+    assert on.hit_rate < 0.5 * frozen.hit_rate, (on.hit_rate, frozen.hit_rate)
+    assert on.to_dict()["policy"] == "greedy (epsilon 0), learning on" and on.learning == "on"
+    assert knowledge.to_dict(learned.agent) == held and path.read_bytes() == before  # each start learned on a copy
+    again = evaluate_learned(learned, str(path), world="env2", cycles=1500, random_starts=6, seed=4, learning="on")
+    assert again.to_dict() == on.to_dict()  # deterministic

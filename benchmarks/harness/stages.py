@@ -92,7 +92,7 @@ def learn_stage(score: np.ndarray, train: np.ndarray, learners: LearnerArrays, r
                 skipped += 1
             else:
                 s, e = learn_state(score, train, robot, row, patterns[c], addr, scratch)
-                remember(patterns[c], e, last_bits)
+                remember(patterns[c], e, robot.awmeta, row, last_bits)
             total += s
     return total, skipped
 

@@ -116,20 +116,29 @@ def test_recognized_repeats_skip_the_learn_step_and_change_nothing():
 
 def test_a_repeat_is_recognized_only_for_the_very_same_pattern_after_a_recognized_step():
     from wisardq.encoding import PATTERN_BITS
-    from wisardq.loop.rollout import no_pattern_recognized, recognized_again, remember
-    from wisardq.wnn.autowisard_kernels import CREATED, RECOGNIZED, TRAINED
+    from wisardq.loop.rollout import no_pattern_recognized, recognized_again, remember, robot_rows
+    from wisardq.wnn.autowisard_kernels import CREATED, META_LAST_SCORE, META_SIZE, RECOGNIZED, TRAINED
 
     rng = np.random.default_rng(0)
     bits = rng.integers(0, 2, PATTERN_BITS).astype(np.uint8)
+    row = robot_rows(1)[0]
+    row["w_max"] = 13
+    meta = np.zeros(META_SIZE, dtype=np.int64)
+    meta[META_LAST_SCORE] = 13  # a recognition: the best class answered with at least W_max
     last = no_pattern_recognized()
     assert not recognized_again(bits, last)  # nothing learned yet in this call
-    remember(bits, RECOGNIZED, last)
+    remember(bits, RECOGNIZED, meta, row, last)
     assert recognized_again(bits, last) and recognized_again(bits.copy(), last)
     for j in range(PATTERN_BITS):  # any one bit differing is another pattern
         other = bits.copy()
         other[j] ^= 1
         assert not recognized_again(other, last), j
     for written in (CREATED, TRAINED):  # a step that wrote: the RAMs changed, so nothing is repeated
-        remember(bits, RECOGNIZED, last)
-        remember(bits, written, last)
+        remember(bits, RECOGNIZED, meta, row, last)
+        remember(bits, written, meta, row, last)
         assert not recognized_again(bits, last)
+    # a recognition at the class cap (at_cap="recognize", its score below W_max) counts a cap event each time
+    remember(bits, CREATED, meta, row, last)
+    meta[META_LAST_SCORE] = 12
+    remember(bits, RECOGNIZED, meta, row, last)
+    assert not recognized_again(bits, last)

@@ -172,18 +172,20 @@ PRESETS["nav-ev3"] = AgentConfig(
 
 # nav-fine (issue 25): nav's Q-learning and rewards for rich, noisy patterns - robot files whose sensors
 # are thermometer-coded, e.g. sonar13-fine's 104 bits (docs/rich-sensors.md). Chosen on NAV_CALIBRATION_SEEDS
-# 100-103 and the calibration worlds (env1, env2, generated 900-901), never on a reported seed or world:
-# - 8-bit tuples: 13 RAMs of 256 cells for 104 bits, so a class of a few patterns fills few cells;
-# - window W_min = 11, W_max = 12 of 13 RAMs: one RAM off is the same state, two a new one, and nothing
-#   trains: training widened classes until "wall ahead" joined "free ahead" (forward share 0.63, one run
-#   0.001, where this window kept 0.87);
-# - 4,096 classes, and at the cap the nearest class is recognized, not widened (at_cap="recognize":
-#   training at the cap took forward share from 0.87 to 0.20).
+# 100-103 and the calibration worlds (env1, env2, generated 900-901), never on a reported seed or world
+# (benchmarks/rich_sensors.py --calibrate; docs/rich-sensors.md, "Calibration"):
+# - 1-bit tuples and the window 102 / 103 of 104 RAMs: a pattern one bit from a class is that state, two
+#   bits make a new one, and nothing trains. Every larger tuple (2, 4, 8 bits) and every window that
+#   trains had more hits: on a thermometer code the bits that differ are the levels that differ, and
+#   a RAM that reads several bits counts two changed levels as one, or one as none;
+# - 4,096 classes, and at the cap the nearest class is recognized, not widened (at_cap="recognize").
+#   The edges are fractions of the RAMs: 0.985 and 0.99 keep "one bit off is the same state" at 52 bits
+#   (opened to 50 / 51, for_pattern) and give 205 / 206 at 208 bits.
 PRESETS["nav-fine"] = AgentConfig(
     robot=FILE_ROBOT,
     encoder=EncoderConfig(FILE_ROBOT, SONAR_THRESHOLD_M),
     autowisard=AutoWiSARDConfig(
-        input_bits=104, tuple_size=8, w_min=0.85, w_max=0.9, max_classes=4096, at_cap="recognize"
+        input_bits=104, tuple_size=1, w_min=0.985, w_max=0.99, max_classes=4096, at_cap="recognize"
     ),
     qlearning=replace(PRESETS["nav"].qlearning, max_states=4096),
     rewards=NAV_REWARDS,

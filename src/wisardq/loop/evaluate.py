@@ -22,6 +22,15 @@ the state it matches best: AutoWiSARD's best class, the nearest leader or centre
 stored pattern. With no state at all (knowledge that learned nothing) it moves forward, the action
 of a fresh state's all-zero Q-row.
 
+**Learning on** (``learning="on"``, ``--learning on``; issue 25). The same starts and the same greedy
+choice (epsilon 0, no exploration), but the Figure 7 loop keeps learning as it goes, as a robot running
+its knowledge does (the bricks learn on): states are created and trained, Q-values updated. Each start
+begins from the knowledge as the file holds it (a copy of the agent per start, so the starts stay
+independent samples) and the file is never written. Frozen, a blocked forward leaves the pose and so the
+reading as it was, and a memoryless greedy policy repeats it forever; learning on, the hit's reward lowers
+that forward's value until another action wins, as it did while the robot learned. ``unseen`` counts the
+readings that made a new state (or were a cap event).
+
 **Robot files.** Knowledge learned on a robot file (``wisardq run --robot NAME|FILE.yaml``) records its
 name and digest (:func:`learned_robot`): a built-in robot file is found by that name, a user's is given
 (``robot=``, ``--robot FILE.yaml``), and another robot is refused. One on the general sensor model is
@@ -41,7 +50,8 @@ judged as its :class:`~wisardq.sim.file_robot.FileRobot`, its sensor noise drawn
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+import copy
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,6 +82,8 @@ EVAL_STREAM = 5  # sub-stream of the seed for the random start poses (wisardq.rn
 EVAL_NOISE_STREAM = 6  # sub-stream of the seed for a robot file's sensor noise (its own, not the start poses')
 DEFAULT_RANDOM_STARTS = 10
 MAX_STARTS = 100_000
+LEARNING = ("frozen", "on")  # wisardq eval --learning (module docstring)
+POLICY = {"frozen": "greedy (epsilon 0), learning frozen", "on": "greedy (epsilon 0), learning on"}
 
 
 @dataclass(frozen=True)
@@ -100,6 +112,7 @@ class Evaluation:
     seed: int
     cycles: int  # per start
     starts: list[StartResult] = field(default_factory=list)
+    learning: str = "frozen"  # LEARNING
 
     @property
     def total_cycles(self) -> int:
@@ -154,7 +167,8 @@ class Evaluation:
             "reward": self.reward,
             "states": self.states,
             "seed": self.seed,
-            "policy": "greedy (epsilon 0), learning frozen",
+            "policy": POLICY[self.learning],
+            "learning": self.learning,
             "per_start": [{**asdict(s), "pose": list(s.pose)} for s in self.starts],
         }
 
@@ -202,6 +216,36 @@ def run_frozen(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndar
     return hits, forward, unseen, coverage
 
 
+def run_learning(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
+    """:func:`run_frozen`'s measures of ``cycles`` greedy cycles with learning on, on a copy of ``agent`` whose
+    exploration is 0 (``agent`` itself is left as it was)."""
+    learner = copy.deepcopy(agent)
+    q = learner.q.config
+    learner.q.config = replace(q, epsilon=0.0, epsilon_end=None if q.epsilon_end is None else 0.0)
+    learner.state = -1  # the first reading of this start is learned first, as a run's (Session.start)
+    learner.q.end_episode()
+    ny, nx = free.shape
+    visited = np.zeros_like(free)
+    hits = forward = unseen = 0
+
+    def visit() -> None:
+        x, y, _ = robot.pose
+        visited[min(max(int(y // COVERAGE_CELL_M), 0), ny - 1), min(max(int(x // COVERAGE_CELL_M), 0), nx - 1)] = True
+
+    visit()
+    learner.start(learner.encode(robot.sense()))
+    for _ in range(cycles):
+        caps = learner.states.cap_events
+        c = learner.cycle(robot)
+        unseen += c.event == "created" or learner.states.cap_events > caps
+        hits += c.hit
+        forward += c.action == FORWARD and not c.hit
+        visit()
+    n_free = int(free.sum())
+    coverage = float((visited & free).sum() / n_free) if n_free else 0.0
+    return hits, forward, unseen, coverage
+
+
 def evaluate(
     knowledge: str | Path,
     *,
@@ -210,6 +254,7 @@ def evaluate(
     random_starts: int = DEFAULT_RANDOM_STARTS,
     seed: int = 0,
     robot: str | Path | None = None,
+    learning: str = "frozen",
 ) -> Evaluation:
     """Run the knowledge's policy greedily, learning frozen, from each start (module docstring).
 
@@ -221,12 +266,13 @@ def evaluate(
     ``robot``: the robot file the knowledge learned on (a built-in name or a YAML path, as ``wisardq run
     --robot``). Knowledge of a built-in robot file (e.g. ``sonar13-fine``) finds it by the name it
     records; a user's robot file must be given, and one whose name or digest differs from the
-    recorded one is refused. Bad input raises UsageError (or KnowledgeError, WorldError,
-    RobotFileError) naming it.
+    recorded one is refused. ``learning``: ``"frozen"`` (the default) or ``"on"`` (module docstring). Bad
+    input raises UsageError (or KnowledgeError, WorldError, RobotFileError) naming it.
     """
     robot_def = None if robot is None else load_robot(robot)
     return evaluate_learned(load_learned(knowledge), str(knowledge), world=world, cycles=cycles,
-                            random_starts=random_starts, seed=seed, robot_def=robot_def)  # fmt: skip
+                            random_starts=random_starts, seed=seed, robot_def=robot_def,
+                            learning=learning)  # fmt: skip
 
 
 def learned_robot(learned: Learned, source: str, given: RobotDef | None = None) -> RobotDef | None:
@@ -280,10 +326,13 @@ def evaluate_learned(
     random_starts: int = DEFAULT_RANDOM_STARTS,
     seed: int = 0,
     robot_def: RobotDef | None = None,
+    learning: str = "frozen",
 ) -> Evaluation:
     """:func:`evaluate` of a loaded knowledge file (:func:`~wisardq.loop.session.load_learned`; its agent is
     left exactly as it was), ``source`` naming it in the result; ``robot_def`` the robot file it learned on
     (:func:`learned_robot`)."""
+    if learning not in LEARNING:
+        raise UsageError(f"--learning: expected one of {', '.join(LEARNING)}, got {learning!r}")
     if not _whole(random_starts, 0, MAX_STARTS):
         raise UsageError(f"--random-starts: expected an integer in [0, {MAX_STARTS}], got {random_starts!r}")
     if cycles is not None and not _whole(cycles, 1, MAX_CYCLES):
@@ -312,12 +361,13 @@ def evaluate_learned(
         if isinstance(robot, FileRobot):
             robot.last_reading[:] = np.nan  # each start senses afresh: a stale sensor has nothing to repeat yet
         begun = robot.pose
-        hits, forward, unseen, cov = run_frozen(agent, robot, n, free)
+        run = run_frozen if learning == "frozen" else run_learning
+        hits, forward, unseen, cov = run(agent, robot, n, free)
         starts.append(StartResult(begun, where, hits, forward, unseen, cov))
     cfg = agent.config
     name = kind if robot_def is None else robot_def.name  # metrics.json's robot: a robot file's own name
     return Evaluation(source, world_name, name, learned.preset, cfg.pairing, cfg.reward, agent.n_states,
-                      seed, n, starts)  # fmt: skip
+                      seed, n, starts, learning)  # fmt: skip
 
 
 def _whole(v: object, lo: int, hi: int) -> bool:

@@ -12,6 +12,10 @@ file's body, its sensor noise seeded from --seed: a built-in robot file is found
 knowledge records; a user's robot file is given with --robot FILE.yaml, and one that is not the
 robot the knowledge learned on (another name or digest) is refused.
 
+With --learning on, the robot still always takes the greedy action, but keeps learning as it goes
+(as a robot running its knowledge does): each start begins from the knowledge as the file holds it,
+and the file is still not written.
+
 Prints the hit rate, the forward share, the coverage (the mean share of the world's free 0.25 m
 cells each start visited) and the unseen share; --json prints them with every start's own
 (wisardq.loop.evaluate, docs/eval.md).
@@ -25,7 +29,7 @@ from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cli.argtypes import int_in, positive_int, seed
-from wisardq.loop.evaluate import DEFAULT_RANDOM_STARTS, MAX_STARTS, Evaluation, evaluate
+from wisardq.loop.evaluate import DEFAULT_RANDOM_STARTS, LEARNING, MAX_STARTS, POLICY, Evaluation, evaluate
 from wisardq.sim.robot_file import builtin_robots
 
 
@@ -52,6 +56,9 @@ def add_parser(sub: Any) -> None:
         help=f"random free start poses besides the world's start (default {DEFAULT_RANDOM_STARTS})",
     )
     p.add_argument("--seed", type=seed, default=0, help="seed of the random start poses (default 0)")
+    p.add_argument("--learning", choices=LEARNING, default="frozen",
+                   help="frozen (default): nothing is learned; on: the greedy policy keeps learning from each start, "
+                   "the file is not written")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the evaluation as JSON")
     p.set_defaults(func=run)
 
@@ -66,11 +73,12 @@ def summary(ev: Evaluation) -> str:
         ("pairing / reward", f"{ev.pairing} / {ev.reward}"),
         ("states", str(ev.states)),
         ("world, starts", f"{ev.world}: {where}, {ev.cycles:,} cycles each (seed {ev.seed})"),
-        ("policy", "greedy (epsilon 0), learning frozen"),
+        ("policy", POLICY[ev.learning]),
         ("hits (rate)", f"{ev.hits:,} ({ev.hit_rate:.1%})"),
         ("forward moves (share)", f"{ev.forward_moves:,} ({ev.forward_share:.1%})"),
         ("coverage", f"{ev.coverage:.1%} of free cells (mean per start)"),
-        ("unseen readings", f"{ev.unseen:,} ({ev.unseen_share:.1%}), acted on the best-matching state"),
+        ("unseen readings", f"{ev.unseen:,} ({ev.unseen_share:.1%}), "
+         + ("acted on the best-matching state" if ev.learning == "frozen" else "each learned as a new state")),
     ]
     width = max(len(k) for k, _ in rows)
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
@@ -78,6 +86,6 @@ def summary(ev: Evaluation) -> str:
 
 def run(args: argparse.Namespace) -> int:
     ev = evaluate(args.knowledge, world=args.world, cycles=args.cycles, random_starts=args.random_starts,
-                  seed=args.seed, robot=args.robot)  # fmt: skip
+                  seed=args.seed, robot=args.robot, learning=args.learning)  # fmt: skip
     echo(json.dumps(ev.to_dict(), indent=1) if args.json else summary(ev))
     return 0

@@ -1,0 +1,42 @@
+"""docs/rich-sensors.md's tables are what their raw JSON says (benchmarks/rich_sensors.py, issue 25), the report
+runs each maker at the setting its calibration chose, nav-fine is the AutoWiSARD it chose, and a calibration
+row of the raw JSON is what the run gives today."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from doc_figures import benchmark_script
+from wisardq.output import docsection
+
+ROOT = Path(__file__).resolve().parents[1]
+RICH = benchmark_script("rich_sensors")
+DOC = (ROOT / "docs" / "rich-sensors.md").read_text()
+CALIBRATION = json.loads((ROOT / "docs" / "rich-sensors" / "calibration.json").read_text())
+REPORT = ROOT / "docs" / "rich-sensors" / "rich-sensors.json"
+
+
+def test_the_calibration_table_is_its_raw_json_and_the_report_runs_what_it_chose():
+    assert docsection.body_of(DOC, "rich-sensors-calibration") == RICH.render_calibration(CALIBRATION)
+    for maker, label in CALIBRATION["chosen"].items():
+        assert label == RICH.best_candidate(CALIBRATION["summaries"][maker])
+        assert RICH.MAKERS[maker] == RICH.CANDIDATES[maker][label], maker
+    assert RICH.MAKERS["autowisard"] == ()  # the preset itself: nav-fine is what the calibration chose
+
+
+def test_the_report_table_is_its_raw_json():
+    raw = json.loads(REPORT.read_text())
+    assert docsection.body_of(DOC, RICH.SECTION) == RICH.render(raw)
+    assert set(raw["seeds"]).isdisjoint(s for _, s in RICH.CALIBRATION_RUNS)  # held out
+    assert not {w for w, _ in RICH.CALIBRATION_RUNS} & (set(raw["worlds"]) - {"env1", "env2"})
+
+
+def test_a_calibration_row_is_todays_run():
+    row = next(r for r in CALIBRATION["rows"] if r["maker"] == "autowisard" and r["world"] == "env1")
+    job = {"levels": 8, "noise": 0.03, "maker": "autowisard", "label": row["label"], "seed": row["seed"],
+           "settings": RICH.CANDIDATES["autowisard"][row["label"]], "home": "env1", "away": None,
+           "cycles": CALIBRATION["cycles"], "window": CALIBRATION["window"]}  # fmt: skip
+    again = RICH.one(job)
+    assert {k: v for k, v in again.items() if k != "cycles_per_s"} == {k: v for k, v in row.items()
+                                                                       if k != "cycles_per_s"}  # fmt: skip
