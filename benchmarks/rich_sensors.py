@@ -2,15 +2,15 @@
 several levels and noises, on held-out seeds and worlds, with a greedy evaluation and transfer.
 
 Each robot is sonar13-fine's file (13 sonars, 1.5 m, sonar13's body) with ``levels`` cuts per sonar and
-``sigma_rel`` range noise. Each state maker runs the ``nav-fine`` preset's agent (its Q-learning,
-rewards and exploration) with the maker's settings from :data:`MAKERS`, chosen on the calibration seeds and
-worlds only (docs/rich-sensors.md says which). Per run, in-process:
+``sigma_rel`` range noise (``--levels 0``: the paper's sonar13 under ``nav``, AutoWiSARD only). Each state
+maker runs the ``nav-fine`` preset's agent (its Q-learning, rewards and exploration) with the maker's
+settings from :data:`MAKERS`, chosen by ``--calibrate`` on :data:`CALIBRATION_RUNS` only. Per run, in-process:
 
 * learn ``--cycles`` cycles from nothing in the run's world; the first and last ``--window`` cycles'
   hits and forward share, states, model bytes, learning cycles/s;
-* greedy evaluation (learning frozen, epsilon 0, ``--starts`` random starts of ``--eval-cycles`` cycles,
-  :func:`wisardq.loop.evaluate.run_frozen`, as ``wisardq eval``) of the final knowledge in its world
-  and in an unseen world;
+* greedy evaluation (epsilon 0, ``--starts`` random starts of ``--eval-cycles`` cycles, as ``wisardq eval``)
+  of the final knowledge in its world and in an unseen world, learning frozen
+  (:func:`wisardq.loop.evaluate.run_frozen`) and learning on (:func:`~wisardq.loop.evaluate.run_learning`);
 * transfer: the final knowledge carried into the unseen world, learning on, hits in its first
   ``--transfer-cycles`` cycles (the same seed's carry of every maker, so the differences pair).
 
@@ -18,7 +18,8 @@ Held out: seeds :data:`~wisardq.experiments.seeds.NAV_REPORT_SEEDS` (3000-3019),
 generated worlds :data:`~wisardq.experiments.seeds.NAV_WORLD_SEEDS` 0-9; seed i learns in world i mod W
 and is judged unseen in world (i + 1) mod W. Nothing was tuned on them.
 
-    python benchmarks/rich_sensors.py --out docs/rich-sensors --into docs/rich-sensors.md --jobs 2
+    python benchmarks/rich_sensors.py --calibrate --out docs/rich-sensors --into docs/rich-sensors.md --jobs 2
+    python benchmarks/rich_sensors.py --levels 0,8 --noise 0.03 --out docs/rich-sensors --into docs/rich-sensors.md
 """
 
 from __future__ import annotations
@@ -196,6 +197,11 @@ def paired_interval(a: list[float], b: list[float]) -> tuple[float, float, float
     return e.value, e.lo, e.hi
 
 
+def per_world(cell: list[dict[str, Any]], world: str, key: str) -> float:
+    """AutoWiSARD's mean of ``key`` over the seeds that learned in ``world``."""
+    return float(np.mean([r[key] for r in cell if r["maker"] == "autowisard" and r["world"] == world]))
+
+
 def render(raw: dict[str, Any]) -> str:
     rows, n = raw["rows"], raw["window"]
     name = raw.get("name", SECTION)
@@ -235,6 +241,11 @@ def render(raw: dict[str, Any]) -> str:
                 f"{m('cycles_per_s'):,.0f} | {greedy_cell('frozen')} | {greedy_cell('on')} | "
                 + (f"{m('transfer_hits'):.1f} |" if "transfer_hits" in rs[0] else "- |")
             )  # fmt: skip
+        worlds = list(dict.fromkeys(r["world"] for r in cell))
+        if "greedy_home" in cell[0] and len(worlds) > 1:  # the report's per-world check of the targets
+            lines += ["", f"AutoWiSARD per world, last {n:,}: " + "; ".join(
+                f"{w} {per_world(cell, w, 'hits_last') / n:.2%} hits, {per_world(cell, w, 'forward_last'):.1%} forward"
+                for w in worlds) + "."]  # fmt: skip
         aw = sorted((r for r in cell if r["maker"] == "autowisard" and "transfer_hits" in r), key=lambda r: r["seed"])
         for other in ("exact", "leader"):
             ot = sorted((r for r in cell if r["maker"] == other), key=lambda r: r["seed"])
@@ -244,6 +255,24 @@ def render(raw: dict[str, Any]) -> str:
                              f"in the unseen world: {mean:+.1f} (95 % paired interval {lo:+.1f} to {hi:+.1f}).")
         lines.append("")
     return "\n".join(lines)
+
+
+def render_summary(raw: dict[str, Any]) -> str:
+    """README's table: sonar13-fine (8 levels, 3 % noise) under nav-fine, per maker, and sonar13 under nav."""
+    lines = [f"| robot, state maker | last {raw['window']:,} of {raw['cycles']:,}: hits / forward | "
+             "greedy in an unseen world, frozen: hits / forward | the same, learning on |", "|---|---|---|---|"]
+    cells = [(8, 0.03, mk) for mk in raw["makers"]] + [(0, 0.0, "autowisard")]
+    for levels, noise, maker in cells:
+        rs = [r for r in raw["rows"] if (r["levels"], r["noise"], r["maker"]) == (levels, noise, maker)]
+        if not rs:
+            continue
+        n = len(rs) * raw["window"]
+        hits, fwd = sum(r["hits_last"] for r in rs) / n, float(np.mean([r["forward_last"] for r in rs]))
+        g = {k: float(np.mean([r["greedy_unseen"][k] for r in rs])) for k in rs[0]["greedy_unseen"]}
+        who = f"sonar13-fine, {maker}" if levels else "sonar13 (Table 1, `nav`), autowisard"
+        lines.append(f"| {who} | {hits:.2%} / {fwd:.1%} | {g['hit_rate_frozen']:.2%} / {g['forward_share_frozen']:.1%} "
+                     f"| {g['hit_rate_on']:.2%} / {g['forward_share_on']:.1%} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
 
 
 def summarise(rows: list[dict[str, Any]]) -> dict[str, float]:
@@ -290,6 +319,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--eval-cycles", type=int, default=2_000)
     ap.add_argument("--transfer-cycles", type=int, default=1_000)
     ap.add_argument("--no-greedy", action="store_true", help="learning figures only (no greedy evaluation or transfer)")
+    ap.add_argument("--summary", action="store_true", help="render README's summary table (with --from-json)")
     ap.add_argument("--name", default=SECTION, help="the raw JSON's file name and the doc section (%(default)s)")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, help="write rich-sensors.json (or calibration.json) into this folder")
@@ -334,10 +364,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.out and not args.from_json:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / name).write_text(json.dumps(raw, indent=1) + "\n")
-    table = render_calibration(raw) if args.calibrate else render(raw)
+    if args.summary:
+        table, section = render_summary(raw), "rich-sensors-summary"
+    elif args.calibrate:
+        table, section = render_calibration(raw), "rich-sensors-calibration"
+    else:
+        table, section = render(raw), raw.get("name", SECTION)
     print(table)
-    docsection.write_into(args.into, "rich-sensors-calibration" if args.calibrate else raw.get("name", SECTION),
-                          table, raw["command"])  # fmt: skip
+    docsection.write_into(args.into, section, table, command if args.summary else raw["command"])
     return 0
 
 

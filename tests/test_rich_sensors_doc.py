@@ -40,3 +40,11 @@ def test_a_calibration_row_is_todays_run():
     again = RICH.one(job)
     assert {k: v for k, v in again.items() if k != "cycles_per_s"} == {k: v for k, v in row.items()
                                                                        if k != "cycles_per_s"}  # fmt: skip
+
+
+def test_the_readme_summary_and_the_grid_are_their_raw_json():
+    raw = json.loads(REPORT.read_text())
+    readme = (ROOT / "README.md").read_text()
+    assert docsection.body_of(readme, "rich-sensors-summary") == RICH.render_summary(raw)
+    grid = json.loads((ROOT / "docs" / "rich-sensors" / "rich-sensors-grid.json").read_text())
+    assert docsection.body_of(DOC, "rich-sensors-grid") == RICH.render(grid)
