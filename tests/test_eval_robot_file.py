@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robot_files import MINIMAL_ROBOT
 from wisardq import knowledge
 from wisardq.cli.program import main
 from wisardq.loop.evaluate import eval_body, evaluate, evaluate_learned
@@ -20,18 +21,7 @@ from wisardq.output.single_run import RunRequest, run_to_folder
 from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot_file import ROBOTS_DIR, load_robot
 
-# the issue's minimal robot file (docs/robots.md, "The format")
-MY_BOT = """\
-robot: my-bot
-radius_m: 0.12
-step_m: 0.05
-spin_deg: 30
-sensors:
-  - {kind: sonar, angle_deg: -90, range_m: 1.2, beam_deg: 10}
-  - {kind: sonar, angle_deg: 0, range_m: 1.2, beam_deg: 10}
-encoding: {kind: thermometer, levels: 4}
-noise: {sigma_m: 0.02, dropout: 0.01}
-"""
+MY_BOT = MINIMAL_ROBOT
 LEARNED, BARELY = 3000, 1  # cycles of the knowledge judged
 
 

@@ -9,23 +9,14 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import wisardq.envs  # noqa: F401 - registers the ids
+from robot_files import MINIMAL_ROBOT
 from wisardq.config.presets import FILE_ROBOT, NAV_REWARDS
 from wisardq.envs import FILE_ID, SONAR_ID
 from wisardq.errors import RobotFileError
 from wisardq.loop.session import Session, resolve_world
 from wisardq.sim.robot_file import load_robot
 
-MINIMAL = """\
-robot: my-bot
-radius_m: 0.12
-step_m: 0.05
-spin_deg: 30
-sensors:
-  - {kind: sonar, angle_deg: -90, range_m: 1.2, beam_deg: 10}
-  - {kind: sonar, angle_deg: 0, range_m: 1.2, beam_deg: 10}
-encoding: {kind: thermometer, levels: 4}
-noise: {sigma_m: 0.02, dropout: 0.01}
-"""
+MINIMAL = MINIMAL_ROBOT
 
 
 def _run_trace(robot: str, seed: int, cycles: int):

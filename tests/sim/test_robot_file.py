@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from robot_files import MINIMAL_ROBOT
 from wisardq.cli import main
 from wisardq.errors import RobotFileError
 from wisardq.sim import params
@@ -18,17 +19,7 @@ from wisardq.sim.robot_file import (
     load_robot,
 )
 
-MINIMAL = """\
-robot: my-bot
-radius_m: 0.12
-step_m: 0.05
-spin_deg: 30
-sensors:
-  - {kind: sonar, angle_deg: -90, range_m: 1.2, beam_deg: 10}
-  - {kind: sonar, angle_deg: 0, range_m: 1.2, beam_deg: 10}
-encoding: {kind: thermometer, levels: 4}
-noise: {sigma_m: 0.02, dropout: 0.01}
-"""
+MINIMAL = MINIMAL_ROBOT
 
 
 def write(tmp_path: Path, text: str, name: str = "bot.yaml") -> Path:

@@ -187,6 +187,25 @@ def start_poses(world: World, radius_m: float, random_starts: int, seed: int) ->
     return out
 
 
+class Visits:
+    """The free coverage cells a robot's centre entered (``coverage``, module docstring)."""
+
+    def __init__(self, free: np.ndarray, robot: Body) -> None:
+        self.free, self.robot = free, robot
+        self.visited = np.zeros_like(free)
+        self.visit()
+
+    def visit(self) -> None:
+        x, y, _ = self.robot.pose
+        ny, nx = self.free.shape
+        row, col = min(max(int(y // COVERAGE_CELL_M), 0), ny - 1), min(max(int(x // COVERAGE_CELL_M), 0), nx - 1)
+        self.visited[row, col] = True
+
+    def coverage(self) -> float:
+        n_free = int(self.free.sum())
+        return float((self.visited & self.free).sum() / n_free) if n_free else 0.0
+
+
 def run_frozen(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
     """``cycles`` frozen greedy cycles from the robot's pose: (hits, forward moves, unseen readings, coverage).
 
@@ -194,15 +213,8 @@ def run_frozen(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndar
     ``greedy``): nothing it holds changes.
     """
     maker, q = agent.states, agent.q
-    ny, nx = free.shape
-    visited = np.zeros_like(free)
+    visits = Visits(free, robot)
     hits = forward = unseen = 0
-
-    def visit() -> None:
-        x, y, _ = robot.pose
-        visited[min(max(int(y // COVERAGE_CELL_M), 0), ny - 1), min(max(int(x // COVERAGE_CELL_M), 0), nx - 1)] = True
-
-    visit()
     for _ in range(cycles):
         state, new = maker.recall(agent.encode(robot.sense()))
         unseen += new
@@ -210,10 +222,8 @@ def run_frozen(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndar
         outcome = robot.act(action)
         hits += outcome.hit
         forward += action == FORWARD and not outcome.hit
-        visit()
-    n_free = int(free.sum())
-    coverage = float((visited & free).sum() / n_free) if n_free else 0.0
-    return hits, forward, unseen, coverage
+        visits.visit()
+    return hits, forward, unseen, visits.coverage()
 
 
 def run_learning(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.ndarray) -> tuple[int, int, int, float]:
@@ -224,15 +234,8 @@ def run_learning(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.nd
     learner.q.config = replace(q, epsilon=0.0, epsilon_end=None if q.epsilon_end is None else 0.0)
     learner.state = -1  # the first reading of this start is learned first, as a run's (Session.start)
     learner.q.end_episode()
-    ny, nx = free.shape
-    visited = np.zeros_like(free)
+    visits = Visits(free, robot)
     hits = forward = unseen = 0
-
-    def visit() -> None:
-        x, y, _ = robot.pose
-        visited[min(max(int(y // COVERAGE_CELL_M), 0), ny - 1), min(max(int(x // COVERAGE_CELL_M), 0), nx - 1)] = True
-
-    visit()
     learner.start(learner.encode(robot.sense()))
     for _ in range(cycles):
         caps = learner.states.cap_events
@@ -240,10 +243,8 @@ def run_learning(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.nd
         unseen += c.event == "created" or learner.states.cap_events > caps
         hits += c.hit
         forward += c.action == FORWARD and not c.hit
-        visit()
-    n_free = int(free.sum())
-    coverage = float((visited & free).sum() / n_free) if n_free else 0.0
-    return hits, forward, unseen, coverage
+        visits.visit()
+    return hits, forward, unseen, visits.coverage()
 
 
 def evaluate(
