@@ -264,14 +264,16 @@ def robot_params(setting: Setting, preset: str | None = None) -> dict[str, Any]:
     return {**preset_body(preset), **own}
 
 
-def check_setting(robot: str, preset: str, world: World, setting: Setting) -> str | None:
+def check_setting(robot: str, preset: str, world: World, setting: Setting,
+                  body: dict[str, Any] | None = None) -> str | None:  # fmt: skip
     """None if the agent and robot accept the setting, else what they said; a key the resulting agent never
     reads (:func:`~wisardq.config.ignored.ignored_reason`, e.g. intrinsic.block under the reward table) is
-    refused too."""
+    refused too. ``body``: a Table 1 / Table 4 robot file's body (RobotDef.body), under the preset's and the
+    setting's, as :func:`wisardq.loop.session.make_robot` builds it."""
     try:
         cfg = agent_config(PRESETS[preset], setting)
         cfg.with_seed(0)
-        SimRobot(world, robot, seed=0, **robot_params(setting, preset))
+        SimRobot(world, robot, seed=0, **{**(body or {}), **robot_params(setting, preset)})
     except (ValueError, TypeError) as e:
         return str(e)
     for name in setting:

@@ -16,13 +16,12 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from wisardq.config.presets import PRESETS
-from wisardq.loop.session import SIM_STREAM, RobotRun, Run, Session, Trace, make_agent
+from wisardq.config.presets import AgentConfig
+from wisardq.loop.session import RobotRun, Run, Session, Trace, begin_run, make_agent, make_body
 from wisardq.output import metrics
-from wisardq.rng import derive_seed
-from wisardq.sim.robot import SimRobot
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World
-from wisardq.sweep.spec import RunSpec, Setting, Spec, agent_config, robot_params, shape_key
+from wisardq.sweep.spec import RunSpec, Setting, Spec, SpecRobot, agent_config, robot_params, shape_key
 
 # Metric columns of the table, from metrics.compute without the curves and the config (the parameter
 # columns say what varied). Order is the table's column order.
@@ -57,10 +56,10 @@ ID_COLUMNS: dict[str, type] = {"sweep": str, "run_id": str, "setting": int, "wor
 
 @dataclass(frozen=True)
 class Job:
-    """A chunk of runs in one world that can share a batch; everything a worker needs."""
+    """A chunk of runs of one robot in one world that can share a batch; everything a worker needs."""
 
     sweep: str
-    robot: str
+    robot: str  # the robot's kind: sonar13, ev3, or file (a robot file on the general sensor model)
     preset: str
     cycles: int
     world_name: str
@@ -68,6 +67,8 @@ class Job:
     runs: tuple[RunSpec, ...]
     settings: tuple[Setting, ...]  # settings[i] belongs to runs[i]
     params: tuple[str, ...]  # the parameter columns, in table order
+    robot_name: str = ""  # the table's robot column ("": the robot's kind, the paper robots' name)
+    robot_def: RobotDef | None = None  # the robot file (None: the paper's built-in robot of its kind)
 
 
 def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
@@ -82,17 +83,20 @@ def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
     def flush() -> None:
         if group:
             w = group[0].world
+            robot: SpecRobot = spec.robot_of(group[0])
             jobs.append(
                 Job(
                     spec.fingerprint,
-                    spec.robot,
-                    spec.preset,
-                    spec.cycles,
+                    robot.kind,
+                    robot.preset,
+                    robot.cycles,
                     w,
                     spec.worlds[w],
                     tuple(group),
                     tuple(spec.settings[r.setting] for r in group),
                     tuple(spec.params),
+                    robot.name,
+                    robot.robot_def,
                 )
             )
             group.clear()
@@ -100,7 +104,7 @@ def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
     key = None
     for r in pending:
         st = spec.settings[r.setting]
-        k = (r.world, shape_key(st), st.get("state_maker"), st.get("learner"))
+        k = (r.robot, r.world, shape_key(st), st.get("state_maker"), st.get("learner"))
         if k != key or len(group) >= chunk:
             flush()
             key = k
@@ -109,26 +113,38 @@ def make_jobs(spec: Spec, pending: list[RunSpec], chunk: int) -> list[Job]:
     return jobs
 
 
+def base_config(robot_kind: str, preset_name: str, robot_def: RobotDef | None) -> AgentConfig:
+    """The preset's agent for the robot: a robot file on the general sensor model gets it on its pattern."""
+    return SpecRobot("", robot_kind, preset_name, 1, robot_def).base
+
+
 def simulate_mixed(
-    world: World, robot_kind: str, preset_name: str, cycles: int, items: list[tuple[Setting, int]]
+    world: World,
+    robot_kind: str,
+    preset_name: str,
+    cycles: int,
+    items: list[tuple[Setting, int]],
+    robot_def: RobotDef | None = None,
 ) -> list[Run]:
-    """One run per (setting, seed), all advanced together by the batched kernel (shapes must agree)."""
-    base = PRESETS[preset_name]
+    """One run per (setting, seed), all advanced together by the batched kernel (shapes must agree).
+
+    Agents and bodies are made as :meth:`Session.start` makes them for ``wisardq run --robot``
+    (``robot_def``: the robot file, None for the paper's built-in robot), one configuration per run.
+    """
+    base = base_config(robot_kind, preset_name, robot_def)
     agents, robots, names = [], [], []
     for setting, seed in items:
-        agent, name = make_agent(robot_kind, preset_name, seed, None, agent_config(base, setting))
+        agent, name = make_agent(robot_kind, preset_name, seed, None, agent_config(base, setting), robot_def)
         agents.append(agent)
         names.append(name)
-        robots.append(
-            SimRobot(world, robot_kind, seed=derive_seed(seed, SIM_STREAM), **robot_params(setting, preset_name))
-        )
+        robots.append(make_body(world, robot_kind, seed, robot_params(setting), name, robot_def))
     before = [a.n_states for a in agents]
     for a in agents:
-        a.state = -1
+        begin_run(a)
     seeds = [seed for _, seed in items]
     runs = [RobotRun(r, a, n, s, b, Trace.empty(cycles))
             for r, a, n, s, b in zip(robots, agents, names, seeds, before, strict=True)]  # fmt: skip
-    session = Session(world, runs, cycles)
+    session = Session(world, runs, cycles, robot_def=robot_def)
     while not session.finished:  # the fused rollout, or cycle by cycle for the other pairings (Session.advance)
         session.advance(5_000)
     return session.finish()
@@ -148,9 +164,8 @@ def row_of(m: dict[str, Any]) -> dict[str, Any]:
 def run_job(job: Job) -> list[dict[str, Any]]:
     """Run a chunk; one row per run: ids, parameter values, metrics, and the job's robot-cycles per second."""
     start = time.perf_counter()
-    runs = simulate_mixed(
-        job.world, job.robot, job.preset, job.cycles, [(s, r.seed) for s, r in zip(job.settings, job.runs, strict=True)]
-    )
+    items = [(s, r.seed) for s, r in zip(job.settings, job.runs, strict=True)]
+    runs = simulate_mixed(job.world, job.robot, job.preset, job.cycles, items, job.robot_def)
     wall = time.perf_counter() - start
     rate = len(runs) * job.cycles / wall if wall > 0 else 0.0
     rows = []
@@ -160,6 +175,7 @@ def run_job(job: Job) -> list[dict[str, Any]]:
                                "seed": r.seed}  # fmt: skip
         row.update({p: setting.get(p) for p in job.params})
         row.update(row_of(m))
+        row["robot"] = job.robot_name or job.robot  # a robot file's name, as metrics.json of wisardq run has it
         row["robot_cycles_per_s"] = rate
         rows.append(row)
     return rows

@@ -1,6 +1,7 @@
 """``wisardq sweep report TABLE``: heat maps and ``SWEEP.md`` from a sweep table.
 
-Runs are grouped by setting (the values of the parameter columns) within each world; every group's
+Runs are grouped by setting (the values of the parameter columns) within each world (and robot, for a table
+of several robots: ``WORLD-ROBOT``); every group's
 seeds give a mean and a standard deviation (sample, ddof=1) of the states invented and of the hit
 rate, and - when the table has them - of the forward share, the coverage, the model's bytes and the
 robot-cycles per second (a job's wall clock, so a timing, not a result of the run). Heat maps put one
@@ -111,7 +112,8 @@ def _figures(columns: list[str], per_seed: list[list[float]]) -> dict[str, np.nd
 
 
 def load_groups(path: Path) -> tuple[dict[str, Any], list[str], dict[str, list[Group]]]:
-    """(table facts, swept parameter names, world -> groups) from a sweep table."""
+    """(table facts, swept parameter names, world -> groups) from a sweep table (world-robot -> groups when the
+    table holds several robots)."""
     t = read_table(path)
     need = {"world", "seed", "states", "hit_rate", "hits", "run_id"}
     missing = need - set(t.column_names)
@@ -136,10 +138,13 @@ def load_groups(path: Path) -> tuple[dict[str, Any], list[str], dict[str, list[G
     has_window = {"rams", "w_min_count", "w_max_count"} <= set(t.column_names)
     shown = [c for c, _, _ in FIGURES if c in t.column_names]
     extra: dict[str, dict[tuple[Any, ...], list[list[float]]]] = defaultdict(lambda: defaultdict(list))
+    # a table of several robots (a spec's robots: axis) is grouped by world and robot: WORLD-ROBOT
+    by_robot = len(facts["robot"]) > 1
     for i in range(t.num_rows):
         key = tuple(cols[p][i] for p in swept)
-        acc[cols["world"][i]][key].append((cols["states"][i], cols["hit_rate"][i], cols["hits"][i]))
-        extra[cols["world"][i]][key].append([float(cols[c][i]) for c in shown])
+        place = f"{cols['world'][i]}-{cols['robot'][i]}" if by_robot else cols["world"][i]
+        acc[place][key].append((cols["states"][i], cols["hit_rate"][i], cols["hits"][i]))
+        extra[place][key].append([float(cols[c][i]) for c in shown])
         if has_window:
             windows[key] = f"{cols['w_min_count'][i]}..{cols['w_max_count'][i]} of {cols['rams'][i]}"
     groups = {

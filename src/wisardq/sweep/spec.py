@@ -2,10 +2,11 @@
 
 ::
 
-    robot: sonar13                 # sonar13 or ev3 (required)
-    preset: paper-sim              # optional; the robot's paper preset by default
+    robot: sonar13                 # sonar13, ev3, a built-in robot file (sonar13-fine) or a robot-file path
+    # robots: [sonar13, sonar13-fine, my-bot.yaml]   # ... or an axis of robots (not both)
+    preset: paper-sim              # optional; each robot's own default preset (wisardq run's) by default
     worlds: [env1, env2]           # built-in names or YAML paths (relative to this file)
-    cycles: 500                    # optional; 500 for sonar13, 250 for ev3
+    cycles: 500                    # optional; 500 for sonar13 and robot files, 250 for ev3
     seeds: 20                      # 20 -> seeds 0..19; or a list [3, 7]; or {from: 100, count: 20}
     fixed:                         # optional: the same value in every run
       qlearning.alpha: 0.2
@@ -42,13 +43,14 @@ import itertools
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 from pydantic import BeforeValidator, Discriminator, Field, Tag, ValidationError, field_validator
 
-from wisardq.config.presets import DEFAULT_PRESET, PRESETS, ROBOTS, robot_mismatch
+from wisardq.config.ignored import ignored_reason
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT, PRESETS, ROBOTS, AgentConfig, for_pattern, robot_mismatch
 from wisardq.config.settings import (  # the parameter table (shared with ``run --set``)
     PARAMS,
     SECTIONS,
@@ -63,10 +65,11 @@ from wisardq.config.settings import coerce as _coerce
 from wisardq.config.settings import is_int as _is_int
 from wisardq.config.settings import is_number as _is_number
 from wisardq.config.settings import suggest as _suggest
-from wisardq.errors import SpecError
+from wisardq.errors import RobotFileError, SpecError, UsageError
 from wisardq.files import safe_read
 from wisardq.files.yaml_schema import KeyPath, Problem, Problems, StrictModel, read_document, shown
-from wisardq.loop.session import DEFAULT_CYCLES, MAX_CYCLES
+from wisardq.loop.session import DEFAULT_CYCLES, MAX_CYCLES, make_body
+from wisardq.sim.robot_file import RobotDef, builtin_robots, load_robot
 from wisardq.sim.world import WORLDS_DIR, World, WorldError, builtin_worlds, read_world_bytes, world_from_bytes
 
 DISTRIBUTIONS = ("uniform", "loguniform", "int", "choice")
@@ -75,6 +78,7 @@ MAX_SETTINGS = 100_000  # each is checked up front by building its agent and rob
 MAX_SEEDS = 100_000
 MAX_VALUES = 100_000  # values of one grid parameter
 MAX_WORLDS = 100
+MAX_ROBOTS = 100
 # The parameters (PARAMS, Param, SECTIONS) and agent_config / robot_params / check_setting are in
 # wisardq.config.settings: add a key there, with one Param line, and sweeps and ``wisardq run --set`` both take it.
 __all__ = [
@@ -85,6 +89,7 @@ __all__ = [
     "Setting",
     "Spec",
     "SpecError",
+    "SpecRobot",
     "agent_config",
     "check_setting",
     "load_spec",
@@ -102,13 +107,41 @@ class RunSpec:
     setting: int
     world: str
     seed: int
+    robot: str = ""  # the robot's name (Spec.robots); "" : the spec's one robot
+
+
+@dataclass(frozen=True)
+class SpecRobot:
+    """One robot of a sweep: the paper's ``sonar13`` / ``ev3`` (``robot_def`` None, as before robot files), or a
+    robot file (a built-in one by name, or a path) run as ``wisardq run --robot`` runs it."""
+
+    name: str  # the table's robot column: sonar13, ev3 or the robot file's name
+    kind: str  # the body and encoder the runs build: sonar13, ev3, or FILE_ROBOT (the general sensor model)
+    preset: str  # the spec's preset, else this robot's default (wisardq run's)
+    cycles: int  # the spec's cycles, else this robot's default
+    robot_def: RobotDef | None = None  # None: the paper's built-in robot of ``kind``
+
+    @property
+    def key(self) -> str:
+        """What the run ids and the fingerprint hold of the robot: its kind for a paper robot (the run ids
+        of specs written before robot files), else its name and the digest of its definition."""
+        d = self.robot_def
+        return self.kind if d is None or d.paper else f"{d.name}:{d.digest}"
+
+    @property
+    def base(self) -> AgentConfig:
+        """The preset's agent for this robot (a robot file's pattern: :func:`for_pattern`)."""
+        if self.kind == FILE_ROBOT:
+            assert self.robot_def is not None
+            return for_pattern(PRESETS[self.preset], self.robot_def.pattern_bits)
+        return PRESETS[self.preset]
 
 
 @dataclass
 class Spec:
     path: Path
-    robot: str
-    preset: str
+    robot: str  # the first robot's name (the only one without a robots axis)
+    preset: str  # the first robot's preset
     worlds: dict[str, World]  # world name -> loaded world, in spec order
     world_digests: dict[str, str]
     cycles: int
@@ -117,6 +150,15 @@ class Spec:
     swept: list[str]  # names of the parameters that vary, in spec order
     settings: list[Setting]  # fixed + swept values of each setting
     skipped: list[tuple[Setting, str]]  # with invalid: skip, the settings dropped and why
+    robots: dict[str, SpecRobot] = field(default_factory=dict)  # name -> robot, in spec order (empty: sonar13)
+    robot_axis: bool = False  # robots: was given (a list, even of one)
+
+    def __post_init__(self) -> None:
+        if not self.robots:  # a Spec made by hand, as before robot files: its one paper robot
+            self.robots = {self.robot: SpecRobot(self.robot, self.robot, self.preset, self.cycles)}
+
+    def robot_of(self, run: RunSpec) -> SpecRobot:
+        return self.robots[run.robot] if run.robot else next(iter(self.robots.values()))
 
     @property
     def params(self) -> list[str]:
@@ -126,24 +168,28 @@ class Spec:
     @property
     def fingerprint(self) -> str:
         """Short hash of everything that defines the runs and their results (not of the YAML layout)."""
-        body = {
-            "robot": self.robot,
+        one = next(iter(self.robots.values()))
+        body: dict[str, Any] = {
+            "robot": one.key,
             "preset": self.preset,
             "worlds": self.world_digests,
             "cycles": self.cycles,
             "seeds": self.seeds,
             "settings": self.settings,
         }
+        if self.robot_axis:  # one (robot, preset, cycles) per robot; a spec without the axis hashes as before
+            body["robot"] = [[r.key, r.preset, r.cycles] for r in self.robots.values()]
         return hashlib.sha256(_canonical(body).encode()).hexdigest()[:16]
 
     def runs(self) -> list[RunSpec]:
         """Every run, grouped so that runs that can share a batch (same world, same shapes) are adjacent."""
         out = []
         order = sorted(range(len(self.settings)), key=lambda i: shape_key(self.settings[i]))
-        for world in self.worlds:
-            for i in order:
-                for seed in self.seeds:
-                    out.append(RunSpec(run_id(self, i, world, seed), i, world, seed))
+        for robot in self.robots:
+            for world in self.worlds:
+                for i in order:
+                    for seed in self.seeds:
+                        out.append(RunSpec(run_id(self, i, world, seed, robot), i, world, seed, robot))
         return out
 
 
@@ -151,12 +197,13 @@ def _canonical(obj: Any) -> str:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
-def run_id(spec: Spec, setting: int, world: str, seed: int) -> str:
+def run_id(spec: Spec, setting: int, world: str, seed: int, robot: str = "") -> str:
+    r = spec.robots[robot] if robot else next(iter(spec.robots.values()))
     body = {
-        "robot": spec.robot,
-        "preset": spec.preset,
+        "robot": r.key,
+        "preset": r.preset,
         "world": spec.world_digests[world],
-        "cycles": spec.cycles,
+        "cycles": r.cycles,
         "seed": seed,
         "setting": spec.settings[setting],
     }
@@ -203,6 +250,11 @@ _Worlds = Annotated[
     BeforeValidator(lambda v: [v] if isinstance(v, str) else v),  # one world may be written without a list
     Field(min_length=1, max_length=MAX_WORLDS),
 ]
+_Robots = Annotated[
+    list[str],
+    BeforeValidator(lambda v: [v] if isinstance(v, str) else v),  # as worlds: one robot may go without a list
+    Field(min_length=1, max_length=MAX_ROBOTS),
+]
 _Mapping = dict[Any, Any]  # parameter -> values: the keys are checked by wisardq.config.settings.lookup
 
 
@@ -213,7 +265,7 @@ class _Random(StrictModel):
 
 
 class _Document(StrictModel):
-    robot: str
+    robot: str | None = None  # one of robot and robots is required (checked in _structure)
     preset: str | None = None
     worlds: _Worlds
     cycles: int | None = None
@@ -222,6 +274,7 @@ class _Document(StrictModel):
     grid: Annotated[_Mapping, Field(min_length=1)] | None = None  # None: not a grid sweep
     random: _Random | None = None  # None: not a random sweep
     invalid: Literal["error", "skip"] = "error"
+    robots: _Robots | None = None  # last, so the keys an error lists begin as they did before the axis
 
     @field_validator("grid", "random", mode="before")
     @classmethod
@@ -231,10 +284,11 @@ class _Document(StrictModel):
         return v
 
 
-TOP_KEYS = tuple(_Document.model_fields)  # robot, preset, worlds, cycles, seeds, fixed, grid, random, invalid
+TOP_KEYS = tuple(_Document.model_fields)  # robot, preset, worlds, cycles, seeds, fixed, grid, random, invalid, robots
 RANDOM_KEYS = tuple(_Random.model_fields)  # samples, seed, params
 _EXPECTED = {
-    "robot": f"one of {', '.join(ROBOTS)}",
+    "robot": f"one of {', '.join(ROBOTS)}, a built-in robot file or a robot-file path",
+    "robots": "a non-empty list of robots (names or robot-file paths)",
     "preset": f"one of {', '.join(PRESETS)}",
     "worlds": "a world name or a non-empty list of them",
     "cycles": f"a positive integer (at most {MAX_CYCLES:.0e})",
@@ -260,7 +314,9 @@ def _spec_error(message: str, source: str, problems: list[Problem]) -> SpecError
 
 def _expected(path: KeyPath) -> str:
     if len(path) == 2 and isinstance(path[1], int):  # an item of a list
-        return {"worlds": "a world name or path", "seeds": "a seed, an integer in [0, 2**64)"}.get(str(path[0]), "")
+        items = {"worlds": "a world name or path", "robots": "a robot name or robot-file path",
+                 "seeds": "a seed, an integer in [0, 2**64)"}  # fmt: skip
+        return items.get(str(path[0]), "")
     return _EXPECTED.get(str(path[-1]), "") if path else "a mapping with keys " + ", ".join(TOP_KEYS)
 
 
@@ -271,6 +327,10 @@ def _structure(problems: Problems, data: Any) -> _Document | None:
         return None
     if "grid" in data and "random" in data:
         problems.add(("random",), "use either grid or random, not both")
+    if "robot" in data and "robots" in data:
+        problems.add(("robots",), "use either robot (one robot) or robots (an axis of them), not both")
+    elif "robot" not in data and "robots" not in data:
+        problems.add((), "missing key 'robot' (or 'robots', a list of them)")
     try:
         doc = _Document.model_validate(data)
     except ValidationError as exc:
@@ -285,6 +345,7 @@ def _structure(problems: Problems, data: Any) -> _Document | None:
                 problems.add(loc, f"unknown key{_suggest(str(loc[-1]), keys)}; expected one of {', '.join(keys)}")
             elif kind == "missing":
                 problems.add(loc[:-1], f"missing key {loc[-1]!r}")
+
             elif kind == "too_long":  # the limits of issue 15, before anything is loaded or expanded
                 limit = err.get("ctx", {}).get("max_length")
                 problems.add(loc, f"{len(err['input'])} {loc[-1]}: the limit is {limit}")
@@ -294,9 +355,19 @@ def _structure(problems: Problems, data: Any) -> _Document | None:
     return None if problems else doc
 
 
-def _param(r: Problems, path: KeyPath, name: Any, robot: str) -> Param | None:
+def _param(r: Problems, path: KeyPath, name: Any, robots: list[SpecRobot]) -> Param | None:
+    """The parameter ``name`` if every robot of the sweep takes it (a robot file on the general sensor model
+    takes no ``robot.*`` key: its body is its file's, as ``wisardq run --set`` says)."""
     try:
-        return lookup(name, robot)
+        for robot in robots:
+            p = lookup(name, robot.kind)
+            if robot.kind == FILE_ROBOT and p.section == "robot":
+                d = robot.robot_def
+                assert d is not None
+                r.add(path, f"refused: robot {d.name!r} ({d.source}) is a robot file on the general sensor model, "
+                            "whose body is its file's: change its file instead")  # fmt: skip
+                return None
+        return lookup(name, robots[0].kind) if robots else None
     except ValueError as e:
         r.add(path, str(e))
         return None
@@ -440,31 +511,37 @@ def load_spec(path: str | Path) -> Spec:
     """Read and check a sweep spec; raises :class:`SpecError` naming the file, line and key of each problem.
 
     The steps, each adding the problems it finds, in this order: the document's shape
-    (:func:`_document`, which raises at once), the robot, preset and cycles (:func:`_header`), the
+    (:func:`_document`, which raises at once), the robots, their presets and cycles (:func:`_robots`), the
     worlds (:func:`_worlds`), the seeds, the fixed values (:func:`_fixed`), the swept ones
-    (:func:`_combos`); then, if all of that holds, each setting (:func:`_checked_settings`).
+    (:func:`_combos`); then, if all of that holds, each setting for each robot (:func:`_checked_settings`).
     """
     p = Path(path)
     doc, r = _document(p)
-    robot, preset, cycles = _header(r, doc)
+    robots = _robots(r, doc, p.parent)
     worlds, digests = _worlds(r, doc.worlds, p.parent)
     seeds = _seeds(r, doc.seeds)
-    fixed = _fixed(r, doc.fixed or {}, robot)
-    combos, swept = _combos(r, doc, robot, fixed, len(seeds), len(worlds))
+    fixed = _fixed(r, doc.fixed or {}, robots)
+    combos, swept = _combos(r, doc, robots, fixed, len(seeds), len(worlds) * max(len(robots), 1))
     r.raise_if_any()
-    settings, skipped = _checked_settings(r, doc, robot, preset, next(iter(worlds.values())), fixed, combos)
+    first_world = next(iter(worlds.values()))
+    _fit(r, doc, robots, first_world)
+    r.raise_if_any()
+    settings, skipped = _checked_settings(r, doc, robots, first_world, fixed, combos)
+    one = robots[0]
     return Spec(
         path=p,
-        robot=robot,
-        preset=preset,
+        robot=one.name,
+        preset=one.preset,
         worlds=worlds,
         world_digests=digests,
-        cycles=cycles,
+        cycles=one.cycles,
         seeds=seeds,
         fixed=fixed,
         swept=swept,
         settings=settings,
         skipped=skipped,
+        robots={x.name: x for x in robots},
+        robot_axis=doc.robots is not None,
     )
 
 
@@ -478,20 +555,80 @@ def _document(p: Path) -> tuple[_Document, Problems]:
     return doc, r
 
 
-def _header(r: Problems, doc: _Document) -> tuple[str, str, int]:
-    """The robot, the preset (the robot's default if none is named) and the cycles (the robot's default)."""
-    robot = doc.robot
-    if robot not in ROBOTS:
-        r.add(("robot",), f"expected one of {', '.join(ROBOTS)}, got {shown(robot)}")
-    preset = doc.preset if doc.preset is not None else DEFAULT_PRESET.get(robot, "paper-sim")
-    if preset not in PRESETS:
-        r.add(("preset",), f"unknown preset {shown(preset)}; expected one of {', '.join(PRESETS)}")
-    elif robot in ROBOTS and (why := robot_mismatch(preset, robot)):
-        r.add(("preset",), why)
-    cycles = doc.cycles if doc.cycles is not None else DEFAULT_CYCLES.get(robot, 500)
-    if not 1 <= cycles <= MAX_CYCLES:
-        r.add(("cycles",), f"expected {_EXPECTED['cycles']}, got {cycles!r}")
-    return robot, preset, cycles
+def _robot_def(r: Problems, path: KeyPath, entry: str, base: Path) -> tuple[str, RobotDef | None] | None:
+    """(kind, robot file) of a ``robot`` / ``robots`` entry: the paper's sonar13 and ev3 by name (no file, as
+    before robot files), a built-in robot file by name, else a robot-file path (relative: to the spec's folder,
+    as worlds are). None, with the problem added, if it does not load."""
+    if entry in ROBOTS:
+        return entry, None
+    if entry in builtin_robots():
+        target: str | Path = entry
+    else:
+        file = Path(entry)
+        file = file if file.is_absolute() else base / file
+        if not os.path.lexists(file):
+            r.add(path, f"unknown robot {entry!r}: not a built-in robot ({', '.join(builtin_robots())}) and no such "
+                        "file")  # fmt: skip
+            return None
+        target = file
+    try:
+        d = load_robot(target)
+    except (RobotFileError, safe_read.FileRefused) as e:
+        for line in str(e).splitlines():
+            r.add(path, line)
+        return None
+    if d.paper and d.builtin_kind is not None:
+        return d.builtin_kind, None  # the paper's own robot, whatever it was called: its runs are the paper's
+    return d.builtin_kind or FILE_ROBOT, d
+
+
+def _robots(r: Problems, doc: _Document, base: Path) -> list[SpecRobot]:
+    """The robots (``robot``, or the ``robots`` axis), each with its preset (the spec's, else its default) and
+    cycles (the spec's, else its default); a preset that cannot run a robot is refused naming both."""
+    entries = [(("robot",), doc.robot)] if doc.robot is not None else [
+        (("robots", i), e) for i, e in enumerate(doc.robots or [])]  # fmt: skip
+    if doc.preset is not None and doc.preset not in PRESETS:
+        r.add(("preset",), f"unknown preset {shown(doc.preset)}; expected one of {', '.join(PRESETS)}")
+    if doc.cycles is not None and not 1 <= doc.cycles <= MAX_CYCLES:
+        r.add(("cycles",), f"expected {_EXPECTED['cycles']}, got {doc.cycles!r}")
+    out: list[SpecRobot] = []
+    for path, entry in entries:
+        got = _robot_def(r, path, entry, base)
+        if got is None:
+            continue
+        kind, d = got
+        name = d.name if d is not None else kind
+        if any(x.name == name for x in out):
+            r.add(path, f"two robots named {name!r}")
+            continue
+        preset = doc.preset if doc.preset is not None else DEFAULT_PRESET[kind]
+        cycles = doc.cycles if doc.cycles is not None else DEFAULT_CYCLES.get(kind, 500)
+        robot = SpecRobot(name, kind, preset, cycles, d)
+        if preset in PRESETS:
+            why = robot_mismatch(preset, kind)
+            if why is None and kind == FILE_ROBOT:
+                assert d is not None
+                try:
+                    robot.base.with_seed(0)
+                except ValueError as e:  # as wisardq run --robot says it
+                    why = f"preset {preset!r} cannot run robot {name!r} ({d.pattern_bits} pattern bits): {e}"
+            if why is not None:
+                r.add(("preset",) if doc.preset is not None else path, why)
+                continue
+        out.append(robot)
+    return out
+
+
+def _fit(r: Problems, doc: _Document, robots: list[SpecRobot], world: World) -> None:
+    """Each robot file on the general sensor model built in the first world, as :func:`check_setting` builds a
+    paper robot (its body does not depend on the setting: robot.* keys are refused for it)."""
+    for i, robot in enumerate(robots):
+        if robot.kind != FILE_ROBOT:
+            continue
+        try:
+            make_body(world, FILE_ROBOT, 0, None, robot.preset, robot.robot_def)
+        except (UsageError, ValueError) as e:
+            r.add(("robot",) if doc.robot is not None else ("robots", i), f"robot {robot.name!r}: {e}")
 
 
 def _worlds(r: Problems, entries: list[str], base: Path) -> tuple[dict[str, World], dict[str, str]]:
@@ -521,7 +658,7 @@ def _worlds(r: Problems, entries: list[str], base: Path) -> tuple[dict[str, Worl
     return worlds, digests
 
 
-def _fixed(r: Problems, raw: _Mapping, robot: str) -> Setting:
+def _fixed(r: Problems, raw: _Mapping, robot: list[SpecRobot]) -> Setting:
     """The ``fixed`` values, each looked up in the parameter table and turned into its type."""
     fixed: Setting = {}
     for name, v in raw.items():
@@ -535,7 +672,7 @@ def _fixed(r: Problems, raw: _Mapping, robot: str) -> Setting:
 
 
 def _combos(
-    r: Problems, doc: _Document, robot: str, fixed: Setting, n_seeds: int, n_worlds: int
+    r: Problems, doc: _Document, robot: list[SpecRobot], fixed: Setting, n_seeds: int, n_worlds: int
 ) -> tuple[list[Setting], list[str]]:
     """The swept values of each setting (:func:`_grid` or :func:`_random`; one empty setting when
     nothing is swept) and the names of the swept parameters, in spec order."""
@@ -547,10 +684,11 @@ def _combos(
 
 
 def _grid(
-    r: Problems, grid: _Mapping, robot: str, fixed: Setting, n_seeds: int, n_worlds: int
+    r: Problems, grid: _Mapping, robot: list[SpecRobot], fixed: Setting, n_seeds: int, n_worlds: int
 ) -> tuple[list[Setting], list[str]]:
     """The cartesian product of the grid's values, within :data:`MAX_SETTINGS` settings and
-    :data:`MAX_RUNS` runs (x ``n_seeds`` x ``n_worlds``); none if a parameter or the size has a problem."""
+    :data:`MAX_RUNS` runs (x ``n_seeds`` x ``n_worlds``, worlds times robots); none if a parameter or the size
+    has a problem."""
     axes: list[tuple[str, list[Any]]] = []
     for name, raw in grid.items():
         gpath: KeyPath = ("grid", str(name))
@@ -566,18 +704,19 @@ def _grid(
     if total > MAX_SETTINGS:
         r.add(("grid",), f"{total} settings is over the limit of {MAX_SETTINGS}")
     elif total * max(n_seeds, 1) * max(n_worlds, 1) > MAX_RUNS:
-        r.add(("grid",), f"{total} settings x {n_seeds} seeds x {n_worlds} worlds is over {MAX_RUNS} runs")
+        r.add(("grid",), f"{total} settings x {n_seeds} seeds x {n_worlds} worlds (x robots) is over {MAX_RUNS} runs")
     elif all(v for _, v in axes):
         return [dict(zip(swept, vals, strict=True)) for vals in itertools.product(*(v for _, v in axes))], swept
     return [], swept
 
 
 def _checked_settings(
-    r: Problems, doc: _Document, robot: str, preset: str, world: World, fixed: Setting, combos: list[Setting]
+    r: Problems, doc: _Document, robots: list[SpecRobot], world: World, fixed: Setting, combos: list[Setting]
 ) -> tuple[list[Setting], list[tuple[Setting, str]]]:
     """Each setting (the fixed values and one combination of swept ones) checked by building its agent
-    and robot in ``world``: kept, dropped with ``invalid: skip``, or else the first refused one is an
-    error. Raises if nothing is left; random samples are made distinct (a repeat would be a repeated run)."""
+    and robot in ``world`` for every robot: kept, dropped with ``invalid: skip`` (for every robot, when one
+    refuses it), or else the first refused one is an error. Raises if nothing is left; random samples are
+    made distinct (a repeat would be a repeated run)."""
     settings: list[Setting] = []
     skipped: list[tuple[Setting, str]] = []
     checked: dict[str, str | None] = {}
@@ -585,7 +724,7 @@ def _checked_settings(
         s = {**fixed, **c}
         key = _canonical(s)
         if key not in checked:
-            checked[key] = check_setting(robot, preset, world, s)
+            checked[key] = next((p for robot in robots if (p := _check(robot, world, s)) is not None), None)
         problem = checked[key]
         if problem is None:
             settings.append(s)
@@ -604,7 +743,22 @@ def _checked_settings(
     return settings, skipped
 
 
-def _random(r: Problems, raw: _Random, robot: str, fixed: Setting) -> tuple[list[Setting], list[str]]:
+def _check(robot: SpecRobot, world: World, setting: Setting) -> str | None:
+    """:func:`check_setting` for one robot of the sweep: a paper robot as before; a robot file's agent on its
+    pattern (its body, built by :func:`_fit`, takes no setting); a Table 1 / 4 robot file with its body."""
+    if robot.robot_def is None:
+        return check_setting(robot.kind, robot.preset, world, setting)
+    if robot.kind != FILE_ROBOT:
+        return check_setting(robot.kind, robot.preset, world, setting, body=robot.robot_def.body())
+    try:
+        cfg = agent_config(robot.base, setting)
+        cfg.with_seed(0)
+    except (ValueError, TypeError) as e:
+        return str(e)
+    return next((why for name in setting if (why := ignored_reason(name, cfg)) is not None), None)
+
+
+def _random(r: Problems, raw: _Random, robot: list[SpecRobot], fixed: Setting) -> tuple[list[Setting], list[str]]:
     from wisardq.rng import SplitMix64
 
     n, seed = raw.samples, raw.seed

@@ -13,6 +13,12 @@ world or in ``--worlds``. It writes ``learning-curves.png`` with ``.json`` and `
 and block next to ``--out`` and a "Learning curves" section into ``--out``. Each mode rewrites only
 its own generated section of ``--out`` (``baselines`` or ``learning-curves``, appended when the file
 has none); the other sections and hand-written text stay.
+
+``--robot sonar13|ev3`` keeps the tasks (or, with --presets, requires the presets) of that paper robot.
+compare runs the paper robots only: the baselines read their bodies' ranges and Table 1 / Table 4
+patterns (reactive rules on the sonar ranges, tabular Q on the free pattern bits, DQN on
+SonarRobot-v0's 13 ranges), so another robot file is refused (exit 2); sweep a robot file against the
+paper robots with a spec's ``robots:`` (docs/sweeps.md) or run it with ``wisardq run --robot``.
 """
 
 from __future__ import annotations
@@ -55,8 +61,31 @@ def add_parser(sub: Any) -> None:
                    help="with --presets: change a parameter of every preset (as wisardq run --set)")  # fmt: skip
     p.add_argument("--reward", choices=REWARD_MODES,
                    help="with --presets: every preset learns from this reward (as wisardq run --reward)")  # fmt: skip
+    p.add_argument("--robot", metavar="sonar13|ev3",
+                   help="only this paper robot's tasks (with --presets: its presets); robot files are refused, "
+                   "the baselines read the paper bodies' ranges and Table 1/4 patterns")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the per-run figures as JSON")
     p.set_defaults(func=run)
+
+
+def paper_robot(text: str | None) -> str | None:
+    """``--robot``: sonar13 or ev3 (by name, or an unchanged copy of its robot file); None if not given.
+
+    Any other robot is exit 2 in one line saying which robots compare runs and why; a robot file that does
+    not load is exit 2 naming its file, line and key, as on ``wisardq run --robot``.
+    """
+    from wisardq.config.presets import ROBOTS
+    from wisardq.sim.robot_file import load_robot
+
+    if text is None or text in ROBOTS:
+        return text
+    robot = load_robot(text)
+    if robot.paper and robot.builtin_kind is not None:
+        return robot.builtin_kind
+    raise UsageError(f"--robot {text}: wisardq compare runs the paper robots only ({', '.join(ROBOTS)}): its "
+                     "baselines read their bodies' ranges and Table 1 / Table 4 patterns; compare robot "
+                     f"{robot.name!r} with a sweep spec's robots: (docs/sweeps.md) or run it with wisardq run "
+                     "--robot")  # fmt: skip
 
 
 
@@ -83,8 +112,13 @@ def run(args: argparse.Namespace) -> int:
         if given:
             raise UsageError(f"{flag} applies to --presets (learning curves); the baselines run the paper's tasks")
     methods = _subset(args.methods, C.METHODS, "methods")
+    robot = paper_robot(args.robot)
     worlds = _subset(args.worlds, tuple(w for w, _, _ in C.PAPER_TASKS), "worlds")
-    tasks = tuple(t for t in C.PAPER_TASKS if t[0] in worlds)
+    tasks = tuple(t for t in C.PAPER_TASKS if t[0] in worlds and robot in (None, t[1]))
+    if not tasks:
+        mine = ", ".join(w for w, k, _ in C.PAPER_TASKS if k == robot)
+        raise UsageError(f"--robot {args.robot} --worlds {args.worlds}: no paper task of robot {robot} in those "
+                         f"worlds (its tasks: {mine})")  # fmt: skip
     notes = [
         "env2 starts from nothing here (the paper continued from env1's knowledge), so every method faces "
         "the same task.",
@@ -175,6 +209,13 @@ def run_curves(args: argparse.Namespace) -> int:
         raise UsageError(f"--presets {args.presets!r}: a preset is named twice")
     if args.methods is not None or args.no_dqn:
         raise UsageError("--methods and --no-dqn choose baselines; with --presets only the presets run")
+    robot = paper_robot(args.robot)
+    if robot is not None:
+        from wisardq.config.presets import robot_mismatch
+
+        for n in names:
+            if why := robot_mismatch(n, robot):
+                raise UsageError(f"--robot {args.robot} --presets {args.presets}: {why}")
     setting: S.Setting = {}
     for robot in dict.fromkeys(PRESETS[n].robot for n in names):
         try:

@@ -1,8 +1,10 @@
-"""``wisardq sweep``: seeds x worlds x parameter settings, one table row per run (docs/sweeps.md).
+"""``wisardq sweep``: seeds x worlds x parameter settings (x robots), one table row per run (docs/sweeps.md).
 
   wisardq sweep SPEC.yaml [--out TABLE] [--format parquet|csv] [--backend local|ray [--address A]]
   wisardq sweep report TABLE [--out DIR] [--x PARAM --y PARAM] [--target WORLD=STATES ...]
 
+The spec's robot: is sonar13, ev3, a built-in robot file (wisardq robots) or a robot-file path;
+robots: [A, B.yaml] sweeps several, each row naming its robot in the robot column.
 A sweep streams one row per run (parameters, seed, world, the figures of metrics.json without the
 curves) to TABLE (default runs/sweeps/SPEC.parquet, a folder of Parquet parts; or .csv). Run the same
 command again after a kill or Ctrl-C and it carries on: finished runs are skipped, none is repeated.
@@ -126,7 +128,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         resumed = f", {res.already} already in the table" if res.already else ""
         rate = f" ({res.ran / res.wall_s:.0f} runs/s)" if res.ran and res.wall_s > 0 else ""
-        echo(f"{res.total} runs ({len(spec.settings)} settings x {len(spec.worlds)} worlds x {len(spec.seeds)} seeds)"
-              f"{resumed}; ran {res.ran} in {res.wall_s:.1f} s{rate} on the {res.backend} backend")  # fmt: skip
+        robots = f" x {len(spec.robots)} robots" if spec.robot_axis else ""
+        echo(f"{res.total} runs ({len(spec.settings)} settings x {len(spec.worlds)} worlds x {len(spec.seeds)} "
+              f"seeds{robots}){resumed}; ran {res.ran} in {res.wall_s:.1f} s{rate} on the {res.backend} "
+              "backend")  # fmt: skip
         echo(f"table: {res.table}   report: wisardq sweep report {res.table}")
     return 0
