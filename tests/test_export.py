@@ -51,3 +51,23 @@ def test_export_refuses_to_overwrite_and_checks_the_robot(tmp_path, capsys):
                  str(tmp_path / "sonar" / "knowledge.json")]) == 2  # fmt: skip
     assert "robot: expected 'ev3'" in capsys.readouterr().err
     assert not (tmp_path / "b2").exists()
+
+
+def test_knowledge_of_an_ev3_robot_file_is_exported_with_its_identity_and_a_general_one_is_refused(tmp_path, capsys):
+    # issue 27: the bricks run the EV3 robot files they can drive (Table 4) and refuse the others
+    from wisardq.sim.robot_file import robot_text
+
+    robot = tmp_path / "slow-ev3.yaml"
+    robot.write_text(robot_text("ev3").replace("robot: ev3", "robot: slow-ev3").replace("step_m: 0.03", "step_m: 0.02"))
+    assert main(["run", "--robot", str(robot), "--cycles", "40", "--out", str(tmp_path / "ev3run"), "--quiet"]) == 0
+    assert main(["export", "--brick", "ev3dev", str(tmp_path / "brick"), "--knowledge",
+                 str(tmp_path / "ev3run" / "knowledge.json")]) == 0  # fmt: skip
+    exported = json.loads((tmp_path / "brick" / "knowledge.json").read_text())
+    assert exported["robot_file"]["name"] == "slow-ev3"
+    assert exported == json.loads((tmp_path / "ev3run" / "knowledge.json").read_text())
+    assert main(["run", "--robot", "sonar13-fine", "--cycles", "20", "--out", str(tmp_path / "fine"), "--quiet"]) == 0
+    capsys.readouterr()
+    assert main(["export", "--brick", "ev3dev", str(tmp_path / "brick2"), "--knowledge",
+                 str(tmp_path / "fine" / "knowledge.json")]) == 2  # fmt: skip
+    assert "robot: expected 'ev3' (the brick's robot), got 'file'" in capsys.readouterr().err
+    assert not (tmp_path / "brick2").exists()

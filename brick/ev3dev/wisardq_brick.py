@@ -852,9 +852,11 @@ def _refuse_other_pairings(data, source):
 def _json_shown(v):
     s = json.dumps(v, sort_keys=True)  # as the file spells it: "intrinsic", not 'intrinsic'
     return s if len(s) <= 60 else s[:57] + "..."
-# Optional keys: the preset and the settings (`wisardq run --set`) the agent was learned with. The
-# brick does not use them; it checks their types and writes them back, so they survive the trip.
-ORIGIN_KEYS = ("preset", "settings")
+# Optional keys: the preset and the settings (`wisardq run --set`) the agent was learned with, and the robot
+# file it learned on (wisardq run --robot FILE: an EV3 robot file of Table 4, whose pattern the brick reads;
+# one on the general sensor model has robot "file", which the brick refuses). The brick does not use them;
+# it checks their types and writes them back, so they survive the trip.
+ORIGIN_KEYS = ("preset", "settings", "robot_file")
 MAX_SETTINGS = 1000
 # settings keys without a section (wisardq run --reward, --set state_maker=..., --set learner=...)
 SETTINGS_TOP_LEVEL = ("reward", "state_maker", "learner")
@@ -881,6 +883,12 @@ def _check_origin(ck, top):
             if not ok:
                 raise ck.fail("settings." + k, "null, true, false, a finite number or a string", v)
         origin["settings"] = dict(raw)
+    if "robot_file" in top:
+        rf = ck.obj(top["robot_file"], "robot_file", ("name", "digest"))
+        for key in ("name", "digest"):
+            if not (isinstance(rf[key], str) and 0 < len(rf[key]) <= 200):
+                raise ck.fail("robot_file." + key, "a non-empty string", rf[key])
+        origin["robot_file"] = {"name": rf["name"], "digest": rf["digest"]}
     return origin
 
 

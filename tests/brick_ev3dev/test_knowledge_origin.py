@@ -75,3 +75,48 @@ def test_a_run_file_continues_on_the_brick_and_comes_back_with_them(brick: Modul
     agent, name, setting = knowledge.load_with_origin(out, robot="ev3")
     assert (name, setting) == ("paper-ev3", {"qlearning.epsilon": 0.05})
     assert agent.config.qlearning.epsilon == 0.05
+
+
+def test_an_ev3_robot_file_runs_on_the_brick_which_keeps_its_identity(brick: ModuleType, tmp_path: Path):
+    # issue 27: the bricks run the EV3 robot files they can drive (Table 4: ultrasonic and two bumpers)
+    from wisardq.cli import main
+    from wisardq.sim.robot_file import robot_text
+
+    robot = tmp_path / "slow-ev3.yaml"
+    robot.write_text(robot_text("ev3").replace("robot: ev3", "robot: slow-ev3").replace("step_m: 0.03", "step_m: 0.02"))
+    run = tmp_path / "run"
+    assert main(["run", "--robot", str(robot), "--cycles", "60", "--out", str(run), "--quiet"]) == 0
+    path = run / "knowledge.json"
+    recorded = json.loads(path.read_text())["robot_file"]
+    assert recorded["name"] == "slow-ev3"
+    b = brick.load(str(path))
+    assert b.origin["robot_file"] == recorded
+    assert brick.dumps(brick.to_dict(b)) == path.read_text()  # written back byte for byte
+
+
+@pytest.mark.parametrize(
+    ("patch", "said"),
+    [
+        ({"robot_file": "slow-ev3"}, "robot_file: expected an object"),
+        ({"robot_file": {"name": "slow-ev3"}}, "robot_file"),
+        ({"robot_file": {"name": "", "digest": "x"}}, "robot_file.name: expected a non-empty string"),
+    ],
+)
+def test_a_bad_robot_file_identity_is_refused_by_the_brick(brick: ModuleType, tmp_path: Path, learned, patch, said):
+    path = tmp_path / "k.json"
+    path.write_text(json.dumps(knowledge.to_dict(learned, "paper-ev3", {}) | patch))
+    with pytest.raises(brick.KnowledgeError) as e:
+        brick.load(str(path))
+    assert said in str(e.value)
+
+
+def test_knowledge_of_a_robot_file_on_the_general_sensor_model_is_refused_by_the_brick(brick: ModuleType,
+                                                                                      tmp_path: Path):  # fmt: skip
+    from wisardq.cli import main
+
+    run = tmp_path / "run"
+    assert main(["run", "--robot", "sonar13-fine", "--preset", "nav-fine", "--cycles", "30", "--out", str(run),
+                 "--quiet"]) == 0  # fmt: skip
+    with pytest.raises(brick.KnowledgeError) as e:
+        brick.load(str(run / "knowledge.json"))
+    assert "robot" in str(e.value) and "file" in str(e.value)

@@ -6,6 +6,8 @@ preset and ``--seed``. ev3dev gets ``wisardq_brick.py`` (Python 3.5); leJOS gets
 Maven from ``brick/lejos``. DIR also gets ``README.txt`` with the commands to copy and run. What the
 brick learns comes back as a knowledge file that ``wisardq run --knowledge`` loads.
 
+Knowledge learned on an EV3 robot file of Table 4 (``wisardq run --robot FILE``: the brick's own sensors)
+goes with its robot file's name and digest; one on the general sensor model (robot ``file``) is refused.
 The bricks run the paper's pairing (AutoWiSARD, Q-learning, the reward table): a knowledge file of
 another pairing (``--set state_maker=...``, ``--set learner=...``, ``--reward intrinsic``) or of
 ClusWiSARD's relative score is refused, exit 2, with the brick's own message, before anything is written.
@@ -113,8 +115,13 @@ def export(args: argparse.Namespace, out: Path, names: list[str]) -> int:
     check_dir(out)
     # DIR may hold the user's own files: --overwrite replaces only those its manifest lists
     manifest.check_claim(out, names, overwrite=args.overwrite, what=str(out))
-    if args.knowledge:  # the file's preset and settings travel with it to the brick
-        agent, origin_preset, origin_settings = knowledge.load_with_origin(args.knowledge, robot="ev3")
+    robot_file: knowledge.RobotIdentity = None
+    if args.knowledge:  # the file's preset, settings and robot file travel with it to the brick
+        # an EV3 robot file of Table 4 (the brick's own sensors) goes; its name and digest are kept
+        agent, origin_preset, origin_settings, robot_file = knowledge.load_with_identity(args.knowledge)
+        if agent.config.robot != "ev3":
+            raise KnowledgeError(f"{args.knowledge}: robot: expected 'ev3' (the brick's robot), got "
+                                 f"{agent.config.robot!r}")  # fmt: skip
         refusal = knowledge.brick_refusal(args.knowledge)  # e.g. a pairing beyond the paper's: the brick's words
         if refusal is not None:
             raise KnowledgeError(f"--brick {args.brick}: {refusal}")
@@ -124,7 +131,8 @@ def export(args: argparse.Namespace, out: Path, names: list[str]) -> int:
     controller = ev3dev_controller() if args.brick == "ev3dev" else lejos_jar().read_bytes()
     out.mkdir(exist_ok=True)
     manifest.record(out, names)  # listed before they are written
-    knowledge.save(out / "knowledge.json", agent, preset=origin_preset, settings=origin_settings)
+    knowledge.save(out / "knowledge.json", agent, preset=origin_preset, settings=origin_settings,
+                   robot_file=robot_file)
     atomic.write_text(out / "README.txt", EV3DEV_README if args.brick == "ev3dev" else LEJOS_README)
     with atomic.atomic_output(out / names[2]) as tmp:
         tmp.write_bytes(controller)

@@ -637,8 +637,12 @@ public final class Knowledge {
         }
     }
 
-    /** Optional top-level keys: what the agent was learned with (wisardq's preset and --set settings). */
-    static final String[] ORIGIN_KEYS = {"preset", "settings"};
+    /**
+     * Optional top-level keys: what the agent was learned with (wisardq's preset and --set settings) and the
+     * robot file it learned on (an EV3 robot file of Table 4, whose pattern the brick reads; one on the general
+     * sensor model has robot "file", which the brick refuses).
+     */
+    static final String[] ORIGIN_KEYS = {"preset", "settings", "robot_file"};
     static final int MAX_SETTINGS = 1000;
     /** Settings keys without a section (wisardq run --reward, --set state_maker=..., --set learner=...). */
     static final List<String> SETTINGS_TOP_LEVEL = Arrays.asList("reward", "state_maker", "learner");
@@ -676,6 +680,18 @@ public final class Knowledge {
                 }
             }
             out.put("settings", new LinkedHashMap<String, Object>(m));
+        }
+        if (top.containsKey("robot_file")) {
+            Map<String, Object> rf = ck.obj(top.get("robot_file"), "robot_file", "name", "digest");
+            Map<String, Object> kept = new LinkedHashMap<String, Object>();
+            for (String key : new String[] {"name", "digest"}) {
+                Object v = rf.get(key);
+                if (!(v instanceof String) || ((String) v).isEmpty() || ((String) v).length() > 200) {
+                    throw ck.fail("robot_file." + key, "a non-empty string", v);
+                }
+                kept.put(key, v);
+            }
+            out.put("robot_file", kept);
         }
         return out;
     }

@@ -13,6 +13,7 @@ import java.nio.file.Files;
 import java.nio.file.Path;
 import java.util.ArrayList;
 import java.util.Arrays;
+import java.util.Collections;
 import java.util.LinkedHashMap;
 import java.util.List;
 import java.util.Map;
@@ -172,6 +173,28 @@ class KnowledgeTest {
         assertEquals(150, a.config().qlearning.epsilonCycles);
         assertEquals(0.02, a.q().epsilon(), 0.0);
         assertEquals(text, Knowledge.dumps(a));
+    }
+
+    @Test
+    void anEv3RobotFilesIdentityIsKeptAndWrittenBack() throws KnowledgeException {
+        // issue 27: knowledge of an EV3 robot file of Table 4 (wisardq run --robot FILE) names the file it learned on
+        Map<String, Object> k = Vectors.obj(Vectors.roundTrip(good()));
+        Map<String, Object> rf = new LinkedHashMap<String, Object>();
+        rf.put("name", "slow-ev3");
+        rf.put("digest", "sha256:0123");
+        k.put("robot_file", rf);
+        String text = Json.writePretty(k) + "\n";
+        Agent a = Knowledge.parse(text, "slow.json");
+        assertEquals(rf, a.origin().get("robot_file"));
+        assertTrue(Knowledge.dumps(a).contains("\"robot_file\""));
+        refused("robot file without a digest", kk -> kk.put("robot_file", Collections.singletonMap("name", "x")),
+                "robot_file:", "digest");
+        refused("robot file name not a string", kk -> {
+            Map<String, Object> bad = new LinkedHashMap<String, Object>();
+            bad.put("name", 7);
+            bad.put("digest", "d");
+            kk.put("robot_file", bad);
+        }, "robot_file.name", "a non-empty string");
     }
 
     @Test
