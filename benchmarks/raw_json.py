@@ -22,10 +22,15 @@ from typing import Any
 from harness.bench import ProcessFailed, machine
 
 
+def script_command(script: str, argv: list[str] | None) -> str:
+    """The command line that ran ``script`` (``benchmarks/NAME.py``) with ``argv`` (None: this process's)."""
+    return shlex.join(["python", script, *(sys.argv[1:] if argv is None else argv)])
+
+
 def script_raw(script: str, argv: list[str]) -> dict[str, Any]:
     """The start of a benchmark script's raw JSON: its command, the date and the machine."""
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-    return {"command": shlex.join(["python", script, *argv]), "date": date, "machine": machine()}
+    return {"command": script_command(script, argv), "date": date, "machine": machine()}
 
 
 def write_script_raw(res: dict[str, Any], out: Path, name: str) -> None:

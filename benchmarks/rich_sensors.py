@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import shlex
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -36,18 +35,17 @@ from typing import Any
 
 import numpy as np
 import yaml
+from raw_json import script_command
 
 from wisardq.config import settings as S
 from wisardq.config.presets import for_pattern, preset
 from wisardq.experiments.common import mean_ci
 from wisardq.experiments.navigation import GENERATED_KINDS
 from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
-from wisardq.loop.evaluate import EVAL_NOISE_STREAM, coverage_cells, run_frozen, run_learning, start_poses
+from wisardq.loop.evaluate import LEARNING, coverage_cells, run_starts, seed_eval_noise, start_poses
 from wisardq.loop.session import RobotRun, Session, Trace, begin_run, make_body, resolve_world
 from wisardq.output import docsection
-from wisardq.rng import SplitMix64, derive_seed
 from wisardq.robot import FORWARD
-from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot_file import RobotDef, robot_from_dict, robot_path
 from wisardq.sim.world import World
 from wisardq.sim.worldgen import generated_world
@@ -137,18 +135,14 @@ def greedy(agent: Any, world: World, robot: RobotDef | None, seed: int, preset_n
     on (``--learning on``: epsilon 0, each start from the final knowledge)."""
     body = body_in(world, robot, seed, preset_name)
     free = coverage_cells(world, radius=body.radius_m)
+    poses = start_poses(dataclasses.replace(world, start=None), body.radius_m, starts, seed)
     out: dict[str, float] = {}
-    for mode, run_mode in (("frozen", run_frozen), ("on", run_learning)):
-        if isinstance(body, FileRobot):
-            body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
-        hits = forward = 0
-        for pose, _ in start_poses(dataclasses.replace(world, start=None), body.radius_m, starts, seed):
-            body.reset(pose)
-            if isinstance(body, FileRobot):
-                body.last_reading[:] = np.nan
-            h, f, _, _ = run_mode(agent, body, cycles, free)
-            hits, forward = hits + h, forward + f
-        out[f"hit_rate_{mode}"], out[f"forward_share_{mode}"] = hits / (starts * cycles), forward / (starts * cycles)
+    for mode in LEARNING:
+        seed_eval_noise(body, seed)
+        done = run_starts(agent, body, poses, cycles, free, mode)
+        total = starts * cycles
+        out[f"hit_rate_{mode}"] = sum(s.hits for s in done) / total
+        out[f"forward_share_{mode}"] = sum(s.forward_moves for s in done) / total
     return out
 
 
@@ -326,7 +320,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--from-json", type=Path, metavar="DIR", help="render DIR's JSON instead of running")
     ap.add_argument("--into", type=Path, nargs="*", default=[], help="rewrite the generated section of these files")
     args = ap.parse_args(argv)
-    command = "python benchmarks/rich_sensors.py " + shlex.join(argv if argv is not None else sys.argv[1:])
+    command = script_command("benchmarks/rich_sensors.py", argv)
     name = "calibration.json" if args.calibrate else f"{args.name}.json"
     makers = args.makers.split(",")
     if unknown := sorted(set(makers) - set(MAKERS)):
@@ -343,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = run_jobs(jobs, args.jobs)
         summaries = {mk: {label: summarise([r for r in rows if r["maker"] == mk and r["label"] == label])
                           for label in CANDIDATES[mk]} for mk in makers}  # fmt: skip
-        raw = {"command": command.strip(), "preset": PRESET, "robot": "sonar13-fine", "runs": CALIBRATION_RUNS,
+        raw = {"command": command, "preset": PRESET, "robot": "sonar13-fine", "runs": CALIBRATION_RUNS,
                **common, "summaries": summaries, "chosen": {mk: best_candidate(summaries[mk]) for mk in makers},
                "rows": rows}  # fmt: skip
     else:
@@ -358,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
                  "away": None if args.no_greedy else worlds[(i + 1) % len(worlds)]}
                 for lv, nz in cells for i, s in enumerate(seeds) for mk in makers
                 if lv != 0 or mk == "autowisard"]  # fmt: skip
-        raw = {"command": command.strip(), "name": args.name, "preset": PRESET, "makers": makers,
+        raw = {"command": command, "name": args.name, "preset": PRESET, "makers": makers,
                "maker_settings": {mk: list(MAKERS[mk]) for mk in makers}, "seeds": seeds, "worlds": worlds,
                **common, "rows": run_jobs(jobs, args.jobs)}  # fmt: skip
     if args.out and not args.from_json:

@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import shlex
 import sys
 import tempfile
 from pathlib import Path
 from typing import Any
+
+from raw_json import script_command
 
 from wisardq.output import docsection
 from wisardq.output.single_run import RunRequest, run_to_folder
@@ -70,11 +71,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--from-json", type=Path, metavar="DIR", help="render DIR/sonar13-fine-nav.json instead of running")
     ap.add_argument("--into", type=Path, nargs="*", default=[], help="rewrite the generated section of these files")
     args = ap.parse_args(argv)
-    command = "python benchmarks/robot_fine_nav.py " + shlex.join(argv if argv is not None else sys.argv[1:])
+    command = script_command("benchmarks/robot_fine_nav.py", argv)
     if args.from_json:
         raw = json.loads((args.from_json / "sonar13-fine-nav.json").read_text())
     else:
-        raw = {"command": command.strip(), "cycles": CYCLES, "window": WINDOW, "preset": "nav", "rows": measure()}
+        raw = {"command": command, "cycles": CYCLES, "window": WINDOW, "preset": "nav", "rows": measure()}
         if args.out:
             args.out.mkdir(parents=True, exist_ok=True)
             (args.out / "sonar13-fine-nav.json").write_text(json.dumps(raw, indent=1) + "\n")

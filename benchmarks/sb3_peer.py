@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shlex
 import statistics
 import sys
 import tempfile
@@ -46,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from raw_json import script_command
 
 from wisardq.experiments.seeds import NAV_REPORT_SEEDS, NAV_WORLD_SEEDS
 from wisardq.robot import FORWARD
@@ -321,8 +321,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         budget = Budget(3_000, 1_000, 300, 1) if args.quick else Budget()
         seeds = SEEDS[:2] if args.quick else SEEDS
-        command = "python benchmarks/sb3_peer.py " + shlex.join(argv if argv is not None else sys.argv[1:])
-        raw = {"command": command.strip(), "world": WORLD, "preset": PRESET, "seeds": list(seeds),
+        command = script_command("benchmarks/sb3_peer.py", argv)
+        raw = {"command": command, "world": WORLD, "preset": PRESET, "seeds": list(seeds),
                "methods": list(methods), "settings": {m: SETTINGS[m][1] for m in methods if m in SETTINGS},
                "budget": budget.__dict__, "runs": study(budget, seeds, methods, args.jobs)}  # fmt: skip
         if args.out:

@@ -48,3 +48,15 @@ def test_the_readme_summary_and_the_grid_are_their_raw_json():
     assert docsection.body_of(readme, "rich-sensors-summary") == RICH.render_summary(raw)
     grid = json.loads((ROOT / "docs" / "rich-sensors" / "rich-sensors-grid.json").read_text())
     assert docsection.body_of(DOC, "rich-sensors-grid") == RICH.render(grid)
+
+
+def test_a_report_row_is_todays_run():
+    # the paper robot's row: its greedy evaluation (frozen and learning on) and transfer run too
+    raw = json.loads(REPORT.read_text())
+    row = next(r for r in raw["rows"] if r["levels"] == 0)
+    job = {k: raw[k] for k in ("cycles", "window", "starts", "eval_cycles", "transfer_cycles")}
+    job.update(levels=0, noise=row["noise"], maker=row["maker"], label=row["label"], seed=row["seed"],
+               settings=tuple(raw["maker_settings"][row["maker"]]), home=row["world"], away=row["unseen"])
+    again = RICH.one(job)
+    assert {k: v for k, v in again.items() if k != "cycles_per_s"} == {k: v for k, v in row.items()
+                                                                       if k != "cycles_per_s"}  # fmt: skip

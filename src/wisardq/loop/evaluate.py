@@ -247,6 +247,31 @@ def run_learning(agent: SelfLearningAgent, robot: Body, cycles: int, free: np.nd
     return hits, forward, unseen, visits.coverage()
 
 
+def run_starts(agent: SelfLearningAgent, robot: Body, poses: list[tuple[Pose, str]], cycles: int, free: np.ndarray,
+               learning: str = "frozen", world_name: str = "the world") -> list[StartResult]:  # fmt: skip
+    """``cycles`` greedy cycles from each of ``poses`` (:func:`start_poses`), learning ``"frozen"``
+    (:func:`run_frozen`) or ``"on"`` (:func:`run_learning`); each start senses afresh."""
+    run = run_frozen if learning == "frozen" else run_learning
+    starts = []
+    for pose, where in poses:
+        try:
+            robot.reset(pose)
+        except ValueError as e:  # the world's start does not fit this body
+            raise UsageError(f"{world_name}: {e}") from None
+        if isinstance(robot, FileRobot):
+            robot.last_reading[:] = np.nan  # each start senses afresh: a stale sensor has nothing to repeat yet
+        begun = robot.pose
+        hits, forward, unseen, cov = run(agent, robot, cycles, free)
+        starts.append(StartResult(begun, where, hits, forward, unseen, cov))
+    return starts
+
+
+def seed_eval_noise(body: Body, seed: int) -> None:
+    """A robot file's sensor noise, drawn from :data:`EVAL_NOISE_STREAM` of ``seed`` (its own, not the poses')."""
+    if isinstance(body, FileRobot):
+        body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+
+
 def evaluate(
     knowledge: str | Path,
     *,
@@ -313,8 +338,7 @@ def eval_body(world: World, learned: Learned, robot_def: RobotDef | None, seed: 
     if kind != FILE_ROBOT:
         return make_body(world, kind, seed, learned.robot_params, None, robot_def)
     body = make_body(world, kind, seed, None, None, robot_def)  # the file is the whole body: no robot.* keys
-    if isinstance(body, FileRobot):
-        body.noise_rng = SplitMix64(derive_seed(seed, EVAL_NOISE_STREAM))
+    seed_eval_noise(body, seed)
     return body
 
 
@@ -353,18 +377,7 @@ def evaluate_learned(
         raise UsageError(f"world {world_name} has no start pose: give --random-starts M (at least 1) to start from "
                          "random free poses")  # fmt: skip
     free = coverage_cells(w, COVERAGE_CELL_M, radius=robot.radius_m)
-    starts = []
-    for pose, where in poses:
-        try:
-            robot.reset(pose)
-        except ValueError as e:  # the world's start does not fit this body
-            raise UsageError(f"{world_name}: {e}") from None
-        if isinstance(robot, FileRobot):
-            robot.last_reading[:] = np.nan  # each start senses afresh: a stale sensor has nothing to repeat yet
-        begun = robot.pose
-        run = run_frozen if learning == "frozen" else run_learning
-        hits, forward, unseen, cov = run(agent, robot, n, free)
-        starts.append(StartResult(begun, where, hits, forward, unseen, cov))
+    starts = run_starts(agent, robot, poses, n, free, learning, world_name)
     cfg = agent.config
     name = kind if robot_def is None else robot_def.name  # metrics.json's robot: a robot file's own name
     return Evaluation(source, world_name, name, learned.preset, cfg.pairing, cfg.reward, agent.n_states,
