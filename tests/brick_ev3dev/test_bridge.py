@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import signal
 import socket
 import subprocess
@@ -283,6 +284,26 @@ def test_serve_command_prints_the_port_and_serves_the_ev3():
         c.close()
     finally:
         assert _stop(proc) == 0
+
+
+def test_a_cold_serve_compiles_the_body_before_it_listens(tmp_path: Path):
+    """On an empty numba cache the body's kernels are compiled, and cached, before the port is printed: a
+    client's first sense no longer waits on a compile longer than its socket timeout (a server stopped
+    mid-compile wrote no cache, so every later cold start failed the same way)."""
+    cache = tmp_path / "numba"
+    proc = subprocess.Popen([sys.executable, "-m", "wisardq", "serve", "--port", "0", "--robot", "ev3"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                            env={**os.environ, "NUMBA_CACHE_DIR": str(cache)})  # fmt: skip
+    try:
+        assert proc.stdout is not None
+        first = proc.stdout.readline()
+        assert first.startswith("listening on "), first
+        cached = {f.name.split("-")[0] for f in cache.rglob("*.nbi")}
+        assert {"robot.move_kernel", "robot.ev3_sense_kernel"} <= cached, sorted(cached)
+    finally:
+        proc.send_signal(signal.SIGINT)
+        _out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and "serve: compiling kernels, first run only" in err, err
 
 
 def test_serve_sonar13():

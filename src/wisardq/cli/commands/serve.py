@@ -141,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
         robot = factory(args.seed)
     except ValueError as e:
         raise UsageError(f"--world {world.name}: {e}") from None
+    compile_body(factory, args.seed, kind)
     try:
         server = RobotServer(robot, host=args.host, port=args.port, factory=factory, token=token,
                              allow_remote=args.allow_remote, timeout=args.timeout, max_clients=args.max_clients,
@@ -151,16 +152,41 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {e.strerror or e}") from None
     host, port = server.address
-    echo(f"listening on {host}:{port}", flush=True)
-    if token is not None:
-        echo('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
-    try:
+    try:  # from the port line on, Ctrl-C is a clean stop (exit 0)
+        echo(f"listening on {host}:{port}", flush=True)
+        if token is not None:
+            echo('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
         server.serve_forever()
     except KeyboardInterrupt:
         pass
     finally:
         server.close()
     return 0
+
+
+def compile_body(factory: Callable[[int], SimRobot], seed: int, kind: str) -> None:
+    """Compile the body's kernels before listening, on a cold numba cache (saying so on stderr).
+
+    Otherwise the first ``sense`` compiles them: about 20 s on this project's 2-core machine, longer
+    than a client's 10 s socket timeout, and a server stopped in the middle writes no cache, so the
+    next start is cold again. A throwaway robot of the same seed senses and takes every action; the
+    served robot is untouched (each robot draws from its own generator).
+    """
+    from wisardq.cli.recording import CompileNotice
+    from wisardq.loop.compile_ahead import stepwise_cold
+    from wisardq.robot import ACTIONS
+
+    if not stepwise_cold(kind):
+        return
+    notice = CompileNotice("serve")
+    notice.begin()
+    try:
+        warm = factory(seed)
+        warm.sense()
+        for action in range(len(ACTIONS)):
+            warm.act(action)
+    finally:
+        notice.end()
 
 
 def _log(message: str) -> None:
