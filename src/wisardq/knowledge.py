@@ -14,7 +14,8 @@ Layout (``format`` = "wisardq-knowledge", ``version`` = 1)::
     rng         {autowisard: "0x<16 hex>", qlearning: "0x<16 hex>"}
     preset      (optional) name of the preset the agent was first configured from, e.g. "paper-sim"
     robot_file  (optional, issue 27) {name, digest} of the robot file the agent learned on (docs/robots.md);
-                absent for the paper's built-in sonar13 and ev3, whose files are today's byte for byte
+                absent for the paper's built-in sonar13 and ev3, whose files are today's byte for byte.
+                Another robot is refused (check_learned_on) unless OTHER_ROBOT permits one the agent can read
     settings    (optional) the ``SECTION.FIELD: value`` changes to that preset (``--set``), {} for none;
                 ``reward``, ``state_maker`` and ``learner`` are keys without a section
 
@@ -74,6 +75,10 @@ PAIRING_KEYS = frozenset({"reward", "intrinsic", "state_maker", "state_options",
 # settings keys without a section: AgentConfig's own fields (wisardq.config.settings.TOP_LEVEL), which
 # ``wisardq run --set state_maker=...``, ``--set learner=...`` and ``--reward`` record as they are given
 SETTINGS_TOP_LEVEL = ("reward", "state_maker", "learner")
+# the ``--set`` key (wisardq.config.settings.PARAMS) that lets knowledge run on another robot it can read
+# (check_learned_on; issue 27): a permission given to load the file, never recorded in one
+OTHER_ROBOT = "knowledge.other_robot"
+KIND_TEXT = {"sonar13": "the sonar13 body", "ev3": "the ev3 body", FILE_ROBOT: "the general sensor model"}
 
 
 # -- writing ------------------------------------------------------------------------------------
@@ -410,8 +415,7 @@ def check_robot(path: str | Path, learned: RobotIdentity, learned_kind: str, run
                 run_kind: str) -> None:  # fmt: skip
     """Refuse knowledge learned on another robot than the run's, by name (a paper robot is named by its
     kind; the same name with another definition is another robot too: its digest differs)."""
-    was = learned_kind if learned is None else learned[0]
-    now = run_kind if run is None else run[0]
+    was, now = _robot_name(learned, learned_kind), _robot_name(run, run_kind)
     if was != now:
         raise KnowledgeError(f"{path}: robot_file: learned on robot {was!r}, not on {now!r} (the robot of this run): "
                              "a knowledge file runs on the robot it was learned on")  # fmt: skip
@@ -419,6 +423,10 @@ def check_robot(path: str | Path, learned: RobotIdentity, learned_kind: str, run
         assert learned is not None and run is not None
         raise KnowledgeError(f"{path}: robot_file.digest: learned on robot {was!r} defined as {learned[1]}, but this "
                              f"run's {now!r} is {run[1]}: the robot file has changed")  # fmt: skip
+
+
+def _robot_name(identity: RobotIdentity, kind: str) -> str:
+    return kind if identity is None else identity[0]
 
 
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
@@ -489,40 +497,75 @@ def _load_mapping(ck: _Checker, d: object, out: np.ndarray, input_bits: int) -> 
     out[:] = np.array(flat, dtype=np.int64).reshape(out.shape)
 
 
-def load(path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None) -> SelfLearningAgent:
+def load(path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None, *, run_bits: int | None = None,
+         other_robot: bool = False) -> SelfLearningAgent:  # fmt: skip
     """Load and validate a knowledge file; ``robot`` (if given) must match the file's robot kind, and the
-    robot file it was learned on must be ``robot_file`` (:func:`check_robot`)."""
-    return load_with_origin(path, robot, robot_file)[0]
+    robot file it was learned on must be ``robot_file`` (:func:`check_learned_on`: ``run_bits`` is that
+    robot's pattern length, None for a paper robot's 30 bits; ``other_robot`` lets another robot of the
+    same kind and pattern length run it)."""
+    return load_with_origin(path, robot, robot_file, run_bits=run_bits, other_robot=other_robot)[0]
 
 
 def load_with_origin(
-    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None
+    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None, *, run_bits: int | None = None,
+    other_robot: bool = False,
 ) -> tuple[SelfLearningAgent, str | None, dict[str, Any]]:
     """:func:`load`, and the preset and settings the file records (:func:`origin`)."""
-    agent, preset, settings, _ = load_with_identity(path, robot, robot_file)
+    agent, preset, settings, _ = load_with_identity(path, robot, robot_file, run_bits=run_bits,
+                                                    other_robot=other_robot)  # fmt: skip
     return agent, preset, settings
 
 
 def load_with_identity(
-    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None
+    path: str | Path, robot: str | None = None, robot_file: RobotIdentity = None, *, run_bits: int | None = None,
+    other_robot: bool = False,
 ) -> tuple[SelfLearningAgent, str | None, dict[str, Any], RobotIdentity]:
     """:func:`load_with_origin`, and the robot file the knowledge records it learned on (:func:`robot_identity`)."""
     data = read(path)
     agent = from_dict(data, str(path))
     learned = robot_identity(data, str(path))
     if robot is not None:
-        check_learned_on(path, learned, agent.config.robot, robot_file, robot)
+        if run_bits is None and robot != FILE_ROBOT:
+            run_bits = PATTERN_BITS  # Tables 1 and 4: every paper robot's pattern
+        check_learned_on(path, learned, agent.config.robot, robot_file, robot,
+                         bits=(agent.config.autowisard.input_bits, run_bits), other_robot=other_robot)  # fmt: skip
     return (agent, *origin(data, str(path)), learned)
 
 
-def check_learned_on(path: str | Path, learned: RobotIdentity, learned_kind: str, run: RobotIdentity,
-                     run_kind: str) -> None:  # fmt: skip
-    """Refuse knowledge learned on another robot (:func:`check_robot`) or another robot kind than the run's."""
-    if learned is not None or run is not None:  # a robot file on either side: told apart by name
-        check_robot(path, learned, learned_kind, run, run_kind)
-    if learned_kind != run_kind:
-        raise KnowledgeError(f"{path}: robot: expected {run_kind!r} (the robot of this run), got "
-                             f"{learned_kind!r}")  # fmt: skip
+def check_learned_on(path: str | Path, learned: RobotIdentity, learned_kind: str, run: RobotIdentity, run_kind: str,
+                     *, bits: tuple[int, int | None], other_robot: bool = False,
+                     context: str = "") -> None:  # fmt: skip
+    """Refuse knowledge learned on another robot (:func:`check_robot`) or another robot kind than the run's.
+
+    ``bits`` are the agent's input bits and the run robot's pattern bits (None: not known). The agent can
+    read the run's robot when both are of one kind (the general sensor model, or one paper body) and the
+    bits agree; then the refusal says so, and ``other_robot`` (``--set knowledge.other_robot=true``) lets it
+    run there. Any other robot is refused even with it, naming both robots and their bits. ``context``
+    follows the refusal's own words, e.g. `` (--robot bot.yaml)``.
+    """
+    if learned == run and learned_kind == run_kind:
+        return
+    fits = learned_kind == run_kind and bits[0] == bits[1]
+    if other_robot and fits:
+        return  # the run records its own robot in the knowledge it writes
+    was, now = _robot_name(learned, learned_kind), _robot_name(run, run_kind)
+    if other_robot:
+        key = "robot" if learned_kind != run_kind else "autowisard.config.input_bits"
+        theirs = "unknown" if bits[1] is None else bits[1]
+        raise KnowledgeError(f"{path}: {key}: learned on robot {was!r} ({KIND_TEXT[learned_kind]}, {bits[0]} pattern "
+                             f"bits), not on {now!r} ({KIND_TEXT[run_kind]}, {theirs} pattern bits){context}: "
+                             f"{OTHER_ROBOT}=true cannot help: it runs knowledge only on a robot of the kind it "
+                             "learned on whose patterns have as many bits")  # fmt: skip
+    try:
+        if learned is not None or run is not None:  # a robot file on either side: told apart by name
+            check_robot(path, learned, learned_kind, run, run_kind)
+        if learned_kind != run_kind:
+            raise KnowledgeError(f"{path}: robot: expected {run_kind!r} (the robot of this run), got "
+                                 f"{learned_kind!r}")  # fmt: skip
+    except KnowledgeError as e:
+        hint = (f"; --set {OTHER_ROBOT}=true runs it on {now!r} all the same (its {bits[0]}-bit patterns are the "
+                "ones the agent reads)") if fits else ""  # fmt: skip
+        raise KnowledgeError(f"{e}{context}{hint}") from None
 
 
 def brick_refusal(path: str | Path) -> str | None:

@@ -9,6 +9,12 @@ field must exist on the section's config (``AutoWiSARDConfig``, ``QConfig``, ``E
 ``RewardTable``, ``IntrinsicConfig``, ``StateMakerOptions``, ``LearnerOptions``), be a field of
 ``AgentConfig`` itself for a key without a section (``reward``, ``state_maker``, ``learner``), or be
 a keyword of :class:`~wisardq.sim.robot.SimRobot` for ``robot.*``.
+
+A key of a :data:`PERMISSIONS` section (``knowledge.other_robot``) is no parameter: it permits how a
+knowledge file loads (``wisardq run --knowledge``, ``wisardq eval``, ``wisardq view --knowledge``), so it
+never reaches an agent or a body (:func:`split`, :func:`agent_config` and :func:`robot_params` leave it
+out; :func:`permissions` takes it apart), a stored setting never holds it (:func:`check_mapping`) and a
+sweep never sweeps it (a spec's runs load no knowledge).
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ from typing import Any
 
 from wisardq.config.ignored import ignored_reason
 from wisardq.config.presets import PRESETS, ROBOTS, AgentConfig, preset_body
+from wisardq.knowledge import OTHER_ROBOT
 from wisardq.rl.intrinsic import REWARD_MODES
 from wisardq.rl.learners import LEARNERS
 from wisardq.sim.robot import SimRobot
@@ -48,6 +55,11 @@ class Param:
     @property
     def field(self) -> str:
         return self.name.split(".", 1)[1] if "." in self.name else self.name
+
+    @property
+    def permission(self) -> bool:
+        """True for a permission of how knowledge loads (:data:`PERMISSIONS`), not a parameter of the run."""
+        return self.section in PERMISSIONS
 
     @property
     def shape(self) -> bool:
@@ -97,9 +109,12 @@ PARAMS: dict[str, Param] = {
         Param("robot.max_range_m", float),
         Param("robot.touch_reach_m", float, robots=("ev3",)),
         Param("robot.beam_deg", float, robots=("sonar13",)),
+        Param(OTHER_ROBOT, bool),  # knowledge of another robot it can read (docs/robots.md; issue 27)
     )
 }
-SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "intrinsic", "state_options", "learner_options", "robot")
+PERMISSIONS = ("knowledge",)  # sections of permissions to load knowledge, not parameters (the module docstring)
+SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "intrinsic", "state_options", "learner_options", "robot",
+            *PERMISSIONS)  # fmt: skip
 AGENT_SECTIONS = ("autowisard", "qlearning", "encoder", "rewards", "intrinsic", "state_options", "learner_options")
 TOP_LEVEL = tuple(name for name in PARAMS if "." not in name)  # AgentConfig's own fields, e.g. reward
 
@@ -217,6 +232,8 @@ def check_mapping(raw: Any, robot: str) -> Setting:
     out: Setting = {}
     for name, v in raw.items():
         p = lookup(name, robot)
+        if p.permission:  # given to load knowledge, never recorded with what was learned
+            raise ValueError(f"{name}: a permission of wisardq run --set, never recorded in a file")
         try:
             out[p.name] = coerce(p, v)
         except ValueError as e:
@@ -225,9 +242,36 @@ def check_mapping(raw: Any, robot: str) -> Setting:
 
 
 def split(setting: Setting) -> tuple[Setting, Setting]:
-    """(the agent's keys, the ``robot.*`` keys)."""
-    agent = {n: v for n, v in setting.items() if PARAMS[n].section != "robot"}
+    """(the agent's keys, the ``robot.*`` keys); permissions (:func:`permissions`) are neither."""
+    agent = {n: v for n, v in setting.items() if PARAMS[n].section != "robot" and not PARAMS[n].permission}
     return agent, {n: v for n, v in setting.items() if PARAMS[n].section == "robot"}
+
+
+def permissions(setting: Setting) -> tuple[Setting, Setting]:
+    """(the setting without its permissions, the permissions: ``knowledge.other_robot``)."""
+    return ({n: v for n, v in setting.items() if not PARAMS[n].permission},
+            {n: v for n, v in setting.items() if PARAMS[n].permission})  # fmt: skip
+
+
+def parse_permissions(items: list[str] | None, command: str) -> Setting:
+    """The ``--set`` items of a command that takes no parameters, only permissions (``wisardq eval``,
+    ``wisardq view``); any other key is refused naming it (ValueError)."""
+    setting = parse_assignments(items, "")  # no robot yet: a permission fits every robot
+    others = permissions(setting)[0]
+    if others:
+        allowed = ", ".join(n for n, p in PARAMS.items() if p.permission)
+        raise ValueError(f"--set {describe(others)}: refused: {command} takes only {allowed}, a permission to load "
+                         "knowledge; the agent's and the body's keys are wisardq run's")  # fmt: skip
+    return setting
+
+
+def permission_unused(setting: Setting) -> str | None:
+    """Why runs that load no knowledge file refuse the setting's permissions; None when it has none."""
+    names = [n for n in setting if PARAMS[n].permission]
+    if not names:
+        return None
+    return (f"{', '.join(names)} permits how a knowledge file loads (wisardq run --knowledge FILE, wisardq eval), "
+            "and these runs load none: leave it out")
 
 
 def current(config: AgentConfig, name: str) -> Any:
@@ -237,7 +281,8 @@ def current(config: AgentConfig, name: str) -> Any:
 
 
 def agent_config(base: AgentConfig, setting: Setting) -> AgentConfig:
-    """``base`` with the agent parameters of ``setting`` (``robot.*`` are left out; see :func:`robot_params`)."""
+    """``base`` with the agent parameters of ``setting`` (``robot.*`` are left out, see :func:`robot_params`, and
+    so are permissions)."""
     by_section: dict[str, dict[str, Any]] = {}
     for name, value in setting.items():
         p = PARAMS[name]
@@ -268,14 +313,17 @@ def check_setting(robot: str, preset: str, world: World, setting: Setting,
                   body: dict[str, Any] | None = None) -> str | None:  # fmt: skip
     """None if the agent and robot accept the setting, else what they said; a key the resulting agent never
     reads (:func:`~wisardq.config.ignored.ignored_reason`, e.g. intrinsic.block under the reward table) is
-    refused too. ``body``: a Table 1 / Table 4 robot file's body (RobotDef.body), under the preset's and the
-    setting's, as :func:`wisardq.loop.session.make_robot` builds it."""
+    refused too, and so is a permission (:func:`permission_unused`: these runs load no knowledge). ``body``: a
+    Table 1 / Table 4 robot file's body (RobotDef.body), under the preset's and the setting's, as
+    :func:`wisardq.loop.session.make_robot` builds it."""
     try:
         cfg = agent_config(PRESETS[preset], setting)
         cfg.with_seed(0)
         SimRobot(world, robot, seed=0, **{**(body or {}), **robot_params(setting, preset)})
     except (ValueError, TypeError) as e:
         return str(e)
+    if why := permission_unused(setting):
+        return why
     for name in setting:
         reason = ignored_reason(name, cfg)
         if reason is not None:

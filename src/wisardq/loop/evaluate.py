@@ -33,9 +33,11 @@ readings that made a new state (or were a cap event).
 
 **Robot files.** Knowledge learned on a robot file (``wisardq run --robot NAME|FILE.yaml``) records its
 name and digest (:func:`learned_robot`): a built-in robot file is found by that name, a user's is given
-(``robot=``, ``--robot FILE.yaml``), and another robot is refused. One on the general sensor model is
-judged as its :class:`~wisardq.sim.file_robot.FileRobot`, its sensor noise drawn from the seed's stream
-:data:`EVAL_NOISE_STREAM` (:func:`eval_body`); each start senses afresh (no stale reading carries over).
+(``robot=``, ``--robot FILE.yaml``), and another robot is refused, unless ``other_robot=True`` (``--set
+knowledge.other_robot=true``) and the agent can read it: the same kind and pattern length. One on the
+general sensor model is judged as its :class:`~wisardq.sim.file_robot.FileRobot`, its sensor noise drawn
+from the seed's stream :data:`EVAL_NOISE_STREAM` (:func:`eval_body`); each start senses afresh (no stale
+reading carries over).
 
 **Measures** (over every start together):
 
@@ -60,7 +62,7 @@ import numpy as np
 from wisardq import knowledge as kn
 from wisardq.agent import SelfLearningAgent
 from wisardq.config.presets import FILE_ROBOT
-from wisardq.errors import KnowledgeError, UsageError
+from wisardq.errors import UsageError
 from wisardq.loop.session import (
     DEFAULT_CYCLES,
     DEFAULT_WORLD,
@@ -281,6 +283,7 @@ def evaluate(
     seed: int = 0,
     robot: str | Path | None = None,
     learning: str = "frozen",
+    other_robot: bool = False,
 ) -> Evaluation:
     """Run the knowledge's policy greedily, learning frozen, from each start (module docstring).
 
@@ -292,29 +295,32 @@ def evaluate(
     ``robot``: the robot file the knowledge learned on (a built-in name or a YAML path, as ``wisardq run
     --robot``). Knowledge of a built-in robot file (e.g. ``sonar13-fine``) finds it by the name it
     records; a user's robot file must be given, and one whose name or digest differs from the
-    recorded one is refused. ``learning``: ``"frozen"`` (the default) or ``"on"`` (module docstring). Bad
-    input raises UsageError (or KnowledgeError, WorldError, RobotFileError) naming it.
+    recorded one is refused, unless ``other_robot`` (``--set knowledge.other_robot=true``) and the agent can
+    read it: the same robot kind and pattern length. ``learning``: ``"frozen"`` (the default) or ``"on"``
+    (module docstring). Bad input raises UsageError (or KnowledgeError, WorldError, RobotFileError) naming it.
     """
     robot_def = None if robot is None else load_robot(robot)
     return evaluate_learned(load_learned(knowledge), str(knowledge), world=world, cycles=cycles,
                             random_starts=random_starts, seed=seed, robot_def=robot_def,
-                            learning=learning)  # fmt: skip
+                            learning=learning, other_robot=other_robot)  # fmt: skip
 
 
-def learned_robot(learned: Learned, source: str, given: RobotDef | None = None) -> RobotDef | None:
+def learned_robot(learned: Learned, source: str, given: RobotDef | None = None,
+                  other_robot: bool = False) -> RobotDef | None:  # fmt: skip
     """The robot file the knowledge was learned on: ``given`` (checked by name, digest and kind against what
-    the file records, as ``wisardq run --knowledge K --robot R`` checks it), else the built-in robot file of
-    the recorded name; None for the paper robots' knowledge that records none.
+    the file records, as ``wisardq run --knowledge K --robot R`` checks it; with ``other_robot`` another robot
+    that the agent can read), else the built-in robot file of the recorded name; None for the paper robots'
+    knowledge that records none.
 
     Raises KnowledgeError for another robot, UsageError for a user's robot file that is not given.
     """
     recorded, kind = learned.robot_file, learned.agent.config.robot
+    bits = learned.agent.config.autowisard.input_bits
     if given is not None:
-        try:
-            kn.check_learned_on(source, recorded, kind, given.identity, given.builtin_kind or FILE_ROBOT)
-        except KnowledgeError as e:  # named as given: a built-in by its name, a user's robot file by its path
-            shown = given.name if Path(given.source).parent == ROBOTS_DIR else given.source
-            raise KnowledgeError(f"{e} (--robot {shown})") from None
+        shown = given.name if Path(given.source).parent == ROBOTS_DIR else given.source  # a built-in by its name
+        kn.check_learned_on(source, recorded, kind, given.identity, given.builtin_kind or FILE_ROBOT,
+                            bits=(bits, given.pattern_bits), other_robot=other_robot,
+                            context=f" (--robot {shown})")  # fmt: skip
         return given
     if recorded is None:
         return None
@@ -323,11 +329,10 @@ def learned_robot(learned: Learned, source: str, given: RobotDef | None = None) 
         raise UsageError(f"{source}: learned on robot {name!r}, a robot file that is not built in: pass --robot FILE "
                          "(the robot file it learned on) to wisardq eval")  # fmt: skip
     builtin = load_robot(name)
-    try:
-        kn.check_learned_on(source, recorded, kind, builtin.identity, builtin.builtin_kind or FILE_ROBOT)
-    except KnowledgeError as e:  # the same name, another definition: the user's own file of that name
-        raise KnowledgeError(f"{e} (the built-in {name!r}); pass --robot FILE with the robot file it learned "
-                             "on") from None  # fmt: skip
+    # the same name, another definition: the user's own file of that name
+    kn.check_learned_on(source, recorded, kind, builtin.identity, builtin.builtin_kind or FILE_ROBOT,
+                        bits=(bits, builtin.pattern_bits), other_robot=other_robot,
+                        context=f" (the built-in {name!r}); pass --robot FILE with the robot file it learned on")
     return builtin
 
 
@@ -352,10 +357,11 @@ def evaluate_learned(
     seed: int = 0,
     robot_def: RobotDef | None = None,
     learning: str = "frozen",
+    other_robot: bool = False,
 ) -> Evaluation:
     """:func:`evaluate` of a loaded knowledge file (:func:`~wisardq.loop.session.load_learned`; its agent is
-    left exactly as it was), ``source`` naming it in the result; ``robot_def`` the robot file it learned on
-    (:func:`learned_robot`)."""
+    left exactly as it was), ``source`` naming it in the result; ``robot_def`` the robot file it learned on,
+    or with ``other_robot`` one it can read (:func:`learned_robot`)."""
     if learning not in LEARNING:
         raise UsageError(f"--learning: expected one of {', '.join(LEARNING)}, got {learning!r}")
     if not _whole(random_starts, 0, MAX_STARTS):
@@ -367,7 +373,8 @@ def evaluate_learned(
     except ValueError as e:
         raise UsageError(f"--seed: {e}") from None
     agent, kind = learned.agent, learned.agent.config.robot
-    robot_def = learned_robot(learned, source, robot_def)  # the body a robot file's knowledge names but does not hold
+    # the body a robot file's knowledge names but does not hold
+    robot_def = learned_robot(learned, source, robot_def, other_robot)
     world_name = world or DEFAULT_WORLD[kind]
     w = resolve_world(world_name)
     n = cycles or DEFAULT_CYCLES[kind]

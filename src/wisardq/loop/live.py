@@ -29,18 +29,21 @@ class LiveRun:
         knowledge_in: str | Path | None = None,
         cycles: int | None = None,
         robot_def: RobotDef | None = None,
+        other_robot: bool = False,
     ) -> None:
-        """``robot_def``: the robot file (None: the paper's built-in ``robot_kind``)."""
+        """``robot_def``: the robot file (None: the paper's built-in ``robot_kind``); ``other_robot``: the knowledge
+        may be of another robot that the agent can read (:func:`wisardq.knowledge.check_learned_on`)."""
         self.world = world
         self.robot_def = robot_def
         on_file_model = robot_def is not None and robot_def.builtin_kind is None  # the general sensor model
         if knowledge_in is None or on_file_model:
-            self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in, None, robot_def)
+            self.agent, self.preset = make_agent(robot_kind, preset_name, seed, knowledge_in, None, robot_def,
+                                                 other_robot)  # fmt: skip
             # the file's body under the preset's (nav: beams), or a robot file's own on the general sensor model
             self.robot = make_body(world, robot_kind, seed, None, self.preset, robot_def)
         else:  # the body the knowledge was learned with, as wisardq run --knowledge gives it
             make_agent(robot_kind, preset_name, seed, None, None, robot_def)  # the same refusals of a wrong --preset
-            learned = load_learned(knowledge_in, robot_kind, preset_name, robot_def)
+            learned = load_learned(knowledge_in, robot_kind, preset_name, robot_def, other_robot)
             self.agent, self.preset = learned.agent, learned.preset
             self.robot = make_body(world, robot_kind, seed, learned.robot_params, None, robot_def)
         self.cycles = cycles if cycles is not None else DEFAULT_CYCLES[robot_kind]

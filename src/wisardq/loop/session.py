@@ -149,8 +149,10 @@ def make_agent(
     knowledge_in: str | Path | None,
     config: AgentConfig | None = None,
     robot_def: RobotDef | None = None,
+    other_robot: bool = False,
 ) -> tuple[SelfLearningAgent, str]:
-    """A fresh agent from a preset (or an explicit config), or one that continues from a knowledge file."""
+    """A fresh agent from a preset (or an explicit config), or one that continues from a knowledge file
+    (``other_robot``: learned on another robot it can read, :func:`wisardq.knowledge.check_learned_on`)."""
     name = preset_name or DEFAULT_PRESET[robot_kind]
     try:
         cfg = config or preset(name)
@@ -168,8 +170,9 @@ def make_agent(
     if cfg.robot != robot_kind:
         raise UsageError(f"preset {name!r} is for robot {cfg.robot!r}, not {robot_kind!r}")
     if knowledge_in is not None:
-        identity = robot_def.identity if robot_def is not None else None
-        return knowledge.load(knowledge_in, robot=robot_kind, robot_file=identity), name
+        identity, bits = (None, None) if robot_def is None else (robot_def.identity, robot_def.pattern_bits)
+        return knowledge.load(knowledge_in, robot=robot_kind, robot_file=identity, run_bits=bits,
+                              other_robot=other_robot), name  # fmt: skip
     return SelfLearningAgent(cfg.with_seed(seed)), name
 
 
@@ -185,16 +188,17 @@ class Learned:
 
 
 def load_learned(source: str | Path, robot_kind: str | None = None, fallback_preset: str | None = None,
-                 robot_def: RobotDef | None = None) -> Learned:  # fmt: skip
+                 robot_def: RobotDef | None = None, other_robot: bool = False) -> Learned:  # fmt: skip
     """Load a knowledge file (for ``robot_kind``, else for its own robot) with its preset and settings.
 
     The body is the one ``wisardq run --knowledge`` gives the robot: the recorded preset's (or
     ``fallback_preset``'s for a file that records none), with the file's ``robot.*`` settings on top.
-    ``robot_def``: the robot file it must have been learned on (its name and digest; None: a built-in).
-    Raises KnowledgeError naming the file and the key.
+    ``robot_def``: the robot file it must have been learned on (its name and digest; None: a built-in),
+    or with ``other_robot`` one that it can read. Raises KnowledgeError naming the file and the key.
     """
-    identity = robot_def.identity if robot_def is not None else None
-    agent, file_preset, raw, learned_on = knowledge.load_with_identity(source, robot=robot_kind, robot_file=identity)
+    identity, bits = (None, None) if robot_def is None else (robot_def.identity, robot_def.pattern_bits)
+    agent, file_preset, raw, learned_on = knowledge.load_with_identity(source, robot=robot_kind, robot_file=identity,
+                                                                       run_bits=bits, other_robot=other_robot)
     robot_kind = agent.config.robot
     try:
         setting = S.check_mapping(raw, robot_kind)
@@ -333,15 +337,17 @@ class Session:
         robot_params: dict[str, Any] | None = None,
         streamed: bool = False,
         robot_def: RobotDef | None = None,
+        other_robot: bool = False,
     ) -> Session:
         """New runs; ``streamed`` keeps a :class:`~wisardq.loop.tally.RunTally` per robot instead of its trace.
-        ``robot_def`` is the robot file the robots are built from (None: the paper's built-in ``robot_kind``)."""
+        ``robot_def`` is the robot file the robots are built from (None: the paper's built-in ``robot_kind``);
+        ``other_robot`` lets knowledge learned on another robot that they can read run on them."""
         if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
             raise UsageError(f"cycles must be an integer in [1, {MAX_CYCLES:.0e}], got {cycles!r}")
         if not seeds:
             raise UsageError("at least one seed is needed")
         starts = knowledge_in or [None] * len(seeds)
-        made = [make_agent(robot_kind, preset_name, s, k, config, robot_def)
+        made = [make_agent(robot_kind, preset_name, s, k, config, robot_def, other_robot)
                 for s, k in zip(seeds, starts, strict=True)]
         agents = [a for a, _ in made]
         for a, k in zip(agents, starts, strict=True):

@@ -223,8 +223,14 @@ def robot_kind(robot_def: RobotDef) -> str:
 
 
 def given_settings(request: RunRequest, kind: str) -> S.Setting:
-    """The run's ``settings`` and ``reward`` as one setting (ValueError naming a wrong key or value)."""
+    """The run's ``settings`` and ``reward`` as one setting (ValueError naming a wrong key or value), its
+    permissions included (:func:`~wisardq.config.settings.permissions`)."""
     return S.parse_assignments(S.with_reward(list(request.settings), request.reward), kind)
+
+
+def other_robot(request: RunRequest, kind: str) -> bool:
+    """``--set knowledge.other_robot=true``: the knowledge file may run on another robot that it can read."""
+    return bool(S.permissions(given_settings(request, kind))[1].get(knowledge.OTHER_ROBOT, False))
 
 
 def preset_name(request: RunRequest, kind: str) -> str:
@@ -240,12 +246,15 @@ def resolve_settings(request: RunRequest, world: World,
     """
     kind = robot_kind(robot_def)
     try:
-        given = given_settings(request, kind)
+        given, permits = S.permissions(given_settings(request, kind))  # permits load the knowledge, never recorded
     except ValueError as e:
         raise UsageError(str(e)) from None
     name, robot, source = preset_name(request, kind), kind, request.knowledge
+    if source is None and (why := S.permission_unused(permits)):
+        raise UsageError(f"--set {S.describe(permits)}: refused: {why}")
+    carry = bool(permits.get(knowledge.OTHER_ROBOT, False))
     if robot == FILE_ROBOT:
-        return file_settings(request, robot_def, name, given)
+        return file_settings(request, robot_def, name, given, carry)
     if why := robot_mismatch(name, robot):
         raise UsageError(why)
     if source is None:
@@ -253,7 +262,9 @@ def resolve_settings(request: RunRequest, world: World,
         if problem is not None:
             raise UsageError(f"--set {S.describe(given)}: refused: {problem}")
         return name, given, S.agent_config(PRESETS[name], given), S.robot_params(given)
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot, robot_file=robot_def.identity)
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=robot, robot_file=robot_def.identity,
+                                                         run_bits=robot_def.pattern_bits,
+                                                         other_robot=carry)  # fmt: skip
     try:
         learned = S.check_mapping(raw, robot)
     except ValueError as e:
@@ -295,10 +306,11 @@ def run_folder_for(request: RunRequest, world: World, resolved: tuple[str, S.Set
                               (config.state_maker, config.learner))  # fmt: skip
 
 
-def file_settings(request: RunRequest, robot_def: RobotDef, name: str,
-                  given: S.Setting) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
+def file_settings(request: RunRequest, robot_def: RobotDef, name: str, given: S.Setting,
+                  carry: bool = False) -> tuple[str, S.Setting, AgentConfig | None, dict[str, Any]]:  # fmt: skip
     """:func:`resolve_settings` for a robot file on the general sensor model: any preset's agent on the file's
-    pattern (issue 27: presets are agent settings); its body is the file's, so ``robot.*`` keys are refused."""
+    pattern (issue 27: presets are agent settings); its body is the file's, so ``robot.*`` keys are refused.
+    ``carry``: knowledge of another robot file may run on it (``--set knowledge.other_robot=true``)."""
     agent_keys, robot_keys = S.split(given)
     if robot_keys:
         raise UsageError(f"--set {S.describe(robot_keys)}: refused: robot {robot_def.name!r} ({robot_def.source}) is "
@@ -316,7 +328,9 @@ def file_settings(request: RunRequest, robot_def: RobotDef, name: str,
         except ValueError as e:
             raise UsageError(f"--set {S.describe(given)}: refused: {e}") from None
         return name, given, config, {}
-    agent, file_preset, raw = knowledge.load_with_origin(source, robot=FILE_ROBOT, robot_file=robot_def.identity)
+    agent, file_preset, raw = knowledge.load_with_origin(source, robot=FILE_ROBOT, robot_file=robot_def.identity,
+                                                         run_bits=robot_def.pattern_bits,
+                                                         other_robot=carry)  # fmt: skip
     try:
         learned = S.check_mapping(raw, FILE_ROBOT)
     except ValueError as e:
@@ -406,9 +420,10 @@ def start(request: RunRequest, robot_def: RobotDef, world_name: str, world: Worl
           stop: StopFlag, cold: ColdStart | None = None) -> RunResult:  # fmt: skip
     """Start a fresh run into ``out`` (whose lock the caller holds) and drive it to the end."""
     label, setting, config, robot_params = resolved
-    session = Session.start(world, robot_kind(robot_def), cycles, [request.seed], preset_name=request.preset,
+    kind = robot_kind(robot_def)
+    session = Session.start(world, kind, cycles, [request.seed], preset_name=request.preset,
                             knowledge_in=[request.knowledge], config=config, robot_params=robot_params,
-                            streamed=True, robot_def=robot_def)  # fmt: skip
+                            streamed=True, robot_def=robot_def, other_robot=other_robot(request, kind))  # fmt: skip
     ahead.finish(session.world.index, session.arrays)
     session.robot_runs[0].preset = label  # from a knowledge file: the preset it was learned with
     source = None if request.knowledge is None else str(request.knowledge)
@@ -417,7 +432,7 @@ def start(request: RunRequest, robot_def: RobotDef, world_name: str, world: Worl
                     trace=bool(request.trace))  # fmt: skip
     if request.trace:
         trace_stream.check_room(next(p for p in out.absolute().parents if p.exists()), cycles,
-                                trace_stream.READING_WIDTH[robot_kind(robot_def)])
+                                trace_stream.READING_WIDTH[kind])
     figures.font(12)  # the figures' font is loaded now: a broken Pillow fails before the run, not after it
     recorder = None
     if request.record is not None:

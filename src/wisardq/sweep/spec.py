@@ -59,6 +59,7 @@ from wisardq.config.settings import (  # the parameter table (shared with ``run 
     agent_config,
     check_setting,
     lookup,
+    permission_unused,
     robot_params,
 )
 from wisardq.config.settings import coerce as _coerce
@@ -357,10 +358,14 @@ def _structure(problems: Problems, data: Any) -> _Document | None:
 
 def _param(r: Problems, path: KeyPath, name: Any, robots: list[SpecRobot]) -> Param | None:
     """The parameter ``name`` if every robot of the sweep takes it (a robot file on the general sensor model
-    takes no ``robot.*`` key: its body is its file's, as ``wisardq run --set`` says)."""
+    takes no ``robot.*`` key: its body is its file's, as ``wisardq run --set`` says; no robot takes a permission
+    such as ``knowledge.other_robot``)."""
     try:
         for robot in robots:
             p = lookup(name, robot.kind)
+            if p.permission:  # a spec's runs start from no knowledge: nothing to permit, and never an axis
+                r.add(path, f"refused: {permission_unused({p.name: None})}")
+                return None
             if robot.kind == FILE_ROBOT and p.section == "robot":
                 d = robot.robot_def
                 assert d is not None

@@ -10,7 +10,9 @@ matches best (forward when the knowledge holds no state at all).
 Knowledge learned on a robot file (wisardq run --robot NAME|FILE.yaml) is judged on that robot
 file's body, its sensor noise seeded from --seed: a built-in robot file is found by the name the
 knowledge records; a user's robot file is given with --robot FILE.yaml, and one that is not the
-robot the knowledge learned on (another name or digest) is refused.
+robot the knowledge learned on (another name or digest) is refused. --set knowledge.other_robot=true
+judges it on another robot all the same, when the agent can read that robot: the same kind (both on
+the general sensor model, or one paper body) and as many pattern bits (docs/robots.md).
 
 With --learning on, the robot still always takes the greedy action, but keeps learning as it goes
 (as a robot running its knowledge does): each start begins from the knowledge as the file holds it,
@@ -29,6 +31,9 @@ from typing import Any
 
 from wisardq.cli import echo
 from wisardq.cli.argtypes import int_in, positive_int, seed
+from wisardq.config import settings as S
+from wisardq.errors import UsageError
+from wisardq.knowledge import OTHER_ROBOT
 from wisardq.loop.evaluate import DEFAULT_RANDOM_STARTS, LEARNING, MAX_STARTS, POLICY, Evaluation, evaluate
 from wisardq.sim.robot_file import builtin_robots
 
@@ -59,6 +64,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--learning", choices=LEARNING, default="frozen",
                    help="frozen (default): nothing is learned; on: the greedy policy keeps learning from each start, "
                    "the file is not written")  # fmt: skip
+    p.add_argument("--set", action="append", dest="settings", metavar="KEY=VALUE",
+                   help=f"a permission to load the knowledge, only {OTHER_ROBOT}=true: judge it on another robot "
+                   "(--robot) of its kind and pattern length")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the evaluation as JSON")
     p.set_defaults(func=run)
 
@@ -85,7 +93,12 @@ def summary(ev: Evaluation) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        permits = S.parse_permissions(args.settings, "wisardq eval")
+    except ValueError as e:
+        raise UsageError(str(e)) from None
     ev = evaluate(args.knowledge, world=args.world, cycles=args.cycles, random_starts=args.random_starts,
-                  seed=args.seed, robot=args.robot, learning=args.learning)  # fmt: skip
+                  seed=args.seed, robot=args.robot, learning=args.learning,
+                  other_robot=bool(permits.get(OTHER_ROBOT, False)))  # fmt: skip
     echo(json.dumps(ev.to_dict(), indent=1) if args.json else summary(ev))
     return 0

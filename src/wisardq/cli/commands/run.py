@@ -8,7 +8,9 @@ spec (docs/sweeps.md), e.g. ``--set qlearning.epsilon=0 --set robot.spin_deg=45`
 the settings are recorded in metrics.json and knowledge.json. A run from ``--knowledge FILE``
 keeps the agent the file holds: its preset and settings carry over (robot.* ones apply to the
 robot again), ``--set`` may change robot.* keys only, and an agent key or a ``--preset`` that
-contradicts the file is refused. ``--resume`` keeps the settings the run was started with.
+contradicts the file is refused. It runs on the robot it was learned on; ``--set
+knowledge.other_robot=true`` (a permission, never recorded) lets it run on another robot of its kind
+and pattern length (docs/robots.md). ``--resume`` keeps the settings the run was started with.
 
 Ctrl-C (SIGINT) or SIGTERM stops a run between two chunks: it saves a checkpoint into the run
 folder (or ``.DIR.replacing`` when it replaces one) and exits 130 or 143; ``--resume DIR`` finishes

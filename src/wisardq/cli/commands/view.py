@@ -19,8 +19,10 @@ from typing import Any
 from wisardq.cli import echo
 from wisardq.cli.argtypes import positive_int, seed
 from wisardq.cli.recording import CompileNotice, add_record_arguments, record_spec
+from wisardq.config import settings as S
 from wisardq.config.presets import FILE_ROBOT, PRESETS
 from wisardq.errors import UsageError
+from wisardq.knowledge import OTHER_ROBOT
 from wisardq.loop.session import DEFAULT_WORLD, resolve_world
 from wisardq.sim.robot_file import builtin_robots, load_robot
 
@@ -37,6 +39,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--cycles", type=positive_int, help="cycles to run (default 500 for sonar13, 250 for ev3)")
     p.add_argument("--seed", type=seed, default=0)
     p.add_argument("--knowledge", metavar="FILE", help="start from a knowledge file")
+    p.add_argument("--set", action="append", dest="settings", metavar="KEY=VALUE",
+                   help=f"a permission to load the knowledge, only {OTHER_ROBOT}=true: run it on another robot of its "
+                   "kind and pattern length (docs/robots.md)")  # fmt: skip
     p.add_argument("--speed", type=positive_int, default=1, help="cycles per drawn frame (default 1)")
     p.add_argument("--fps", type=positive_int, default=30, help="frames per second at most (default 30)")
     p.add_argument("--size", type=positive_int, default=800, help="window size in pixels (default 800)")
@@ -76,6 +81,12 @@ def run(args: argparse.Namespace) -> int:
         spec.check()
     if not args.screenshot and spec is None:
         no_window("view")
+    try:
+        permits = S.parse_permissions(args.settings, "wisardq view")
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if args.knowledge is None and (why := S.permission_unused(permits)):
+        raise UsageError(f"--set {S.describe(permits)}: refused: {why}")
     robot_def = load_robot(args.robot)
     kind = robot_def.builtin_kind or FILE_ROBOT
     world = resolve_world(args.world or DEFAULT_WORLD[kind])
@@ -84,7 +95,8 @@ def run(args: argparse.Namespace) -> int:
         notice.begin()
     try:
         live = LiveRun(world, kind, args.seed, preset_name=args.preset, knowledge_in=args.knowledge,
-                       cycles=args.cycles, robot_def=robot_def)  # fmt: skip
+                       cycles=args.cycles, robot_def=robot_def,
+                       other_robot=bool(permits.get(OTHER_ROBOT, False)))  # fmt: skip
         if spec is None and not args.screenshot:
             notice.end()
             return window(args, world, live, robot_def.name)
