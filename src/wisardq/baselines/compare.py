@@ -5,6 +5,12 @@ in ev3-arena for 250 cycles (§VI); every run starts at the world's start pose a
 from nothing, as in the paper (env2 here starts fresh, not from env1's knowledge, so that every
 method faces the same task). Seed s seeds the learners exactly as ``wisardq run --seed s`` does.
 
+A robot file runs instead of the paper's robot when ``run_all`` is given one (``wisardq compare --robot``):
+a Table 1 / Table 4 file on its paper body runs that body's tasks with every method; a file on the general
+sensor model runs in the worlds given for :data:`FILE_CYCLES` cycles (the 13-sonar task's length) through
+``wisardq/RobotFile-v0``, every method rewarded by the table of the robot's default preset (nav), which its
+agent learns with; the methods that read the paper bodies' readings do not run there (:func:`cannot_run`).
+
 Per run: hit rate (blocked forward moves per cycle), share of cycles that were free forward moves,
 coverage (free 0.25 m cells the centre entered, :func:`wisardq.output.metrics.coverage`'s rule), states,
 bytes of the learned model, and wall time of the run.
@@ -21,11 +27,23 @@ import numpy as np
 
 from wisardq.baselines.episode import RunFigures, run_policy
 from wisardq.baselines.policies import POLICIES
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT
+from wisardq.loop.session import DEFAULT_CYCLES
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World, load_world
 
 PAPER_TASKS: tuple[tuple[str, str, int], ...] = (("env1", "sonar13", 500), ("env2", "sonar13", 500),
                                                  ("ev3-arena", "ev3", 250))  # fmt: skip
 METHODS = ("autowisard-q", "tabular-q", "reactive", "random", "dqn")
+FILE_CYCLES = DEFAULT_CYCLES[FILE_ROBOT]  # a robot file's task on the general sensor model: 500 cycles, as sonar13's
+# Why a method cannot run a robot file on the general sensor model (it reads what only the paper bodies have).
+FILE_SKIPS = {
+    "reactive": "its rules read the paper bodies' ranges (13 sonars, or the EV3's ultrasonic and bumpers)",
+    "dqn": "it runs on SonarRobot-v0's 13 sonar ranges (a Table 1 body; wisardq.baselines.dqn)",
+}
+# The paper's tasks, as the table's introduction says them.
+PAPER_SETUP = ("each run learns online from nothing for the paper's cycles (env1, env2: 13-sonar robot, 500 cycles; "
+               "ev3-arena: EV3, 250 cycles), from the world's start pose, with the paper's rewards (Tables 2 and 5)")
 SECTION = "baselines"  # the generated section of --out (wisardq.output.docsection)
 METRICS = (
     ("hit_rate", "hit rate", "{:.3f}"),
@@ -46,34 +64,63 @@ def dqn_available() -> bool:
     return True
 
 
+def cannot_run(method: str, kind: str) -> str | None:
+    """Why ``method`` does not run a robot of ``kind`` (None: it does): DQN runs the sonar robot only, and on a
+    robot file on the general sensor model (kind ``"file"``) neither DQN nor the reactive rules run."""
+    if kind == FILE_ROBOT:
+        return FILE_SKIPS.get(method)
+    if method == "dqn" and kind != "sonar13":
+        return FILE_SKIPS["dqn"]
+    return None
+
+
+def setup_text(robot: RobotDef, cycles: int) -> str:
+    """What a robot file's runs are, for the table's introduction (as :data:`PAPER_SETUP` for the paper's)."""
+    where = f"robot `{robot.name}` ({robot.digest})"  # the command line above names its file
+    if robot.builtin_kind is None:
+        return (f"each run learns online from nothing for {cycles} cycles (the 13-sonar task's length) on {where}, "
+                f"on the general sensor model: its {robot.pattern_bits}-bit pattern through `wisardq/RobotFile-v0`, "
+                "its noise seeded as `wisardq run --seed S` seeds it, from the world's start pose, with the reward "
+                f"table of its default preset `{DEFAULT_PRESET[FILE_ROBOT]}`")  # fmt: skip
+    table = "Table 2" if robot.builtin_kind == "sonar13" else "Table 5"
+    return (f"each run learns online from nothing for the paper's {cycles} cycles on {where}: the paper's "
+            f"{robot.builtin_kind} encoder on the file's body, from the world's start pose, with the paper's "
+            f"rewards ({table})")  # fmt: skip
+
+
 def run_all(
     seeds: list[int],
     tasks: tuple[tuple[str, str, int], ...] = PAPER_TASKS,
     methods: tuple[str, ...] = METHODS,
     progress: Callable[[str], None] | None = None,
+    robot: RobotDef | None = None,
 ) -> list[RunFigures]:
-    """Every method on every task for every seed. DQN runs only on the sonar robot (SonarRobot-v0)."""
+    """Every method on every task for every seed, on the paper's robot of each task's kind or on ``robot``'s
+    body (a task's kind is then the file's, :func:`wisardq.output.single_run.robot_kind`). A method that cannot
+    run a task's robot (:func:`cannot_run`: DQN but on the sonar robot) is left out of that task."""
     out: list[RunFigures] = []
     for world_name, kind, cycles in tasks:
         world = load_world(world_name)
         for m in methods:
-            if m == "dqn" and kind != "sonar13":
+            if cannot_run(m, kind) is not None:
                 continue
             if progress is not None:
-                progress(f"{m} on {world_name} ({kind}, {cycles} cycles) x {len(seeds)} seeds")
-            out.extend(_runs(m, world, kind, cycles, seeds))
+                progress(f"{m} on {world_name} ({kind if robot is None else robot.name}, {cycles} cycles) x "
+                         f"{len(seeds)} seeds")  # fmt: skip
+            out.extend(_runs(m, world, kind, cycles, seeds, robot))
     return out
 
 
-def _runs(method: str, world: World, kind: str, cycles: int, seeds: list[int]) -> list[RunFigures]:
+def _runs(method: str, world: World, kind: str, cycles: int, seeds: list[int],
+          robot: RobotDef | None) -> list[RunFigures]:  # fmt: skip
     if method == "dqn":
         from wisardq.baselines.dqn import run_dqn
 
-        run_dqn(world, cycles, 0, timesteps=cycles // 10)  # warm up torch before timing
-        return [run_dqn(world, cycles, s) for s in seeds]
+        run_dqn(world, cycles, 0, timesteps=cycles // 10, robot=robot)  # warm up torch before timing
+        return [run_dqn(world, cycles, s, robot=robot) for s in seeds]
     cls = POLICIES[method]
-    run_policy(cls, world, kind, 5, 0)  # compile / load the kernels before timing
-    return [run_policy(cls, world, kind, cycles, s) for s in seeds]
+    run_policy(cls, world, kind, 5, 0, robot=robot)  # compile / load the kernels before timing
+    return [run_policy(cls, world, kind, cycles, s, robot=robot) for s in seeds]
 
 
 def summarise(rows: list[RunFigures]) -> list[dict[str, Any]]:
@@ -103,14 +150,14 @@ def _cell(stat: dict[str, float] | None, fmt: str) -> str:
     return f"{fmt.format(stat['mean'])} ± {fmt.format(stat['std'])}"
 
 
-def markdown(summary: list[dict[str, Any]], seeds: list[int], command: str, notes: list[str], plot: str | None) -> str:
+def markdown(summary: list[dict[str, Any]], seeds: list[int], command: str, notes: list[str], plot: str | None,
+             setup: str = PAPER_SETUP) -> str:  # fmt: skip
+    """The baselines section; ``setup`` says what the runs are (:func:`setup_text` for a robot file's)."""
     lines = [
         "# How AutoWiSARD + Q-learning compares with other controllers",
         "",
         f"Generated by `{command}`. Every figure is the mean ± standard deviation over seeds "
-        f"{seeds[0]}..{seeds[-1]} ({len(seeds)} runs); each run learns online from nothing for the paper's "
-        "cycles (env1, env2: 13-sonar robot, 500 cycles; ev3-arena: EV3, 250 cycles), from the world's start "
-        "pose, with the paper's rewards (Tables 2 and 5). See `wisardq.baselines.compare` for the rules.",
+        f"{seeds[0]}..{seeds[-1]} ({len(seeds)} runs); {setup}. See `wisardq.baselines.compare` for the rules.",
         "",
         "- **hit rate**: blocked forward moves per cycle (lower is better);",
         "- **forward share**: cycles that were a free forward move (higher: more wandering, less spinning);",
@@ -137,7 +184,8 @@ def markdown(summary: list[dict[str, Any]], seeds: list[int], command: str, note
     return "\n".join(lines)
 
 
-def plot(path: Path, summary: list[dict[str, Any]]) -> None:
+def plot(path: Path, summary: list[dict[str, Any]], on: str = "the paper's tasks") -> None:
+    """The bar charts of the summary, titled "Controllers on ``on``"."""
     from matplotlib.figure import Figure
 
     worlds = list(dict.fromkeys(d["world"] for d in summary))
@@ -161,7 +209,7 @@ def plot(path: Path, summary: list[dict[str, Any]]) -> None:
         if key == "model_bytes":
             ax.set_yscale("log")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle("Controllers on the paper's tasks: mean ± std over seeds")
+    fig.suptitle(f"Controllers on {on}: mean ± std over seeds")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)

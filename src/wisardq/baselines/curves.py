@@ -3,7 +3,9 @@
 ``wisardq compare --presets paper-sim,nav --cycles N`` runs every preset (with any ``--set``
 settings) for N cycles on every seed, all seeds of a preset in one compiled call
 (:func:`wisardq.loop.session.simulate_batch`), and cuts each run into consecutive blocks of ``block``
-cycles (the last one shorter when ``block`` does not divide N). Per block and seed:
+cycles (the last one shorter when ``block`` does not divide N). Each preset runs on its own paper robot,
+or on the robot ``--robot`` names (a robot file too), with the agent and body ``wisardq run --robot R
+--preset P --set ...`` gives it (:func:`plan`). Per block and seed:
 
 - **hit rate**: blocked forward moves per cycle of the block;
 - **forward share**: cycles of the block that were a free forward move (as in metrics.json).
@@ -22,10 +24,15 @@ from typing import Any
 
 import numpy as np
 
-from wisardq.config.presets import PRESETS
-from wisardq.config.settings import Setting, agent_config, robot_params
+from wisardq.baselines.episode import robot_record
+from wisardq.config.presets import FILE_ROBOT, PRESETS, AgentConfig
+from wisardq.config.settings import Setting
+from wisardq.errors import UsageError
 from wisardq.loop.session import DEFAULT_WORLD, resolve_world, simulate_batch
+from wisardq.output.single_run import RunRequest, resolve_settings, robot_kind
 from wisardq.robot import FORWARD
+from wisardq.sim.robot_file import RobotDef, load_robot
+from wisardq.sim.world import World
 
 BAND = (2.5, 97.5)  # percent: the band holds the middle 95 % of seeds
 FIGURES = (("hit_rate", "hit rate"), ("forward_share", "forward share"))
@@ -45,6 +52,7 @@ class Curves:
     hit_rate: np.ndarray
     forward_share: np.ndarray
     states: list[int] = field(default_factory=list)  # states at the end, per seed
+    robot_file: dict[str, Any] | None = None  # a robot file's record (episode.robot_record); None: a paper robot
 
     def stats(self, name: str) -> dict[str, list[float]]:
         v = getattr(self, name)
@@ -78,31 +86,61 @@ def block_figures(
     return hr, fs
 
 
-def run_presets(
-    presets: list[str],
-    seeds: list[int],
-    cycles: int,
-    block: int,
-    worlds: list[str] | None = None,
-    setting: Setting | None = None,
-) -> list[Curves]:
-    """Every preset in every world (default: the preset's robot's default world) for every seed."""
-    setting = setting or {}
+@dataclass(frozen=True)
+class Plan:
+    """One preset in one world on one robot: the agent and the body parameters ``wisardq run`` gives it."""
+
+    preset: str
+    world: World
+    robot: RobotDef
+    config: AgentConfig
+    robot_params: dict[str, Any]
+
+
+def plan(presets: list[str], worlds: list[str] | None, robot: str | None, settings: list[str] | None,
+         reward: str | None) -> tuple[list[Plan], Setting]:  # fmt: skip
+    """Every preset in every world (default: the robot's default world) on ``robot`` (a built-in robot's name or a
+    robot file; None: each preset's paper robot), resolved by :func:`wisardq.output.single_run.resolve_settings`
+    as ``wisardq run --robot R --preset P --set ... --reward ...`` resolves it: a robot file on the general sensor
+    model gets the preset's agent on its pattern and refuses ``robot.*`` keys. Returns the plans and the settings.
+
+    :raises UsageError: a preset that cannot run the robot, a refused setting or an unknown world, before any work.
+    """
+    out: list[Plan] = []
+    setting: Setting = {}
+    loaded: dict[str, RobotDef] = {}
+    for name in presets:
+        text = robot or PRESETS[name].robot
+        if text == FILE_ROBOT:
+            raise UsageError(f"preset {name!r} is for robot files on the general sensor model: name one with --robot "
+                             "(e.g. --robot sonar13-fine)")  # fmt: skip
+        if text not in loaded:
+            loaded[text] = load_robot(text)
+        robot_def = loaded[text]
+        for wname in worlds or [DEFAULT_WORLD[robot_kind(robot_def)]]:
+            world = resolve_world(wname)
+            request = RunRequest(world=wname, robot=text, preset=name, settings=tuple(settings or ()), reward=reward)
+            _, setting, config, params = resolve_settings(request, world, robot_def)
+            assert config is not None  # a fresh run (no knowledge file) always has its configuration
+            out.append(Plan(name, world, robot_def, config, params))
+    return out, setting
+
+
+def run_presets(plans: list[Plan], seeds: list[int], cycles: int, block: int) -> list[Curves]:
+    """Every plan (:func:`plan`) for every seed."""
     out = []
     blocks = blocks_of(cycles, block)
-    for name in presets:
-        base = PRESETS[name]
-        kind = base.robot
-        for wname in worlds or [DEFAULT_WORLD[kind]]:
-            world = resolve_world(wname)
-            runs = simulate_batch(world, kind, cycles, seeds, preset_name=name, config=agent_config(base, setting),
-                                  robot_params=robot_params(setting))  # fmt: skip
-            figs = [block_figures(r.trace.actions, r.trace.hits, blocks) for r in runs]
-            out.append(Curves(
-                preset=name, robot=kind, world=world.name, cycles=cycles, blocks=blocks, seeds=list(seeds),
-                hit_rate=np.array([h for h, _ in figs]), forward_share=np.array([f for _, f in figs]),
-                states=[int(r.agent.n_states) for r in runs],
-            ))  # fmt: skip
+    for p in plans:
+        runs = simulate_batch(p.world, robot_kind(p.robot), cycles, seeds, preset_name=p.preset, config=p.config,
+                              robot_params=p.robot_params, robot_def=p.robot)  # fmt: skip
+        figs = [block_figures(r.trace.actions, r.trace.hits, blocks) for r in runs]
+        d = p.robot
+        out.append(Curves(
+            preset=p.preset, robot=d.name, world=p.world.name, cycles=cycles, blocks=blocks, seeds=list(seeds),
+            hit_rate=np.array([h for h, _ in figs]), forward_share=np.array([f for _, f in figs]),
+            states=[int(r.agent.n_states) for r in runs],
+            robot_file=None if d.paper else robot_record(d),
+        ))  # fmt: skip
     return out
 
 
@@ -136,6 +174,7 @@ def markdown(curves: list[Curves], command: str, setting: Setting, plot: str | N
         "--set` and sweep specs, docs/sweeps.md). Only this section is rewritten; `wisardq compare` without "
         "`--presets` rewrites the baselines above and keeps it.",
         "",
+        *robot_files_text(curves),
         "| preset | robot | world | hit rate, first block | hit rate, last block | hit rate, whole run "
         "| forward share, first block | forward share, last block | forward share, whole run | states at the end |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -163,6 +202,22 @@ def markdown(curves: list[Curves], command: str, setting: Setting, plot: str | N
     return "\n".join(lines) + "\n"
 
 
+def robot_files_text(curves: list[Curves]) -> list[str]:
+    """A paragraph (and its blank line) naming the robot files the presets ran on; none for the paper robots."""
+    files = list({c.robot_file["digest"]: c.robot_file for c in curves if c.robot_file is not None}.values())
+    if not files:
+        return []
+    lines = []
+    for f in files:
+        how = ("on the general sensor model: the preset's agent reads the file's pattern, its AutoWiSARD sized to the "
+               "pattern bits, and `robot.*` keys are refused (change the file instead)" if f["encoding"] not in
+               ("table1", "table4") else f"the file's body under the preset's, with the preset's "
+               f"{f['encoding'].replace('table', 'Table ')} encoder")  # fmt: skip
+        lines += [f"Robot `{f['name']}` ({f['pattern_bits']} pattern bits, {f['digest']}; the command line names its "
+                  f"file): every preset runs it as `wisardq run --robot FILE --preset P --set ...` does, {how}.", ""]
+    return lines
+
+
 def as_dict(curves: list[Curves], command: str, setting: Setting) -> dict[str, Any]:
     return {
         "command": command,
@@ -177,6 +232,7 @@ def as_dict(curves: list[Curves], command: str, setting: Setting) -> dict[str, A
                 "seeds": c.seeds,
                 "blocks": [list(b) for b in c.blocks],
                 "states": c.states,
+                **({"robot_file": c.robot_file} if c.robot_file is not None else {}),
                 **{k: {**c.stats(k), "per_seed": getattr(c, k).tolist()} for k, _ in FIGURES},
             }
             for c in curves

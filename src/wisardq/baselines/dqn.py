@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from wisardq.baselines.episode import RunFigures, figures, make_env
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World
 
 DQN_KWARGS: dict[str, Any] = {
@@ -33,8 +34,11 @@ DQN_KWARGS: dict[str, Any] = {
 }
 
 
-def run_dqn(world: World | str, cycles: int, seed: int, timesteps: int | None = None) -> RunFigures:
+def run_dqn(world: World | str, cycles: int, seed: int, timesteps: int | None = None,
+            robot: RobotDef | None = None) -> RunFigures:  # fmt: skip
     """Train DQN for ``timesteps`` (default ``cycles``) steps; the figures of its first ``cycles`` cycles.
+
+    ``robot``: a Table 1 robot file whose body SonarRobot-v0 takes (``robot=``; None: the paper's).
 
     :raises ImportError: Stable-Baselines3 or torch is not installed (``pip install 'wisardq[baselines]'``).
     """
@@ -65,10 +69,10 @@ def run_dqn(world: World | str, cycles: int, seed: int, timesteps: int | None = 
                 self.poses.append(info["pose"])
             return obs, r, term, trunc, info
 
-    env = Recorder(make_env(world, "sonar13", cycles))
+    env = Recorder(make_env(world, "sonar13", cycles, robot))
     start = time.perf_counter()
     model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **DQN_KWARGS)
     model.learn(total_timesteps=timesteps if timesteps is not None else cycles)
     wall = time.perf_counter() - start
     size = sum(p.numel() * p.element_size() for p in model.q_net.parameters())
-    return figures("dqn", env, seed, env.poses, env.actions, env.hits, None, int(size), wall)
+    return figures("dqn", env, seed, env.poses, env.actions, env.hits, None, int(size), wall, robot)

@@ -14,8 +14,10 @@ from typing import Any
 import numpy as np
 
 from wisardq.baselines.policies import Policy
+from wisardq.config.presets import DEFAULT_PRESET, FILE_ROBOT
 from wisardq.output.metrics import COVERAGE_CELL_M
 from wisardq.robot import FORWARD
+from wisardq.sim.robot_file import RobotDef
 from wisardq.sim.world import World, coverage_cells
 
 
@@ -34,13 +36,26 @@ class RunFigures:
     wall_s: float
 
 
-def make_env(world: World | str, kind: str, cycles: int) -> Any:
+def make_env(world: World | str, kind: str, cycles: int, robot: RobotDef | None = None) -> Any:
+    """The environment of a run: the paper's body of ``kind``, or ``robot``'s (a Table 1 / Table 4 file on that
+    body; for kind ``"file"``, a robot file on the general sensor model, rewarded by its default preset's table,
+    which its agent learns with)."""
     from gymnasium.wrappers import TimeLimit
 
-    from wisardq.envs import EV3RobotEnv, SonarRobotEnv
+    from wisardq.envs import EV3RobotEnv, RobotFileEnv, SonarRobotEnv
 
+    if kind == FILE_ROBOT:
+        if robot is None:
+            raise ValueError("a robot of kind 'file' needs its robot file")
+        return TimeLimit(RobotFileEnv(robot, world, preset=DEFAULT_PRESET[FILE_ROBOT]), max_episode_steps=cycles)
     cls = SonarRobotEnv if kind == "sonar13" else EV3RobotEnv
-    return TimeLimit(cls(world), max_episode_steps=cycles)
+    return TimeLimit(cls(world) if robot is None else cls(world, robot=robot), max_episode_steps=cycles)
+
+
+def robot_record(robot: RobotDef) -> dict[str, Any]:
+    """What the raw output records of a robot file a comparison ran: its name, file, digest, encoding, pattern bits."""
+    return {"name": robot.name, "source": robot.source, "digest": robot.digest, "encoding": robot.encoding,
+            "pattern_bits": robot.pattern_bits}  # fmt: skip
 
 
 def coverage_of(world: World, radius: float, poses: np.ndarray) -> float:
@@ -56,27 +71,33 @@ def coverage_of(world: World, radius: float, poses: np.ndarray) -> float:
 
 
 def figures(method: str, env: Any, seed: int, poses: list[np.ndarray], actions: list[int], hits: list[bool],
-            states: int | None, model_bytes: int, wall_s: float) -> RunFigures:  # fmt: skip
+            states: int | None, model_bytes: int, wall_s: float,
+            robot: RobotDef | None = None) -> RunFigures:  # fmt: skip
+    """The figures of one run; ``robot`` (the robot file it ran, None: the paper's robot) names its robot."""
+    from wisardq.envs import RobotFileEnv
+
     u = env.unwrapped
     a, h = np.asarray(actions), np.asarray(hits, dtype=bool)
+    radius = u.body.radius_m if isinstance(u, RobotFileEnv) else u.cfg.robot.radius_m
     return RunFigures(
-        method=method, world=u.world.name, robot=u.KIND, seed=seed, cycles=int(a.size),
+        method=method, world=u.world.name, robot=u.KIND if robot is None else robot.name, seed=seed, cycles=int(a.size),
         hit_rate=float(h.mean()), forward_share=float(((a == FORWARD) & ~h).mean()),
-        coverage=coverage_of(u.world, u.cfg.robot.radius_m, np.asarray(poses)), states=states,
+        coverage=coverage_of(u.world, radius, np.asarray(poses)), states=states,
         model_bytes=int(model_bytes), wall_s=wall_s,
     )  # fmt: skip
 
 
 def run_policy(policy_cls: type[Policy], world: World | str, kind: str, cycles: int, seed: int,
-               window: int | None = None) -> RunFigures:  # fmt: skip
+               window: int | None = None, robot: RobotDef | None = None) -> RunFigures:  # fmt: skip
     """One run of ``cycles`` cycles: the policy acts and learns online from the first reading.
 
-    With ``window``, the figures are those of the last ``window`` cycles only.
+    With ``window``, the figures are those of the last ``window`` cycles only. ``robot``: the robot file the
+    run's body is built from (:func:`make_env`; None: the paper's robot of ``kind``).
     """
-    env = make_env(world, kind, cycles)
+    env = make_env(world, kind, cycles, robot)
     obs, info = env.reset(seed=seed)
     start = time.perf_counter()
-    policy = policy_cls(kind, seed)
+    policy = policy_cls(kind, seed) if robot is None else policy_cls(kind, seed, robot=robot)
     policy.start(obs, info)
     poses, actions, hits = [info["pose"]], [], []
     truncated = False
@@ -91,4 +112,5 @@ def run_policy(policy_cls: type[Policy], world: World | str, kind: str, cycles: 
     wall = time.perf_counter() - start
     if window is not None:
         poses, actions, hits = poses[-window - 1 :], actions[-window:], hits[-window:]
-    return figures(policy_cls.name, env, seed, poses, actions, hits, policy.n_states, policy.model_bytes(), wall)
+    return figures(policy_cls.name, env, seed, poses, actions, hits, policy.n_states, policy.model_bytes(), wall,
+                   robot)  # fmt: skip

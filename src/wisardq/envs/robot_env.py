@@ -22,7 +22,7 @@ from wisardq.loop.rollout import body_row, robot_rows
 from wisardq.rl.rewards import NO_SPIN, TABLE2_SIM, TABLE5_EV3, RewardTable
 from wisardq.robot import ACTIONS, NO_ECHO_CM
 from wisardq.sim.robot import SimRobot
-from wisardq.sim.robot_file import load_robot
+from wisardq.sim.robot_file import RobotDef, load_robot
 from wisardq.sim.world import FREE_POSE_TRIES, World, WorldError, load_world
 
 from .kernels import sense_one, step_one
@@ -76,10 +76,11 @@ def preset_task(kind: str, name: str) -> tuple[dict[str, Any], RewardTable, floa
     return preset_body(name), cfg.rewards, float(cfg.encoder.threshold)
 
 
-def paper_file_body(kind: str, robot: str | Path) -> dict[str, Any]:
-    """The SimRobot keywords of a robot file with this env's paper body and encoder (Table 1 or 4); a file of
-    the other kind, or on the general sensor model, is refused naming the env that runs it (issue 27)."""
-    robot_def = load_robot(robot)
+def paper_file_body(kind: str, robot: str | Path | RobotDef) -> dict[str, Any]:
+    """The SimRobot keywords of a robot file (a path, a built-in's name, or one loaded) with this env's paper body
+    and encoder (Table 1 or 4); a file of the other kind, or on the general sensor model, is refused naming the
+    env that runs it (issue 27)."""
+    robot_def = robot if isinstance(robot, RobotDef) else load_robot(robot)
     other = robot_def.builtin_kind
     if other != kind:
         where = (f"wisardq/{'EV3Robot' if other == 'ev3' else 'SonarRobot'}-v0" if other is not None
@@ -105,7 +106,7 @@ class RobotConfig:
         random_start: bool,
         robot_params: dict[str, Any],
         preset_name: str | None = None,
-        robot: str | Path | None = None,
+        robot: str | Path | RobotDef | None = None,
     ) -> None:
         if observation not in OBSERVATIONS:
             raise ValueError(f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}")
@@ -180,7 +181,7 @@ class _RobotEnv(gym.Env[np.ndarray, np.int64]):
         random_start: bool = False,
         render_mode: str | None = None,
         preset: str | None = None,
-        robot: str | Path | None = None,
+        robot: str | Path | RobotDef | None = None,
         step_m: float | None = None,
         spin_deg: float | None = None,
         radius_m: float | None = None,

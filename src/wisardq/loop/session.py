@@ -244,14 +244,16 @@ def simulate_batch(
     robot_params: dict[str, Any] | None = None,
     on_cycle: Callable[[int], None] | None = None,
     chunk: int = 5_000,
+    robot_def: RobotDef | None = None,
 ) -> list[Run]:
     """One run per seed, all robots advanced together by the fused, parallel rollout kernel.
 
     ``knowledge_in[b]`` (if given) is the knowledge robot b starts from. ``on_cycle(done)`` is
-    called after each chunk with the number of cycles done so far (for progress bars).
+    called after each chunk with the number of cycles done so far (for progress bars). ``robot_def``:
+    the robot file the robots are built from, as :meth:`Session.start` takes it.
     """
     session = Session.start(world, robot_kind, cycles, seeds, preset_name=preset_name, knowledge_in=knowledge_in,
-                            config=config, robot_params=robot_params)  # fmt: skip
+                            config=config, robot_params=robot_params, robot_def=robot_def)  # fmt: skip
     while not session.finished:
         done = session.advance(chunk)
         if on_cycle is not None:
