@@ -143,7 +143,8 @@ def test_bad_values_and_places_of_the_key_are_exit_2(learned, tmp_path, capsys):
 def test_compare_refuses_the_key(tmp_path, capsys):
     assert main(["compare", "--presets", "paper-sim", "--cycles", "60", "--seeds", "1", "--out",
                  str(tmp_path / "c.md"), "--set", KEY]) == 2  # fmt: skip
-    assert "refused for preset paper-sim: knowledge.other_robot permits how" in capsys.readouterr().err
+    assert "--presets paper-sim: --set knowledge.other_robot=true: refused: knowledge.other_robot permits how" \
+        in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
 
 
