@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from robot_files import MINIMAL_ROBOT
+from stop_flags import StopAfter
 from wisardq.cli import main
 from wisardq.errors import SpecError
 from wisardq.sim.robot_file import ROBOTS_DIR, load_robot
@@ -205,24 +206,6 @@ def test_view_with_the_key_runs_the_knowledge_on_the_other_robot(learned, tmp_pa
     assert "cycles 5" in capsys.readouterr().out and Path(png).read_bytes()[:4] == b"\x89PNG"
 
 
-class StopAfterFirstChunk:
-    """A StopFlag that asks for a stop after the first chunk (wisardq.output.single_run.StopFlag)."""
-
-    def __init__(self) -> None:
-        self.asked = 0
-
-    def __enter__(self) -> StopAfterFirstChunk:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    @property
-    def requested(self) -> bool:
-        self.asked += 1
-        return self.asked > 1
-
-
 def test_a_stopped_run_on_the_other_robot_resumes_exactly(learned, tmp_path):
     """The checkpoint's knowledge is the run's robot's (the permission is not in its settings): --resume needs
     no key and finishes the run as if it had never stopped."""
@@ -232,6 +215,6 @@ def test_a_stopped_run_on_the_other_robot_resumes_exactly(learned, tmp_path):
             "seed": 3}  # fmt: skip
     assert run_to_folder(RunRequest(**args, out=tmp_path / "whole")).status == "finished"
     cut = RunRequest(**args, out=tmp_path / "cut", checkpoint_every=100)
-    assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
+    assert run_to_folder(cut, StopAfter(1)).status == "stopped"
     assert resume_folder(tmp_path / "cut").status == "finished"
     assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from stop_flags import StopAfter
 from wisardq.cli import main
 from wisardq.sim.robot_file import ROBOTS_DIR, load_robot
 
@@ -94,24 +95,6 @@ def test_a_bad_robot_is_exit_2_naming_it_and_writes_nothing(tmp_path, capsys, ba
         assert f"{robot}:" in err and "encoding.levels" in err
 
 
-class StopAfterFirstChunk:
-    """A StopFlag that asks for a stop after the first chunk (wisardq.output.single_run.StopFlag)."""
-
-    def __init__(self) -> None:
-        self.asked = 0
-
-    def __enter__(self) -> StopAfterFirstChunk:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    @property
-    def requested(self) -> bool:
-        self.asked += 1
-        return self.asked > 1
-
-
 def test_a_stopped_run_of_a_robot_file_resumes_on_it_exactly(tmp_path):
     from wisardq.output.single_run import RunRequest, resume_folder, run_to_folder
 
@@ -119,7 +102,7 @@ def test_a_stopped_run_of_a_robot_file_resumes_on_it_exactly(tmp_path):
     whole = RunRequest(robot=bot, cycles=300, seed=2, out=tmp_path / "whole")
     assert run_to_folder(whole).status == "finished"
     cut = RunRequest(robot=bot, cycles=300, seed=2, out=tmp_path / "cut", checkpoint_every=100)
-    assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
+    assert run_to_folder(cut, StopAfter(1)).status == "stopped"
     assert resume_folder(tmp_path / "cut").status == "finished"
     assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()
 
@@ -168,7 +151,7 @@ def test_a_stopped_sonar13_fine_run_resumes_exactly(tmp_path):
     whole = RunRequest(robot="sonar13-fine", cycles=300, seed=4, out=tmp_path / "whole")
     assert run_to_folder(whole).status == "finished"
     cut = RunRequest(robot="sonar13-fine", cycles=300, seed=4, out=tmp_path / "cut", checkpoint_every=100)
-    assert run_to_folder(cut, StopAfterFirstChunk()).status == "stopped"
+    assert run_to_folder(cut, StopAfter(1)).status == "stopped"
     assert resume_folder(tmp_path / "cut").status == "finished"
     assert (tmp_path / "cut" / "knowledge.json").read_bytes() == (tmp_path / "whole" / "knowledge.json").read_bytes()
 

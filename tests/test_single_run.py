@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from stop_flags import StopAfter
 from wisardq.cli import build_parser, main
 from wisardq.cli.commands.run import request
 from wisardq.errors import UsageError
@@ -24,25 +25,6 @@ def reference(tmp_path_factory) -> Path:
     assert main(["run", "--cycles", str(CYCLES), "--seed", "3", "--set", "qlearning.gamma=0.8", "--out", str(out),
                  "--quiet"]) == 0  # fmt: skip
     return out
-
-
-class StopAfter:
-    """A StopFlag that asks for a stop once ``chunks`` chunks have run."""
-
-    def __init__(self, chunks: int) -> None:
-        self.asked, self.chunks, self.entered = 0, chunks, 0
-
-    def __enter__(self) -> StopAfter:
-        self.entered += 1
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        return None
-
-    @property
-    def requested(self) -> bool:
-        self.asked += 1
-        return self.asked > self.chunks
 
 
 def test_a_request_runs_to_the_folder_the_command_writes(tmp_path, reference):
