@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench reproduce clean java-test
+.PHONY: run test lint bench reproduce clean java-test typecheck
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -19,10 +19,18 @@ run: $(STAMP)
 	$(VENV)/bin/wisardq run --world env1 --preset paper-sim --out runs/env1 --overwrite
 
 ## test: lint, type check and the whole test suite (the Java controller's JUnit tests included)
-test: $(STAMP) java-test
-	$(VENV)/bin/ruff check src tests benchmarks
-	$(VENV)/bin/mypy
+test: lint
+	# the JUnit tests and mypy each keep one core busy, so they run side by side (issue 24, item 6)
+	$(MAKE) --no-print-directory -j2 --output-sync=target java-test typecheck
 	$(VENV)/bin/pytest -q -n auto --dist worksteal --durations=15
+
+## lint: ruff over the sources, the tests and the benchmarks
+lint: $(STAMP)
+	$(VENV)/bin/ruff check src tests benchmarks
+
+## typecheck: mypy, with pyproject.toml's settings
+typecheck: $(STAMP)
+	$(VENV)/bin/mypy
 
 ## java-test: the leJOS controller's JUnit tests (brick/lejos; Maven fetches its dependencies);
 ## with the venv in place they include the closed loop against `wisardq serve` / `wisardq run`

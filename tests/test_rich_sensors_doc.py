@@ -42,12 +42,13 @@ def test_a_calibration_row_is_todays_run():
                                                                        if k != "cycles_per_s"}  # fmt: skip
 
 
-def test_the_readme_summary_and_the_grid_are_their_raw_json():
+def test_the_readme_summary_and_the_grids_are_their_raw_json():
     raw = json.loads(REPORT.read_text())
     readme = (ROOT / "README.md").read_text()
     assert docsection.body_of(readme, "rich-sensors-summary") == RICH.render_summary(raw)
-    grid = json.loads((ROOT / "docs" / "rich-sensors" / "rich-sensors-grid.json").read_text())
-    assert docsection.body_of(DOC, "rich-sensors-grid") == RICH.render(grid)
+    for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans"):
+        grid = json.loads((ROOT / "docs" / "rich-sensors" / f"{name}.json").read_text())
+        assert docsection.body_of(DOC, name) == RICH.render(grid)
 
 
 def test_a_report_row_is_todays_run():
