@@ -15,7 +15,8 @@ address; a request line is at most ``--max-line`` bytes (docs/bridge.md).
 The robot is the one ``wisardq run --robot R --world W --seed S`` drives (same start pose: the
 simulator draws from sub-stream 3 of the seed), so a controller that connects and runs the same
 agent learns exactly what ``wisardq run`` learns. ``reset`` with a seed rebuilds it as
-``--seed`` would. The first stdout line is always ``listening on HOST:PORT``.
+``--seed`` would. The first stdout line is always ``listening on HOST:PORT``; on an empty numba cache
+the body's kernels are compiled before it (:func:`compile_body`).
 """
 
 from __future__ import annotations
