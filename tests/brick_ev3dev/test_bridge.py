@@ -306,6 +306,19 @@ def test_a_cold_serve_compiles_the_body_before_it_listens(tmp_path: Path):
     assert proc.returncode == 0 and "serve: compiling kernels, first run only" in err, err
 
 
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_serve_stops_cleanly_on_sigint_or_sigterm_even_started_with_sigint_ignored(signum: int):
+    """A server started in the background of a script inherits SIGINT ignored; it stops on it all the same."""
+    proc = subprocess.Popen([sys.executable, "-m", "wisardq", "serve", "--port", "0", "--robot", "ev3"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))  # fmt: skip
+    assert proc.stdout is not None
+    assert proc.stdout.readline().startswith("listening on ")
+    proc.send_signal(signum)
+    _out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and "Traceback" not in err, err
+
+
 def test_serve_sonar13():
     proc, host, port = _serve("--robot", "sonar13")
     try:

@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 from collections.abc import Callable
+from types import FrameType
 from typing import TYPE_CHECKING
 
 from wisardq.bridge import (
@@ -41,6 +43,7 @@ from wisardq.bridge import (
 )
 from wisardq.cli import echo
 from wisardq.cli.argtypes import int_in, seconds, seed
+from wisardq.cli.stopping import SIGNALS
 from wisardq.config.presets import ROBOTS
 from wisardq.errors import UsageError
 
@@ -153,7 +156,8 @@ def run(args: argparse.Namespace) -> int:
     except OSError as e:
         raise UsageError(f"cannot listen on {args.host}:{args.port}: {e.strerror or e}") from None
     host, port = server.address
-    try:  # from the port line on, Ctrl-C is a clean stop (exit 0)
+    previous = {s: signal.signal(s, _stop) for s in SIGNALS}
+    try:  # from the port line on, Ctrl-C or SIGTERM is a clean stop (exit 0)
         echo(f"listening on {host}:{port}", flush=True)
         if token is not None:
             echo('wisardq serve: clients must open with {"op": "hello", "token": ...}', file=sys.stderr, flush=True)
@@ -162,7 +166,16 @@ def run(args: argparse.Namespace) -> int:
         pass
     finally:
         server.close()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     return 0
+
+
+def _stop(signum: int, frame: FrameType | None) -> None:
+    """SIGINT or SIGTERM: stop serving. Installed whatever the signal's disposition was, as ``wisardq run``
+    installs its own: a server started in the background of a script inherits SIGINT ignored, and would
+    otherwise never stop on it."""
+    raise KeyboardInterrupt
 
 
 def compile_body(factory: Callable[[int], SimRobot], seed: int, kind: str) -> None:
