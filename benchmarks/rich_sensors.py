@@ -229,8 +229,10 @@ def render(raw: dict[str, Any]) -> str:
                                   for side in ("greedy_home", "greedy_unseen"))  # fmt: skip
 
             low = sum(r["forward_last"] < 0.5 for r in rs)
+            calibrated = next(k for k, v in CANDIDATES[maker].items() if v == MAKERS[maker])
+            shown = maker if rs[0]["label"] == calibrated else f"{maker}, {rs[0]['label']}"  # a --candidate run
             lines.append(
-                f"| {maker} | {m('hits_first'):.1f} / {m('hits_last'):.1f} | {m('forward_first'):.3f} / "
+                f"| {shown} | {m('hits_first'):.1f} / {m('hits_last'):.1f} | {m('forward_first'):.3f} / "
                 f"{m('forward_last'):.3f} | {low} of {len(rs)} | {m('states'):,.0f} | {m('model_bytes') / 1024:,.0f} | "
                 f"{m('cycles_per_s'):,.0f} | {greedy_cell('frozen')} | {greedy_cell('on')} | "
                 + (f"{m('transfer_hits'):.1f} |" if "transfer_hits" in rs[0] else "- |")
@@ -315,6 +317,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-greedy", action="store_true", help="learning figures only (no greedy evaluation or transfer)")
     ap.add_argument("--summary", action="store_true", help="render README's summary table (with --from-json)")
     ap.add_argument("--name", default=SECTION, help="the raw JSON's file name and the doc section (%(default)s)")
+    ap.add_argument("--candidate", action="append", default=[], metavar="MAKER=LABEL",
+                    help="run MAKER with this CANDIDATES setting instead of its calibrated one (a side question "
+                    "asked of the held-out runs, not a choice made on them), e.g. 'leader=radius 2'")  # fmt: skip
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, help="write rich-sensors.json (or calibration.json) into this folder")
     ap.add_argument("--from-json", type=Path, metavar="DIR", help="render DIR's JSON instead of running")
@@ -325,6 +330,13 @@ def main(argv: list[str] | None = None) -> int:
     makers = args.makers.split(",")
     if unknown := sorted(set(makers) - set(MAKERS)):
         ap.error(f"--makers: unknown {', '.join(unknown)}; expected some of {', '.join(MAKERS)}")
+    settings = dict(MAKERS)
+    for item in args.candidate:
+        mk, _, label = item.partition("=")
+        if label not in CANDIDATES.get(mk, {}):
+            ap.error(f"--candidate {item}: expected MAKER=LABEL with a label of CANDIDATES[MAKER], e.g. "
+                     f"'leader=radius 2'")  # fmt: skip
+        settings[mk] = CANDIDATES[mk][label]
     common = {"cycles": args.cycles, "window": args.window, "starts": args.starts, "eval_cycles": args.eval_cycles,
               "transfer_cycles": args.transfer_cycles}  # fmt: skip
     if args.from_json:
@@ -343,17 +355,17 @@ def main(argv: list[str] | None = None) -> int:
     else:
         seeds = list(NAV_REPORT_SEEDS)[: args.seeds]
         worlds = report_worlds(args.generated)
-        label = {mk: next(k for k, v in CANDIDATES[mk].items() if v == MAKERS[mk]) for mk in makers}
+        label = {mk: next(k for k, v in CANDIDATES[mk].items() if v == settings[mk]) for mk in makers}
         # levels 0: the paper's sonar13 under nav, AutoWiSARD only (one noise: none)
         cells = sorted({(int(lv), 0.0 if int(lv) == 0 else float(nz))
                         for lv in args.levels.split(",") for nz in args.noise.split(",")})  # fmt: skip
-        jobs = [{**common, "levels": lv, "noise": nz, "maker": mk, "label": label[mk], "settings": MAKERS[mk],
+        jobs = [{**common, "levels": lv, "noise": nz, "maker": mk, "label": label[mk], "settings": settings[mk],
                  "seed": s, "home": worlds[i % len(worlds)],
                  "away": None if args.no_greedy else worlds[(i + 1) % len(worlds)]}
                 for lv, nz in cells for i, s in enumerate(seeds) for mk in makers
                 if lv != 0 or mk == "autowisard"]  # fmt: skip
         raw = {"command": command, "name": args.name, "preset": PRESET, "makers": makers,
-               "maker_settings": {mk: list(MAKERS[mk]) for mk in makers}, "seeds": seeds, "worlds": worlds,
+               "maker_settings": {mk: list(settings[mk]) for mk in makers}, "seeds": seeds, "worlds": worlds,
                **common, "rows": run_jobs(jobs, args.jobs)}  # fmt: skip
     if args.out and not args.from_json:
         args.out.mkdir(parents=True, exist_ok=True)

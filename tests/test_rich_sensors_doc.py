@@ -7,6 +7,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 from doc_figures import benchmark_script
 from wisardq.output import docsection
 
@@ -46,7 +48,7 @@ def test_the_readme_summary_and_the_grids_are_their_raw_json():
     raw = json.loads(REPORT.read_text())
     readme = (ROOT / "README.md").read_text()
     assert docsection.body_of(readme, "rich-sensors-summary") == RICH.render_summary(raw)
-    for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans"):
+    for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans", "rich-sensors-leader-r2"):
         grid = json.loads((ROOT / "docs" / "rich-sensors" / f"{name}.json").read_text())
         assert docsection.body_of(DOC, name) == RICH.render(grid)
 
@@ -61,3 +63,22 @@ def test_a_report_row_is_todays_run():
     again = RICH.one(job)
     assert {k: v for k, v in again.items() if k != "cycles_per_s"} == {k: v for k, v in row.items()
                                                                        if k != "cycles_per_s"}  # fmt: skip
+
+
+def test_a_candidate_that_is_not_in_the_table_is_refused(capsys):
+    with pytest.raises(SystemExit) as e:
+        RICH.main(["--candidate", "leader=radius 9", "--levels", "16", "--makers", "leader", "--seeds", "1"])
+    assert e.value.code == 2
+    assert "--candidate leader=radius 9: expected MAKER=LABEL" in capsys.readouterr().err
+
+
+def test_at_208_bits_autowisard_is_the_leader_of_radius_2_seed_for_seed():
+    # what "Where the fraction window differs" says: nav-fine's 205 / 206 window recognizes two bits off
+    raw = ROOT / "docs" / "rich-sensors"
+    grid = json.loads((raw / "rich-sensors-grid.json").read_text())["rows"]
+    leader = json.loads((raw / "rich-sensors-leader-r2.json").read_text())["rows"]
+    aw = {(r["noise"], r["seed"]): r for r in grid if r["maker"] == "autowisard" and r["levels"] == 16}
+    keys = ("hits_first", "hits_last", "forward_first", "forward_last", "states")
+    assert len(leader) == len(aw) == 40
+    for r in leader:
+        assert r["label"] == "radius 2" and {k: r[k] for k in keys} == {k: aw[r["noise"], r["seed"]][k] for k in keys}
