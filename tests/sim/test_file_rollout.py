@@ -15,6 +15,7 @@ from wisardq.loop.file_rollout import FileSensorArrays, run_file_batch
 from wisardq.loop.rollout import RECORDS, AgentArrays
 from wisardq.loop.session import Session, make_body, resolve_world
 from wisardq.loop.stepwise import run_stepwise
+from wisardq.robot import FORWARD
 from wisardq.sim.file_robot import FileRobot
 from wisardq.sim.robot_file import NoiseDef, RobotDef, load_robot, robot_from_dict
 
@@ -49,6 +50,7 @@ def pair(robot: RobotDef, base: str, seeds: list[int], world: str, reward: str =
     ("sonar13-fine", "nav", "env1", "table"),
     ("sonar13-fine", "paper-sim", "env2", "intrinsic"),
     ("bumper-bot", "nav-ev3", "ev3-arena", "table"),
+    ("bumper-bot", "nav-ev3", "ev3-arena", "intrinsic"),  # a bumped forward is made: the odometry counts it
 ])  # fmt: skip
 def test_the_fused_file_rollout_equals_the_stepwise_path(name, base, world, reward):
     robot = bumper_bot() if name == "bumper-bot" else load_robot(name)
@@ -96,14 +98,29 @@ def test_a_batch_of_one_equals_a_batch_of_three():
         assert np.array_equal(getattr(one, field)[0], getattr(three, field)[1]), field
 
 
-def test_a_session_of_a_robot_file_runs_fused_unless_bumper_meets_intrinsic():
+def test_a_session_of_a_robot_file_runs_fused_with_any_hit_rule_and_reward():
     w = resolve_world("ev3-arena")
     fine = Session.start(resolve_world("env1"), "file", 10, [1, 2], preset_name="nav",
                          robot_def=load_robot("sonar13-fine"))  # fmt: skip
     assert fine.arrays is not None and fine.file_sensors is not None
     cfg = dataclasses.replace(for_pattern(preset("nav-ev3"), bumper_bot().pattern_bits), reward="intrinsic")
     bumped = Session.start(w, "file", 10, [1], config=cfg, robot_def=bumper_bot())
-    assert bumped.arrays is None  # a bumped forward move is made: only the step-by-step odometry says so
+    assert bumped.arrays is not None and bumped.file_sensors is not None
     quiet = dataclasses.replace(bumper_bot(), noise=NoiseDef(), hit="stall")
     stalled = Session.start(w, "file", 10, [1], config=cfg, robot_def=quiet)
     assert stalled.arrays is not None
+
+
+def test_a_bumped_forward_moves_the_intrinsic_odometry_fused_as_stepwise():
+    """Under the bumper rule a forward that presses the bumper is still made: the fused odometry must move."""
+    robot = bumper_bot()
+    w, fa, fr = pair(robot, "nav-ev3", [3], "ev3-arena", "intrinsic")
+    _, sa, sr = pair(robot, "nav-ev3", [3], "ev3-arena", "intrinsic")
+    arrays = AgentArrays.stack(fa, fr)
+    fused = run_file_batch(w.index, arrays, FileSensorArrays.stack(fr), 3000)
+    arrays.unstack(fa, fr)
+    step = run_stepwise(sa, sr, 3000)
+    moved = np.any(fused.poses[0, 1:] != fused.poses[0, :-1], axis=1)
+    assert (fused.hits[0].astype(bool) & (fused.actions[0] == FORWARD) & moved).any()  # the case happened
+    assert np.array_equal(fa[0].intrinsic.odometry, sa[0].intrinsic.odometry)
+    assert np.array_equal(fused.rewards, step.rewards)

@@ -95,8 +95,9 @@ def sense(index: GridIndex, pose: np.ndarray, row: Any, sensors: FileSensors, bi
 
 @njit(cache=True, inline="always")
 def body_cycle(index: GridIndex, pose: np.ndarray, action: int, row: Any, rewards: np.ndarray, sensors: FileSensors,
-               bits: np.ndarray) -> tuple[float, bool]:  # fmt: skip
-    """FileRobot.act, the reward (Tables 2/5 or a preset's) and FileRobot.sense, as SelfLearningAgent.cycle."""
+               bits: np.ndarray) -> tuple[float, bool, bool]:  # fmt: skip
+    """FileRobot.act, the reward (Tables 2/5 or a preset's) and FileRobot.sense, as SelfLearningAgent.cycle:
+    (reward, hit, blocked); under the bumper rule a forward move can hit and still be made."""
     blocked = move_kernel(index, pose, action, row.step_m, row.spin_deg, row.radius_m, NO_FAN)
     hit = blocked
     if action == FORWARD and not blocked and sensors.flags[1] != 0:  # hit: bumper
@@ -105,7 +106,7 @@ def body_cycle(index: GridIndex, pose: np.ndarray, action: int, row: Any, reward
     r = reward(rewards, action, row.last_spin, hit and action == FORWARD)
     row.last_spin = next_last_spin(action, row.last_spin)
     sense(index, pose, row, sensors, bits)
-    return r, hit
+    return r, hit, blocked
 
 
 @njit(cache=True)
@@ -147,13 +148,13 @@ def file_rollout_kernel(
     for i in range(cycles):
         s = row.state
         a = choose_action(table, s, row, learners.q_rng)
-        r, hit = body_cycle(index, pose, a, row, learners.rewards, sensors, bits)
+        r, hit, blocked = body_cycle(index, pose, a, row, learners.rewards, sensors, bits)
         if recognized_again(bits, last_bits):
             s1, e = s, AW.RECOGNIZED
         else:
             s1, e = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)
             remember(bits, e, awmeta, row, last_bits)
-        r = reward_for(reward_mode, r, intrinsic, a, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)
+        r = reward_for(reward_mode, r, intrinsic, a, hit, blocked, row, awmeta[AW.META_LAST_SCORE], n_rams)
         Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         if record:
             out.actions[i] = a

@@ -290,19 +290,23 @@ def body_cycle(
 
 
 def reward_for(
-    tag: np.ndarray, r: float, intrinsic: IntrinsicArrays, action: int, hit: bool, row: Any, score: int,
-    max_score: int,
+    tag: np.ndarray, r: float, intrinsic: IntrinsicArrays, action: int, hit: bool, blocked: bool, row: Any,
+    score: int, max_score: int,
 ) -> float:  # fmt: skip
-    """The cycle's reward: ``r`` (the table's) for REWARD_TABLE, the intrinsic reward for REWARD_INTRINSIC."""
+    """The cycle's reward: ``r`` (the table's) for REWARD_TABLE, the intrinsic reward for REWARD_INTRINSIC.
+
+    ``hit`` is what the hit rule says, ``blocked`` whether the move was undone: the odometry counts a
+    forward move that was made, so under the bumper rule a bumped forward still moves (FileRobot.act).
+    """
     return r
 
 
 @overload(reward_for)
-def _reward_for(tag, r, intrinsic, action, hit, row, score, max_score):
+def _reward_for(tag, r, intrinsic, action, hit, blocked, row, score, max_score):
     if tag.dtype == types.float64:
 
-        def intrinsic_mode(tag, r, intrinsic, action, hit, row, score, max_score):
-            moved = row.step_m if action == FORWARD and not hit else 0.0
+        def intrinsic_mode(tag, r, intrinsic, action, hit, blocked, row, score, max_score):
+            moved = row.step_m if action == FORWARD and not blocked else 0.0
             turned = row.spin_deg if action == SPIN_LEFT else -row.spin_deg if action == SPIN_RIGHT else 0.0
             odometry_step(intrinsic.odometry, action, moved, turned)
             return intrinsic_reward(intrinsic.weights, hit and action == FORWARD, intrinsic.odometry, intrinsic.keys,
@@ -310,7 +314,7 @@ def _reward_for(tag, r, intrinsic, action, hit, row, score, max_score):
 
         return intrinsic_mode
 
-    def table_mode(tag, r, intrinsic, action, hit, row, score, max_score):
+    def table_mode(tag, r, intrinsic, action, hit, blocked, row, score, max_score):
         return r
 
     return table_mode
@@ -460,7 +464,7 @@ def rollout_kernel(
         else:
             s1, e = learn_state(score_tag, train_tag, learners, row, bits, addr, scratch)
             remember(bits, e, awmeta, row, last_bits)
-        r = reward_for(reward_mode, r, intrinsic, a, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)
+        r = reward_for(reward_mode, r, intrinsic, a, hit, hit, row, awmeta[AW.META_LAST_SCORE], n_rams)  # hit = blocked
         Q.update(table, s, a, r, s1, row.alpha, row.gamma)
         if record:
             out.actions[i] = a

@@ -266,12 +266,8 @@ def simulate_batch(
 
 
 def fusable(robots: list[FileRobot], agents: list[SelfLearningAgent]) -> bool:
-    """Whether the fused rollout of robot files runs these: all of one robot file, and not the bumper hit
-    rule with the intrinsic reward (whose odometry counts a bumped forward move as made; the fused
-    reward's does not), which runs cycle by cycle."""
-    if len(robots) != len(agents) or len({r.definition.digest for r in robots}) != 1:
-        return False
-    return not (robots[0].definition.hit == "bumper" and any(a.config.reward == "intrinsic" for a in agents))
+    """Whether the fused rollout of robot files runs these: every robot is built from one robot file."""
+    return len(robots) == len(agents) and len({r.definition.digest for r in robots}) == 1
 
 
 @dataclass
