@@ -61,6 +61,19 @@ def test_relative_score_round_trips_and_the_paper_rule_writes_no_score_key(tmp_p
     assert "score" not in knowledge.to_dict(plain)["autowisard"]["config"]  # brick controllers read it
 
 
+def test_bleaching_round_trips_and_is_written_only_when_on(tmp_path):
+    cfg = preset("paper-sim").with_seed(2)
+    bleached = SelfLearningAgent(replace(cfg, autowisard=replace(cfg.autowisard, bleaching=True)))
+    bleached.start(np.zeros(30, dtype=np.uint8))
+    drive(bleached, 300, 1)
+    knowledge.save(tmp_path / "b.json", bleached)
+    loaded = knowledge.load(tmp_path / "b.json")
+    assert loaded.config.autowisard.bleaching is True
+    loaded.state = bleached.state
+    assert drive(loaded, 200, 2) == drive(bleached, 200, 2)
+    assert "bleaching" not in knowledge.to_dict(SelfLearningAgent(cfg))["autowisard"]["config"]
+
+
 def test_file_is_plain_json_with_the_documented_keys(tmp_path, trained):
     path = tmp_path / "k.json"
     knowledge.save(path, trained)
@@ -105,6 +118,8 @@ CASES = [
     (("qlearning", "extra"), 1, "unknown: extra"),
     (("autowisard", "counts"), KeyError, "counts"),
     (("autowisard", "config", "score"), "loudest", "autowisard.config.score"),
+    (("autowisard", "config", "bleaching"), "yes", "autowisard.config.bleaching: expected true or false"),
+    (("autowisard", "config", "bleaching"), 1, "autowisard.config.bleaching: expected true or false"),
 ]
 
 

@@ -431,15 +431,18 @@ def _robot_name(identity: RobotIdentity, kind: str) -> str:
 
 def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
     keys = {"input_bits", "tuple_size", "w_min", "w_max", "theta", "partial", "max_classes", "seed",
-            "rams", "w_min_count", "w_max_count", "score", "at_cap"}  # fmt: skip
-    # absent: the paper's "fired" score and "train" at the cap
-    c = ck.obj(d, "autowisard.config", keys, optional=frozenset({"score", "at_cap"}))
+            "rams", "w_min_count", "w_max_count", "score", "at_cap", "bleaching"}  # fmt: skip
+    # absent: the paper's "fired" score, "train" at the cap and ties to the lowest index
+    c = ck.obj(d, "autowisard.config", keys, optional=frozenset({"score", "at_cap", "bleaching"}))
     theta = c["theta"]
     if not isinstance(c["partial"], bool):
         raise ck.fail("autowisard.config.partial", "true or false", c["partial"])
     score = c.get("score", "fired")
     if score not in SCORES:
         raise ck.fail("autowisard.config.score", " or ".join(f'"{s}"' for s in SCORES), score)
+    bleaching = c.get("bleaching", False)
+    if not isinstance(bleaching, bool):
+        raise ck.fail("autowisard.config.bleaching", "true or false", bleaching)
     at_cap = c.get("at_cap", "train")
     if at_cap not in AT_CAP_RULES:
         raise ck.fail("autowisard.config.at_cap", " or ".join(f'"{s}"' for s in AT_CAP_RULES), at_cap)
@@ -454,6 +457,7 @@ def _autowisard_config(ck: _Checker, d: object) -> AutoWiSARDConfig:
         "seed": ck.int_(c["seed"], "autowisard.config.seed", 0, 2**64 - 1),
         "score": score,
         "at_cap": at_cap,
+        "bleaching": bleaching,
     }
     try:
         cfg = AutoWiSARDConfig(**fields)

@@ -106,12 +106,13 @@ CASES = [
     ("top-list", lambda d: d.clear() or None, ["the key(s)"]),
 ]
 # only the brick refuses these; wisardq takes the last of two identical cells (harmless there), and
-# the relative score and recognize-at-the-cap are wisardq options (docs/autowisard.md #7, #5) that the brick
-# does not implement
-BRICK_ONLY = {"dup-cell", "relative-score", "recognize-at-cap"}
+# the relative score, recognize-at-the-cap and bleaching are wisardq options (docs/autowisard.md #7, #5, #4)
+# that the brick does not implement
+BRICK_ONLY = {"dup-cell", "relative-score", "recognize-at-cap", "bleaching"}
 CASES.append(("dup-cell", _dup_cell, ["once"]))
 CASES.append(("relative-score", _set("autowisard.config.score", "relative"), ["unknown: score"]))
 CASES.append(("recognize-at-cap", _set("autowisard.config.at_cap", "recognize"), ["unknown: at_cap"]))
+CASES.append(("bleaching", _set("autowisard.config.bleaching", True), ["unknown: bleaching"]))
 
 
 def _bad_file(tmp_path: Path, good: dict[str, Any], edit: Callable[[dict[str, Any]], None]) -> Path:

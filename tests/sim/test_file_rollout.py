@@ -72,10 +72,10 @@ def test_the_fused_file_rollout_equals_the_stepwise_path(name, base, world, rewa
         assert x.pose == y.pose and x.sensor_state() == y.sensor_state()
 
 
-@pytest.mark.parametrize("at_cap", ["train", "recognize"])
-def test_the_class_cap_rule_runs_fused_as_stepwise(at_cap):
+@pytest.mark.parametrize(("at_cap", "bleaching"), [("train", False), ("recognize", False), ("train", True)])
+def test_the_class_cap_rule_and_bleaching_run_fused_as_stepwise(at_cap, bleaching):
     robot, seeds = load_robot("sonar13-fine"), [1, 2]
-    aw = {"tuple_size": 8, "w_min": 0.77, "w_max": 0.9, "max_classes": 24, "at_cap": at_cap}
+    aw = {"tuple_size": 8, "w_min": 0.77, "w_max": 0.9, "max_classes": 24, "at_cap": at_cap, "bleaching": bleaching}
     w, fa, fr = pair(robot, "nav", seeds, "env1", **aw)
     _, sa, sr = pair(robot, "nav", seeds, "env1", **aw)
     fused = run_file_batch(w.index, (arrays := AgentArrays.stack(fa, fr)), FileSensorArrays.stack(fr), 1500)

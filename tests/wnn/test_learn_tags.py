@@ -10,23 +10,22 @@ from wisardq.wnn.autowisard import AutoWiSARD
 
 
 def stream(relative: bool, partial: bool, tagged: bool, mirrored: bool = False,
-           at_cap: str = "train") -> tuple[np.ndarray, ...]:  # fmt: skip
+           at_cap: str = "train", bleaching: bool = False) -> tuple[np.ndarray, ...]:  # fmt: skip
     aw = AutoWiSARD(30, 3, w_min=0.6, w_max=0.9, max_classes=12, partial=partial,
-                    score="relative" if relative else "fired", seed=5, at_cap=at_cap)  # fmt: skip
+                    score="relative" if relative else "fired", seed=5, at_cap=at_cap, bleaching=bleaching)  # fmt: skip
     rng = np.random.default_rng(0)
     base = rng.integers(0, 2, (6, 30), dtype=np.uint8)
     flips = rng.random((600, 30)) < 0.12
     patterns = (base[rng.integers(0, 6, 600)] ^ flips).astype(np.uint8)
     addr = np.empty(aw.mapping.shape[0], dtype=np.int64)
     scratch = AW.new_scratch(aw.rams)
-    w_min, w_max, theta, part, rel, cap_recognize = aw._rule()
     score = AW.score_tag(relative, aw.mapping.shape[0] if mirrored else 0) if tagged else AW.SCORE_ANY
     train = AW.train_tag(partial) if tagged else AW.TRAIN_ANY
     mirror = AW.new_mirror(aw.rams) if score is AW.SCORE_MIRRORED else AW.NO_MIRROR
     out = np.empty((600, 2), dtype=np.int64)
     for i, x in enumerate(patterns):
-        out[i] = AW.learn_tagged(score, train, aw.rams, mirror, aw.counts, aw.meta, aw.mapping, w_min, w_max, theta,
-                                 part, rel, cap_recognize, x, aw.rng.state, addr, scratch)  # fmt: skip
+        out[i] = AW.learn_tagged(score, train, aw.rams, mirror, aw.counts, aw.meta, aw.mapping, aw.rule, x,
+                                 aw.rng.state, addr, scratch)  # fmt: skip
     if score is AW.SCORE_MIRRORED:  # the mirror the steps kept is the one the RAMs give
         assert np.array_equal(mirror, AW.new_mirror(aw.rams))
     return out, aw.rams.copy(), aw.counts.copy()
@@ -52,6 +51,16 @@ def test_recognize_at_the_cap_tagged_equals_the_run_time_choice(mirrored):
         assert np.array_equal(a, b)
     trained = stream(False, False, tagged=True, mirrored=mirrored)  # the default rule, the same patterns
     assert not np.array_equal(tagged[1], trained[1])  # the cap was reached and the two rules parted there
+
+
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_bleaching_tagged_equals_the_run_time_choice(mirrored):
+    tagged = stream(False, False, tagged=True, mirrored=mirrored, bleaching=True)
+    generic = stream(False, False, tagged=False, bleaching=True)
+    for a, b in zip(tagged, generic, strict=True):
+        assert np.array_equal(a, b)
+    plain = stream(False, False, tagged=True, mirrored=mirrored)  # ties to the lowest index, the same patterns
+    assert not np.array_equal(tagged[0], plain[0])  # ties happened, and bleaching broke them otherwise
 
 
 def test_batch_tags_are_shared_or_any():

@@ -79,6 +79,7 @@ PARAMS: dict[str, Param] = {
         Param("autowisard.partial", bool),
         Param("autowisard.score", str, choices=SCORES),
         Param("autowisard.at_cap", str, choices=AT_CAP_RULES),
+        Param("autowisard.bleaching", bool),
         Param("autowisard.max_classes", int),  # qlearning.max_states follows it
         Param("qlearning.alpha", float),
         Param("qlearning.gamma", float),

@@ -79,6 +79,7 @@ ROBOT_ROW = np.dtype(
         ("threshold", _F),  # the encoder's (Table 1: metres; Table 4: centimetres)
         # AutoWiSARD (Figure 6), as AutoWiSARDConfig resolves it
         ("theta", _F), ("w_min", _I), ("w_max", _I), ("partial", _I), ("relative", _I), ("cap_recognize", _I),
+        ("bleach", _I),
         # Q-learning (Table 3) and its exploration schedule
         ("alpha", _F), ("gamma", _F), ("epsilon", _F), ("epsilon_end", _F), ("epsilon_cycles", _I),
         # what the run changes: Q-table rows in use, the last spin (Tables 2/5), the state, actions taken
@@ -356,8 +357,10 @@ def learn_state(
     """AutoWiSARD.learn, then grow the Q-table to the state (SelfLearningAgent._learn)."""
     lr = learners
     s, e = AW.learn_tagged(
-        score_tag, train_tag, lr.rams, lr.mirror, lr.counts, lr.awmeta, lr.mapping, row.w_min, row.w_max, row.theta,
-        row.partial != 0, row.relative != 0, row.cap_recognize != 0, bits, lr.aw_rng, addr, scratch,
+        score_tag, train_tag, lr.rams, lr.mirror, lr.counts, lr.awmeta, lr.mapping,
+        AW.Rule(row.w_min, row.w_max, row.theta, row.partial != 0, row.relative != 0, row.cap_recognize != 0,
+                row.bleach != 0),
+        bits, lr.aw_rng, addr, scratch,
     )  # fmt: skip
     if s + 1 > row.n_states:
         row.n_states = s + 1
@@ -552,7 +555,7 @@ class AgentArrays:
             awc, q = ag.autowisard.config, ag.config.qlearning  # awc: what the AutoWiSARD runs (cluswisard's own)
             row["theta"], row["w_min"], row["w_max"] = awc.theta_value, awc.w_min_count, awc.w_max_count
             row["partial"], row["relative"] = awc.partial, awc.score == "relative"
-            row["cap_recognize"] = awc.at_cap == "recognize"
+            row["cap_recognize"], row["bleach"] = awc.at_cap == "recognize", awc.bleaching
             row["alpha"], row["gamma"], row["epsilon"] = q.alpha, q.gamma, q.epsilon
             row["epsilon_end"], row["epsilon_cycles"] = q.epsilon_end_value, q.epsilon_cycles
             row["n_states"], row["steps"] = ag.q.n_states, ag.q.steps

@@ -48,6 +48,9 @@ class AutoWiSARDConfig:
     :param at_cap: what a "create" becomes once ``max_classes`` classes exist: ``"train"`` the best class
         (the default, as every preset before nav-fine) or ``"recognize"`` it, writing nothing, so a full
         network keeps its classes as they are instead of widening the nearest (docs/autowisard.md #5).
+    :param bleaching: break ties of the best response by bleaching (raise the level a cell must reach to
+        count until one tied class answers most; Carvalho et al. 2013) instead of taking the lowest index
+        (docs/autowisard.md #4). With the paper's score and full training only.
     """
 
     input_bits: int = 30
@@ -60,6 +63,7 @@ class AutoWiSARDConfig:
     seed: int = 0
     score: str = "fired"
     at_cap: str = "train"
+    bleaching: bool = False
 
     def __post_init__(self) -> None:
         check_shape(self.input_bits, self.tuple_size)
@@ -86,6 +90,13 @@ class AutoWiSARDConfig:
             raise ValueError(f"score must be one of {', '.join(map(repr, SCORES))}, got {self.score!r}")
         if self.at_cap not in AT_CAP_RULES:
             raise ValueError(f"at_cap must be one of {', '.join(map(repr, AT_CAP_RULES))}, got {self.at_cap!r}")
+        if not isinstance(self.bleaching, bool):
+            raise ValueError(f"bleaching must be true or false, got {self.bleaching!r}")
+        if self.bleaching and self.score != "fired":
+            raise ValueError('bleaching breaks ties of the response: it needs score "fired", got score "relative"')
+        if self.bleaching and self.partial:
+            raise ValueError("bleaching needs full training (partial: false): partial training never raises a "
+                             "cell above 1, so there is nothing to bleach")  # fmt: skip
 
     @property
     def rams(self) -> int:
@@ -109,6 +120,8 @@ class AutoWiSARDConfig:
             del d["score"]  # the paper's rule: knowledge files stay readable by the brick controllers
         if self.at_cap == "train":
             del d["at_cap"]  # likewise
+        if not self.bleaching:
+            del d["bleaching"]  # likewise
         d["rams"] = self.rams
         d["w_min_count"] = self.w_min_count
         d["w_max_count"] = self.w_max_count
@@ -133,6 +146,7 @@ class AutoWiSARD:
     :param seed: seed for the mapping and partial-training choices (sub-stream 1 of it).
     :param score: ``"fired"`` (the paper) or ``"relative"`` (ClusWiSARD's normalised score).
     :param at_cap: ``"train"`` (default) or ``"recognize"``: what "create" becomes at the class cap.
+    :param bleaching: ties of the best response broken by bleaching, not by the lowest index.
     """
 
     def __init__(
@@ -148,6 +162,7 @@ class AutoWiSARD:
         seed: int = 0,
         score: str = AutoWiSARDConfig.score,
         at_cap: str = AutoWiSARDConfig.at_cap,
+        bleaching: bool = AutoWiSARDConfig.bleaching,
     ) -> None:
         self.config = AutoWiSARDConfig(
             input_bits=input_bits,
@@ -160,6 +175,7 @@ class AutoWiSARD:
             seed=seed,
             score=score,
             at_cap=at_cap,
+            bleaching=bleaching,
         )
         self.rng = SplitMix64(derive_seed(seed, AUTOWISARD_STREAM))
         self.mapping = make_mapping(input_bits, tuple_size, self.rng)
@@ -184,6 +200,7 @@ class AutoWiSARD:
             seed=config.seed,
             score=config.score,
             at_cap=config.at_cap,
+            bleaching=config.bleaching,
         )
 
     @property
@@ -200,16 +217,18 @@ class AutoWiSARD:
         """How often the class cap turned a "create" into a "train" (or, with ``at_cap="recognize"``, a "recognize")."""
         return int(self.meta[K.META_CAP_EVENTS])
 
-    def _rule(self) -> tuple[int, int, float, bool, bool, bool]:
-        """The kernel arguments that fix the policy: W_min, W_max, theta, partial, relative score, at_cap."""
+    @property
+    def rule(self) -> K.Rule:
+        """The policy the kernels apply (Figure 6, in whole RAMs)."""
         c = self.config
-        return c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative, c.at_cap == "recognize"
+        return K.Rule(c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative, c.at_cap == "recognize",
+                      c.bleaching)  # fmt: skip
 
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
         """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""
         x = as_bits(bits, self.config.input_bits)
-        s, e = K.learn(self.rams, self.counts, self.meta, self.mapping, *self._rule(), x, self.rng.state,
-                       self._addr, self._scratch)  # fmt: skip
+        s, e = K.learn(self.rams, self.counts, self.meta, self.mapping, self.rule, x, self.rng.state, self._addr,
+                       self._scratch)  # fmt: skip
         return int(s), K.EVENT_NAMES[e]
 
     def learn_many(self, patterns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -217,13 +236,13 @@ class AutoWiSARD:
         x = as_bit_matrix(patterns, self.config.input_bits)
         states = np.empty(x.shape[0], dtype=np.int64)
         events = np.empty(x.shape[0], dtype=np.int64)
-        K.learn_many(self.rams, self.counts, self.meta, self.mapping, *self._rule(), x, self.rng.state, states, events)
+        K.learn_many(self.rams, self.counts, self.meta, self.mapping, self.rule, x, self.rng.state, states, events)
         return states, events
 
     def classify(self, bits: np.ndarray | list[int]) -> int:
         """The best class without learning (read only); -1 before any class exists."""
         x = as_bits(bits, self.config.input_bits)
-        return int(K.classify(self.rams, self.meta, self.mapping, self._relative, x, self._addr, self._scratch))
+        return int(K.classify(self.rams, self.meta, self.mapping, self.rule, x, self._addr, self._scratch))
 
     def recall(self, bits: np.ndarray | list[int]) -> tuple[int, bool]:
         """(:meth:`classify`'s class, whether :meth:`learn` would create a class for the pattern), read only.
@@ -239,15 +258,13 @@ class AutoWiSARD:
         ((0, False), (0, True))
         """
         x = as_bits(bits, self.config.input_bits)
-        c = self.config
-        s, unseen = K.recall(self.rams, self.counts, self.meta, self.mapping, c.w_min_count, c.w_max_count,
-                             c.theta_value, self._relative, x, self._addr, self._scratch)  # fmt: skip
+        s, unseen = K.recall(self.rams, self.counts, self.meta, self.mapping, self.rule, x, self._addr, self._scratch)
         return int(s), bool(unseen)
 
     def classify_many(self, patterns: np.ndarray) -> np.ndarray:
         x = as_bit_matrix(patterns, self.config.input_bits)
         out = np.empty(x.shape[0], dtype=np.int64)
-        K.classify_many(self.rams, self.meta, self.mapping, self._relative, x, out)
+        K.classify_many(self.rams, self.meta, self.mapping, self.rule, x, out)
         return out
 
     def response(self, bits: np.ndarray | list[int]) -> np.ndarray:

@@ -19,6 +19,7 @@ with the decisions that ``reference/autowisard.md`` leaves open, as fixed in ``d
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, types
@@ -36,6 +37,20 @@ META_CLASSES = 0
 META_CAP_EVENTS = 1
 META_LAST_SCORE = 2  # for the instruments: metrics.json's score_histogram (docs/autowisard.md)
 META_SIZE = 3
+
+
+
+class Rule(NamedTuple):
+    """The Figure 6 policy a learn step applies, as AutoWiSARDConfig resolves it (counts in whole RAMs)."""
+
+    w_min: int  # W_min: at or below it, create
+    w_max: int  # W_max: at or above it, recognized
+    theta: float  # the learning control (inf: always train inside the window)
+    partial: bool  # partial learning instead of full training
+    relative: bool  # ClusWiSARD's relative score instead of the response (autowisard.md #7)
+    cap_recognize: bool  # at the class cap, recognize the best class instead of training it (#5)
+    bleach: bool  # ties of the best response broken by bleaching instead of the lowest index (#4)
+
 
 # Counters saturate instead of wrapping: a RAM cell (uint32) stops at CELL_MAX, a class count and
 # the cap events (int64) at COUNT_MAX, the bounds the knowledge loader accepts (wisardq.knowledge),
@@ -176,6 +191,72 @@ def best_mirrored(mirror: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndar
     while scratch[c] != best:
         c += 1
     return c, float(best)
+
+
+@njit(cache=True, inline="always")
+def bleach_ties(rams: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarray, best: int) -> int:
+    """The class bleaching picks among the classes whose response is ``best`` (autowisard.md #4).
+
+    ``scratch[:k]`` holds every class's response, as :func:`best_fired` and :func:`best_mirrored` leave
+    it. Bleaching (Grieco et al. 2010; Carvalho et al. 2013) raises the level a cell must reach to count,
+    1 (fired), then higher, while the best response is tied: of the tied classes, those that answer most
+    at the new level stay. It stops at one class, or when no tied class answers at the new level (the
+    lowest index of the last tied set). Only the classes tied at level 1 compete, as the window reads
+    the response at level 1: the state is a class with the score the window tested. Each level is one
+    past the lowest addressed counter still counted, so a step visits only levels where a response
+    changes. ``scratch[k:2k]`` is used for the new responses.
+    """
+    tied = 0
+    first = -1
+    for c in range(k):
+        if scratch[c] == best:
+            tied += 1
+            if first < 0:
+                first = c
+        else:
+            scratch[c] = -1
+    level = np.int64(1)
+    while tied > 1 and best > 0:
+        low = np.int64(CELL_MAX) + 1
+        for c in range(k):
+            if scratch[c] >= 0:
+                for j in range(addr.shape[0]):
+                    v = np.int64(rams[j, addr[j], c])
+                    if level <= v < low:
+                        low = v
+        level = low + 1
+        top = 0
+        for c in range(k):
+            if scratch[c] >= 0:
+                r = 0
+                for j in range(addr.shape[0]):
+                    r += rams[j, addr[j], c] >= level
+                scratch[k + c] = r
+                top = max(top, r)
+        if top == 0:
+            break
+        tied = 0
+        first = -1
+        for c in range(k):
+            if scratch[c] >= 0 and scratch[k + c] == top:
+                tied += 1
+                if first < 0:
+                    first = c
+            else:
+                scratch[c] = -1
+    return first
+
+
+@njit(cache=True, inline="always")
+def pick_best(
+    tag: np.ndarray, rams: np.ndarray, mirror: np.ndarray, k: int, addr: np.ndarray, scratch: np.ndarray, rule: Rule
+) -> tuple[int, float]:
+    """(class, score) of the best discriminator by ``rule``'s score, its ties broken by bleaching if the rule
+    says so (:func:`bleach_ties`; the relative score is refused with bleaching by AutoWiSARDConfig)."""
+    b, r = best_for(tag, rams, mirror, k, addr, scratch, rule.relative)
+    if rule.bleach and not rule.relative:
+        b = bleach_ties(rams, k, addr, scratch, np.int64(r))
+    return b, r
 
 
 @njit(cache=True, inline="always")
@@ -347,20 +428,14 @@ def learn(
     counts: np.ndarray,
     meta: np.ndarray,
     mapping: np.ndarray,
-    w_min: int,
-    w_max: int,
-    theta: float,
-    partial: bool,
-    relative: bool,
-    cap_recognize: bool,
+    rule: Rule,
     bits: np.ndarray,
     rng: np.ndarray,
     addr: np.ndarray,
     scratch: np.ndarray,
 ) -> tuple[int, int]:
     """One online AutoWiSARD step, score and training chosen at run time (:func:`learn_tagged`)."""
-    return learn_tagged(SCORE_ANY, TRAIN_ANY, rams, NO_MIRROR, counts, meta, mapping, w_min, w_max, theta, partial,
-                        relative, cap_recognize, bits, rng, addr, scratch)  # fmt: skip
+    return learn_tagged(SCORE_ANY, TRAIN_ANY, rams, NO_MIRROR, counts, meta, mapping, rule, bits, rng, addr, scratch)
 
 
 @njit(cache=True, inline="always")
@@ -372,28 +447,24 @@ def learn_tagged(
     counts: np.ndarray,
     meta: np.ndarray,
     mapping: np.ndarray,
-    w_min: int,
-    w_max: int,
-    theta: float,
-    partial: bool,
-    relative: bool,
-    cap_recognize: bool,
+    rule: Rule,
     bits: np.ndarray,
     rng: np.ndarray,
     addr: np.ndarray,
     scratch: np.ndarray,
 ) -> tuple[int, int]:
-    """One online AutoWiSARD step (seed paper, Figure 6): returns (state, event code).
+    """One online AutoWiSARD step (seed paper, Figure 6) by ``rule``: returns (state, event code).
 
-    r_best is the best class's response, or its relative score when ``relative``:
+    r_best is the best class's response, or its relative score when ``rule.relative``:
     * r_best <= W_min                  -> create a new class;
     * W_min < r_best < W_max           -> train the best class if r_best >= need(count), else create;
     * W_max <= r_best                  -> recognized, nothing is written.
 
-    When the class cap is reached, "create" becomes "train the best" (``cap_recognize``: "recognize the
-    best", nothing written; autowisard.md #5) and is counted in meta[1].
-    ``score`` and ``train`` are SCORE_* and TRAIN_* tags; with the *_ANY tags ``relative`` and
-    ``partial`` choose, else the tags do (and must agree with the flags). ``mirror`` is the fired
+    When the class cap is reached, "create" becomes "train the best" (``rule.cap_recognize``: "recognize the
+    best", nothing written; autowisard.md #5) and is counted in meta[1]. Ties of r_best go to the lowest
+    index, or to the class bleaching picks (``rule.bleach``; #4).
+    ``score`` and ``train`` are SCORE_* and TRAIN_* tags; with the *_ANY tags ``rule.relative`` and
+    ``rule.partial`` choose, else the tags do (and must agree with the rule). ``mirror`` is the fired
     mirror (:func:`new_mirror`) that SCORE_MIRRORED reads and keeps; the other scores ignore it.
     """
     addresses(mapping, bits, addr)
@@ -403,12 +474,12 @@ def learn_tagged(
         c = create_class(rams, counts, meta, addr)
         mirror_for(score, mirror, rams, addr, c)
         return c, CREATED
-    b, r = best_for(score, rams, mirror, k, addr, scratch, relative)
+    b, r = pick_best(score, rams, mirror, k, addr, scratch, rule)
     meta[META_LAST_SCORE] = math.floor(r)
-    if r >= w_max:
+    if r >= rule.w_max:
         return b, RECOGNIZED
     n = addr.shape[0]
-    create = r <= w_min or r < needed_response(w_min, n, counts[b], theta)
+    create = r <= rule.w_min or r < needed_response(rule.w_min, n, counts[b], rule.theta)
     if create:
         if k < rams.shape[2]:
             c = create_class(rams, counts, meta, addr)
@@ -416,29 +487,24 @@ def learn_tagged(
             return c, CREATED
         if meta[META_CAP_EVENTS] < COUNT_MAX:
             meta[META_CAP_EVENTS] += 1
-        if cap_recognize:
+        if rule.cap_recognize:
             return b, RECOGNIZED
-    train_for(train, rams, counts, b, addr, w_max, partial, rng, scratch)
+    train_for(train, rams, counts, b, addr, rule.w_max, rule.partial, rng, scratch)
     mirror_for(score, mirror, rams, addr, b)
     return b, TRAINED
 
 
 @njit(cache=True)
 def classify(
-    rams: np.ndarray,
-    meta: np.ndarray,
-    mapping: np.ndarray,
-    relative: bool,
-    bits: np.ndarray,
-    addr: np.ndarray,
+    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, rule: Rule, bits: np.ndarray, addr: np.ndarray,
     scratch: np.ndarray,
-) -> int:
+) -> int:  # fmt: skip
     """The best class for a pattern without learning (-1 when there are no classes)."""
     addresses(mapping, bits, addr)
     k = meta[META_CLASSES]
     if k == 0:
         return -1
-    b, _ = best_class(rams, k, addr, scratch, relative)
+    b, _ = pick_best(SCORE_ANY, rams, NO_MIRROR, k, addr, scratch, rule)
     return b
 
 
@@ -448,10 +514,7 @@ def recall(
     counts: np.ndarray,
     meta: np.ndarray,
     mapping: np.ndarray,
-    w_min: int,
-    w_max: int,
-    theta: float,
-    relative: bool,
+    rule: Rule,
     bits: np.ndarray,
     addr: np.ndarray,
     scratch: np.ndarray,
@@ -466,10 +529,10 @@ def recall(
     k = meta[META_CLASSES]
     if k == 0:
         return -1, True
-    b, r = best_class(rams, k, addr, scratch, relative)
-    if r >= w_max:
+    b, r = pick_best(SCORE_ANY, rams, NO_MIRROR, k, addr, scratch, rule)
+    if r >= rule.w_max:
         return b, False
-    return b, r <= w_min or r < needed_response(w_min, addr.shape[0], counts[b], theta)
+    return b, r <= rule.w_min or r < needed_response(rule.w_min, addr.shape[0], counts[b], rule.theta)
 
 
 @njit(cache=True)
@@ -478,12 +541,7 @@ def learn_many(
     counts: np.ndarray,
     meta: np.ndarray,
     mapping: np.ndarray,
-    w_min: int,
-    w_max: int,
-    theta: float,
-    partial: bool,
-    relative: bool,
-    cap_recognize: bool,
+    rule: Rule,
     patterns: np.ndarray,
     rng: np.ndarray,
     states_out: np.ndarray,
@@ -493,19 +551,16 @@ def learn_many(
     addr = np.empty(mapping.shape[0], dtype=np.int64)
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
-        s, e = learn(
-            rams, counts, meta, mapping, w_min, w_max, theta, partial, relative, cap_recognize, patterns[p], rng, addr,
-            scratch,
-        )
+        s, e = learn(rams, counts, meta, mapping, rule, patterns[p], rng, addr, scratch)
         states_out[p] = s
         events_out[p] = e
 
 
 @njit(cache=True)
 def classify_many(
-    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, relative: bool, patterns: np.ndarray, out: np.ndarray
+    rams: np.ndarray, meta: np.ndarray, mapping: np.ndarray, rule: Rule, patterns: np.ndarray, out: np.ndarray
 ) -> None:
     addr = np.empty(mapping.shape[0], dtype=np.int64)
     scratch = new_scratch(rams)
     for p in range(patterns.shape[0]):
-        out[p] = classify(rams, meta, mapping, relative, patterns[p], addr, scratch)
+        out[p] = classify(rams, meta, mapping, rule, patterns[p], addr, scratch)

@@ -256,6 +256,9 @@ class KnowledgeTest {
         // nor its recognize-at-the-cap rule (docs/autowisard.md #5)
         refused("recognize at the cap", k -> Vectors.obj(at(k, "autowisard", "config")).put("at_cap", "recognize"),
                 "autowisard.config:", "unknown: at_cap");
+        // nor bleaching (docs/autowisard.md #4)
+        refused("bleaching", k -> Vectors.obj(at(k, "autowisard", "config")).put("bleaching", true),
+                "autowisard.config:", "unknown: bleaching");
         refused("unknown reward", k -> Vectors.obj(at(k, "qlearning", "rewards")).put("bump", 1.0), "qlearning.rewards:", "bump");
     }
 
