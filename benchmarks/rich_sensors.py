@@ -70,6 +70,12 @@ CANDIDATES: dict[str, dict[str, tuple[str, ...]]] = {
         "8-bit, 10/12 (trains), theta 13": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.9",
                                             "autowisard.theta=13"),
         "8-bit, 10/11": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.85"),
+        # bleaching breaks ties between trained classes by their counts (docs/autowisard.md #4): only where
+        # full training raises counts, so paired with the two candidates above that train
+        "8-bit, 10/12 (trains), bleaching": (*T8, "autowisard.w_min=0.77", "autowisard.w_max=0.9",
+                                             "autowisard.bleaching=true"),
+        "8-bit, 11/12, train at the cap, bleaching": (*T8, "autowisard.w_min=0.85", "autowisard.w_max=0.9",
+                                                      "autowisard.at_cap=train", "autowisard.bleaching=true"),
     },
     "exact": {"cap 16,384": ("state_maker=exact", "autowisard.max_classes=16384"),
               "cap 4,096": ("state_maker=exact",)},

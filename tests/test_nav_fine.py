@@ -52,3 +52,16 @@ def test_nav_fine_sizes_itself_to_a_robot_file_of_another_length(tmp_path, capsy
     aw = json.loads((out / "knowledge.json").read_text())["autowisard"]["config"]
     # 52 bits, 52 RAMs, whose window edges (0.985, 0.99 of 52) both round to 51: opened one RAM below
     assert (aw["input_bits"], aw["rams"], aw["w_min_count"], aw["w_max_count"]) == (52, 52, 50, 51)
+
+
+def test_bleaching_changes_nothing_under_nav_fine_which_trains_no_class(tmp_path, capsys):
+    """nav-fine's window (102/103 of 104) leaves no response to train on: every counter is 1, no tie can be bleached."""
+    runs = {}
+    for name, extra in (("plain", []), ("bleached", ["--set", "autowisard.bleaching=true"])):
+        assert main(["run", "--robot", "sonar13-fine", "--preset", "nav-fine", "--cycles", "3000", "--seed", "2002",
+                     "--out", str(tmp_path / name), "--json", *extra]) == 0  # fmt: skip
+        capsys.readouterr()
+        runs[name] = json.loads((tmp_path / name / "knowledge.json").read_text())
+    assert runs["bleached"]["autowisard"]["config"].pop("bleaching") is True
+    assert runs["plain"]["autowisard"] == runs["bleached"]["autowisard"]
+    assert runs["plain"]["qlearning"] == runs["bleached"]["qlearning"]
