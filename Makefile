@@ -24,9 +24,9 @@ test: lint
 	$(MAKE) --no-print-directory -j2 --output-sync=target java-test typecheck
 	$(VENV)/bin/pytest -q -n auto --dist worksteal --durations=15
 
-## lint: ruff over the sources, the tests and the benchmarks
+## lint: ruff over the sources, the tests, the benchmarks and the conformance generators
 lint: $(STAMP)
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks conformance
 
 ## typecheck: mypy, with pyproject.toml's settings
 typecheck: $(STAMP)

@@ -17,8 +17,8 @@ from knowledge_refusals import render  # beside this file (conformance/ is not a
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.encoding import encode_ev3
 from wisardq.config.presets import AgentConfig, preset
+from wisardq.encoding import encode_ev3
 
 # (name, the pairing, the key a brick must name): each a nav-ev3 agent changed in one setting
 CASES: list[tuple[str, str, dict[str, Any], str]] = [

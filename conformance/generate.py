@@ -21,8 +21,8 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
-from wisardq.encoding import encode_ev3, encode_sonar13
 from wisardq.config.presets import AgentConfig, preset
+from wisardq.encoding import encode_ev3, encode_sonar13
 from wisardq.rl.qlearning import QConfig
 from wisardq.rng import SplitMix64, derive_seed, state_to_hex
 from wisardq.wnn.autowisard import AutoWiSARDConfig

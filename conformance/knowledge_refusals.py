@@ -25,9 +25,9 @@ import numpy as np
 
 from wisardq import knowledge
 from wisardq.agent import SelfLearningAgent
+from wisardq.config.presets import preset
 from wisardq.encoding import encode_ev3
 from wisardq.knowledge import MAX_COUNT, MAX_COUNTER, MAX_Q_VALUE, MAX_REWARD
-from wisardq.config.presets import preset
 
 Doc = dict[str, Any]
 
