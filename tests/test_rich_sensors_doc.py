@@ -17,6 +17,7 @@ RICH = benchmark_script("rich_sensors")
 DOC = (ROOT / "docs" / "rich-sensors.md").read_text()
 CALIBRATION = json.loads((ROOT / "docs" / "rich-sensors" / "calibration.json").read_text())
 REPORT = ROOT / "docs" / "rich-sensors" / "rich-sensors.json"
+GREEDY_GRIDS = ("rich-sensors-greedy-208",)  # docs/rich-sensors.md, one per pattern length
 
 
 def test_the_calibration_table_is_its_raw_json_and_the_report_runs_what_it_chose():
@@ -48,9 +49,23 @@ def test_the_readme_summary_and_the_grids_are_their_raw_json():
     raw = json.loads(REPORT.read_text())
     readme = (ROOT / "README.md").read_text()
     assert docsection.body_of(readme, "rich-sensors-summary") == RICH.render_summary(raw)
-    for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans", "rich-sensors-leader-r2"):
+    for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans", "rich-sensors-leader-r2", *GREEDY_GRIDS):
         grid = json.loads((ROOT / "docs" / "rich-sensors" / f"{name}.json").read_text())
         assert docsection.body_of(DOC, name) == RICH.render(grid)
+
+
+def test_the_greedy_grids_rerun_the_grids_runs_seed_for_seed():
+    # "Greedy deployment and transfer across pattern lengths": the same runs as the grids, evaluated greedily
+    raw = ROOT / "docs" / "rich-sensors"
+    learned = [r for name in ("rich-sensors-grid", "rich-sensors-grid-kmeans")
+               for r in json.loads((raw / f"{name}.json").read_text())["rows"]]  # fmt: skip
+    grid = {(r["maker"], r["levels"], r["noise"], r["seed"]): r for r in learned}
+    keys = ("world", "hits_first", "hits_last", "forward_first", "forward_last", "states", "cap_events", "model_bytes")
+    for name in GREEDY_GRIDS:
+        rows = json.loads((raw / f"{name}.json").read_text())["rows"]
+        assert len(rows) == 200 and all("greedy_home" in r and "transfer_hits" in r for r in rows)
+        for r in rows:
+            assert {k: r[k] for k in keys} == {k: grid[r["maker"], r["levels"], r["noise"], r["seed"]][k] for k in keys}
 
 
 def test_a_report_row_is_todays_run():
