@@ -62,8 +62,11 @@ def test_the_greedy_grids_rerun_the_grids_runs_seed_for_seed():
     grid = {(r["maker"], r["levels"], r["noise"], r["seed"]): r for r in learned}
     keys = ("world", "hits_first", "hits_last", "forward_first", "forward_last", "states", "cap_events", "model_bytes")
     for name in GREEDY_GRIDS:
-        rows = json.loads((raw / f"{name}.json").read_text())["rows"]
-        assert len(rows) == 200 and all("greedy_home" in r and "transfer_hits" in r for r in rows)
+        doc = json.loads((raw / f"{name}.json").read_text())
+        rows, cells = doc["rows"], {(r["levels"], r["noise"]) for r in doc["rows"]}
+        assert len(doc["seeds"]) == 20 and set(doc["makers"]) == set(RICH.MAKERS)  # every maker, 20 held-out seeds
+        assert len(rows) == len(cells) * 20 * len(RICH.MAKERS)
+        assert all("greedy_home" in r and "transfer_hits" in r for r in rows)
         for r in rows:
             assert {k: r[k] for k in keys} == {k: grid[r["maker"], r["levels"], r["noise"], r["seed"]][k] for k in keys}
 
