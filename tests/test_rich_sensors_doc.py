@@ -17,7 +17,8 @@ RICH = benchmark_script("rich_sensors")
 DOC = (ROOT / "docs" / "rich-sensors.md").read_text()
 CALIBRATION = json.loads((ROOT / "docs" / "rich-sensors" / "calibration.json").read_text())
 REPORT = ROOT / "docs" / "rich-sensors" / "rich-sensors.json"
-GREEDY_GRIDS = ("rich-sensors-greedy-208", "rich-sensors-greedy-52", "rich-sensors-greedy-104")  # docs/rich-sensors.md, one per pattern length
+# docs/rich-sensors.md, "Greedy deployment and transfer across pattern lengths": one per pattern length
+GREEDY_GRIDS = ("rich-sensors-greedy-208", "rich-sensors-greedy-52", "rich-sensors-greedy-104")
 
 
 def test_the_calibration_table_is_its_raw_json_and_the_report_runs_what_it_chose():
