@@ -186,6 +186,9 @@ class AutoWiSARD:
         self._addr = np.empty(n, dtype=np.int64)
         self._scratch = K.new_scratch.py_func(self.rams)  # plain Python: no compile for one allocation
         self._relative = score == "relative"
+        c = self.config  # frozen: the policy the kernels apply (Figure 6, in whole RAMs) is fixed with it
+        self.rule = K.Rule(c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative,
+                           c.at_cap == "recognize", c.bleaching)  # fmt: skip
 
     @classmethod
     def from_config(cls, config: AutoWiSARDConfig) -> AutoWiSARD:
@@ -217,12 +220,6 @@ class AutoWiSARD:
         """How often the class cap turned a "create" into a "train" (or, with ``at_cap="recognize"``, a "recognize")."""
         return int(self.meta[K.META_CAP_EVENTS])
 
-    @property
-    def rule(self) -> K.Rule:
-        """The policy the kernels apply (Figure 6, in whole RAMs)."""
-        c = self.config
-        return K.Rule(c.w_min_count, c.w_max_count, c.theta_value, c.partial, self._relative, c.at_cap == "recognize",
-                      c.bleaching)  # fmt: skip
 
     def learn(self, bits: np.ndarray | list[int]) -> tuple[int, str]:
         """Classify a pattern and learn from it: (state, "created" | "trained" | "recognized")."""
